@@ -1,0 +1,1 @@
+"""Flight controllers for the HARV: nonlinear dynamic inversion with control allocation."""
