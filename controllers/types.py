@@ -59,7 +59,7 @@ class EffectorCommands:
     da = (dsl-dsr)/2); rudder positive trailing edge left (nose-left yaw); tv_pitch positive puts
     thrust along +z body (down), a nose-up moment (paper's delta_pv, eq. 2); tv_yaw positive puts
     thrust along +y body (right), a nose-left moment; tv_roll is the differential nozzle pitch
-    (left nozzle tv_pitch + tv_roll, right nozzle tv_pitch - tv_roll), positive rolls right.
+    (left nozzle tv_pitch - tv_roll, right nozzle tv_pitch + tv_roll), positive rolls right.
     ``throttle`` is 0..1 for both engines, 1 = maximum afterburner. ``extras`` are logged as columns.
     """
 
