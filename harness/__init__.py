@@ -1,0 +1,1 @@
+"""The harv harness: JSBSim adapter, fixed-rate loop, scenarios, run logs, batches, plots, CLI."""

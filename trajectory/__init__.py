@@ -1,0 +1,1 @@
+"""Offline optimiser for the Herbst manoeuvre: point-mass model, steepest descent, collocation."""
