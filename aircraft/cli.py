@@ -1,0 +1,31 @@
+"""``harv aero build``: write a JSBSim aerodynamics file from a coefficient table."""
+
+from __future__ import annotations
+
+import argparse
+
+from aircraft import aerobuild
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    aero = subparsers.add_parser("aero", help="aerodynamic tables")
+    aero_sub = aero.add_subparsers(dest="aero_command", required=True, metavar="ACTION")
+    build = aero_sub.add_parser(
+        "build", help="write a JSBSim <aerodynamics> file from a CSV of coefficients versus alpha",
+        description=aerobuild.__doc__.split("\n\n")[0])
+    build.add_argument("csv", help="coefficient table (alpha_deg + the 33 columns of harv_aero_alpha.csv)")
+    build.add_argument("xml", help="aerodynamics file to write, e.g. aircraft/f18harv/aero/mytables.xml")
+    build.add_argument("--kind", choices=("table", "polynomial"), default="table",
+                       help="tables as given (default) or least-squares polynomials in alpha")
+    build.set_defaults(func=_build)
+
+
+def _build(args: argparse.Namespace) -> int:
+    fit = aerobuild.build(args.csv, args.xml, args.kind)
+    print(f"wrote {args.xml} ({args.kind})")
+    if fit is not None:
+        print(f"{'coefficient':12s} {'degree':>6s} {'max_err':>10s} {'rms_err':>10s}")
+        for name in aerobuild.COEFFICIENTS:
+            degree = len(fit.coefficients[name]) - 1
+            print(f"{name:12s} {degree:6d} {fit.max_error[name]:10.3e} {fit.rms_error[name]:10.3e}")
+    return 0
