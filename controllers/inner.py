@@ -1,0 +1,27 @@
+"""Inner (fast) loop of the two-time-scale dynamic inversion: body rates -> required moments.
+
+Body axes, rates in rad/s, moments in N·m about the CG. The rotational dynamics of eq. set 1 are
+written with the full inertia tensor ``I`` (``[[Ix, 0, -Ixz], [0, Iy, 0], [-Ixz, 0, Iz]]``):
+``omega_dot = h(x) + c(x) M`` with ``h = -I^-1 (omega x I omega)`` and ``c = I^-1`` (eq. 21-23).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+
+def rate_dynamics(inertia_kgm2: np.ndarray, omega_rps: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """h(x) (rad/s^2) and c(x) (1/(kg m^2)) of eq. 21-22, so that omega_dot = h + c [l, m, n]."""
+    c = np.linalg.inv(inertia_kgm2)
+    return -c @ np.cross(omega_rps, inertia_kgm2 @ omega_rps), c
+
+
+def required_moments(inertia_kgm2: np.ndarray, omega_rps: np.ndarray, omega_cmd_rps: np.ndarray,
+                     gains_per_s: np.ndarray) -> np.ndarray:
+    """Required [l, m + m_T, n + n_T] (N·m) for the desired rate dynamics of eq. 20.
+
+    Eq. 24, c^-1 (omega_dot_d - h), evaluated without forming c^-1:
+    I omega_dot_d + omega x I omega, where omega_dot_d = k (omega_c - omega).
+    """
+    omega_dot_desired = gains_per_s * (omega_cmd_rps - omega_rps)
+    return inertia_kgm2 @ omega_dot_desired + np.cross(omega_rps, inertia_kgm2 @ omega_rps)
