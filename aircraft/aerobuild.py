@@ -70,6 +70,10 @@ DERIVED_INPUTS = {
 }
 
 ALPHA_FIT_PROPERTY = "aero/harv/alpha-fit-rad"
+# JSBSim's trim brackets alpha within <alphalimits>. Above about 70 deg the body-axis wdot it
+# drives to zero stops changing sign with alpha (the velocity turns towards body z), and the
+# bracket search fails even for easy trims; 70 deg still covers the post-stall range.
+TRIM_ALPHA_MAX_DEG = 70.0
 COEFFICIENT_PREFIX = "aero/harv/"
 
 
@@ -265,7 +269,8 @@ def aero_xml(table: AeroTable, kind: str = "table", fit: PolynomialFit | None = 
     header.append("-->")
     body = [
         "<aerodynamics>",
-        f'  <alphalimits unit="DEG"><min>{_num(a0)}</min><max>{_num(a1)}</max></alphalimits>',
+        "  <!-- the alpha range JSBSim's trim searches (see aircraft.aerobuild.TRIM_ALPHA_MAX_DEG) -->",
+        f'  <alphalimits unit="DEG"><min>{_num(a0)}</min><max>{_num(min(a1, TRIM_ALPHA_MAX_DEG))}</max></alphalimits>',
     ]
     body += _derived_inputs(a0, a1, kind == "polynomial")
     for j, name in enumerate(COEFFICIENTS):

@@ -160,6 +160,18 @@ def _polynomial(el: ET.Element, path: Path, name: str) -> dict[int, float]:
     return terms
 
 
+def _fit_range_deg(fn: ET.Element | None, path: Path) -> tuple[float, float]:
+    """The alpha range (deg) of a polynomial aero file: the clamp in its ALPHA_FIT_PROPERTY,
+    ``<max><value>lo</value><min><value>hi</value><property>aero/alpha-rad</property></min></max>``."""
+    try:
+        outer = fn.find("max")
+        return (math.degrees(float(outer.findtext("value"))),
+                math.degrees(float(outer.find("min").findtext("value"))))
+    except (AttributeError, TypeError, ValueError):
+        raise InputError(f"{path}: a polynomial aero file needs the function {ALPHA_FIT_PROPERTY}"
+                         " that holds alpha within the fitted range") from None
+
+
 def read_aero(path: str | os.PathLike) -> AeroModel:
     """Parse the coefficient functions ``aero/harv/<name>`` of a JSBSim aerodynamics file."""
     path = Path(path)
@@ -182,7 +194,6 @@ def read_aero(path: str | os.PathLike) -> AeroModel:
             polys[name] = _polynomial(body[0], path, name)
         else:
             raise InputError(f"{path}: {COEFFICIENT_PREFIX}{name}: expected <table> or <sum>, not <{body[0].tag}>")
-    limits = root.find("alphalimits")
     index = {n: j for j, n in enumerate(COEFFICIENTS)}
     if tables and polys:
         raise InputError(f"{path}: mixes tables and polynomials; use one form for all coefficients")
@@ -191,10 +202,7 @@ def read_aero(path: str | os.PathLike) -> AeroModel:
         bp = np.unique(np.concatenate([t[0] for t in tables.values()]))
         values = np.column_stack([np.interp(bp, *tables[n]) for n in COEFFICIENTS])
         return AeroModel("table", COEFFICIENTS, (float(bp[0]), float(bp[-1])), bp, values, index=index)
-    if limits is None:
-        raise InputError(f"{path}: a polynomial aero file needs <alphalimits> (its fitted range)")
-    unit_factor = 1.0 if limits.get("unit", "RAD").upper() == "DEG" else 1.0 / DEG
-    lo, hi = (float(limits.findtext(k)) * unit_factor for k in ("min", "max"))
+    lo, hi = _fit_range_deg(functions.get(ALPHA_FIT_PROPERTY), path)
     degree = max(max(p) for p in polys.values())
     powers = np.zeros((degree + 1, len(COEFFICIENTS)))
     for j, n in enumerate(COEFFICIENTS):

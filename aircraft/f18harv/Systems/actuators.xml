@@ -42,12 +42,22 @@
   </channel>
   <channel name="stabilators">
     <summer name="fcs/stab-left-demand-rad">
+      <description>command within the position limits, so the actuator states never wind up past them</description>
       <input>fcs/stab-left-cmd-rad</input>
       <input>fcs/pitch-norm-stab-rad</input>
+      <clipto>
+        <min>fcs/limits/stab-min-rad</min>
+        <max>fcs/limits/stab-max-rad</max>
+      </clipto>
     </summer>
     <summer name="fcs/stab-right-demand-rad">
+      <description>command within the position limits, so the actuator states never wind up past them</description>
       <input>fcs/stab-right-cmd-rad</input>
       <input>fcs/pitch-norm-stab-rad</input>
+      <clipto>
+        <min>fcs/limits/stab-min-rad</min>
+        <max>fcs/limits/stab-max-rad</max>
+      </clipto>
     </summer>
     <actuator name="fcs/stab-left-actuator">
       <input>fcs/stab-left-demand-rad</input>
@@ -82,6 +92,10 @@
     <fcs_function name="fcs/aileron-demand-rad">
       <description>aileron command plus pilot input, rad</description>
       <function><sum><property>fcs/aileron-cmd-rad</property><product><property>fcs/aileron-cmd-norm</property><value>0.418879020479</value></product></sum></function>
+      <clipto>
+        <min>fcs/limits/aileron-min-rad</min>
+        <max>fcs/limits/aileron-max-rad</max>
+      </clipto>
     </fcs_function>
     <actuator name="fcs/aileron-actuator">
       <input>fcs/aileron-demand-rad</input>
@@ -96,6 +110,10 @@
     <fcs_function name="fcs/rudder-demand-rad">
       <description>rudder command plus pilot input, rad</description>
       <function><sum><property>fcs/rudder-cmd-rad</property><product><property>fcs/rudder-cmd-norm</property><value>0.523598775598</value></product></sum></function>
+      <clipto>
+        <min>fcs/limits/rudder-min-rad</min>
+        <max>fcs/limits/rudder-max-rad</max>
+      </clipto>
     </fcs_function>
     <actuator name="fcs/rudder-actuator">
       <input>fcs/rudder-demand-rad</input>
@@ -112,10 +130,18 @@
     <fcs_function name="fcs/tv-pitch-left-demand-rad">
       <description>left nozzle pitch: symmetric minus roll vector plus trim, rad</description>
       <function><sum><property>fcs/tv-pitch-cmd-rad</property><product><value>-1</value><property>fcs/tv-roll-cmd-rad</property></product><property>fcs/pitch-norm-tv-rad</property></sum></function>
+      <clipto>
+        <min>fcs/limits/tv-pitch-min-rad</min>
+        <max>fcs/limits/tv-pitch-max-rad</max>
+      </clipto>
     </fcs_function>
     <fcs_function name="fcs/tv-pitch-right-demand-rad">
       <description>right nozzle pitch: symmetric plus roll vector plus trim, rad</description>
       <function><sum><property>fcs/tv-pitch-cmd-rad</property><property>fcs/tv-roll-cmd-rad</property><property>fcs/pitch-norm-tv-rad</property></sum></function>
+      <clipto>
+        <min>fcs/limits/tv-pitch-min-rad</min>
+        <max>fcs/limits/tv-pitch-max-rad</max>
+      </clipto>
     </fcs_function>
     <actuator name="fcs/tv-pitch-left-actuator">
       <input>fcs/tv-pitch-left-demand-rad</input>
@@ -137,8 +163,16 @@
       </clipto>
       <output>fcs/tv-pitch-right-pos-rad</output>
     </actuator>
-    <actuator name="fcs/tv-yaw-actuator">
+    <summer name="fcs/tv-yaw-demand-rad">
+      <description>command within the position limits, so the actuator states never wind up past them</description>
       <input>fcs/tv-yaw-cmd-rad</input>
+      <clipto>
+        <min>fcs/limits/tv-yaw-min-rad</min>
+        <max>fcs/limits/tv-yaw-max-rad</max>
+      </clipto>
+    </summer>
+    <actuator name="fcs/tv-yaw-actuator">
+      <input>fcs/tv-yaw-demand-rad</input>
       <lag>fcs/actuators/nozzle-bandwidth-rps</lag>
       <rate_limit>fcs/limits/tv-yaw-rate-rps</rate_limit>
       <clipto>

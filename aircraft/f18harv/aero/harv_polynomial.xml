@@ -43,7 +43,8 @@
     Cn_dr    8.225e-05 3.953e-05
 -->
 <aerodynamics>
-  <alphalimits unit="DEG"><min>-14</min><max>90</max></alphalimits>
+  <!-- the alpha range JSBSim's trim searches (see aircraft.aerobuild.TRIM_ALPHA_MAX_DEG) -->
+  <alphalimits unit="DEG"><min>-14</min><max>70</max></alphalimits>
   <function name="aero/harv/alpha-fit-rad">
     <description>alpha (rad) held within the fitted range, so the polynomials do not run away outside it</description>
     <max><value>-0.244346095</value><min><value>1.57079633</value><property>aero/alpha-rad</property></min></max>

@@ -9,7 +9,8 @@
   Forces in the wind frame; moments in body axes about AERORP.
 -->
 <aerodynamics>
-  <alphalimits unit="DEG"><min>-14</min><max>90</max></alphalimits>
+  <!-- the alpha range JSBSim's trim searches (see aircraft.aerobuild.TRIM_ALPHA_MAX_DEG) -->
+  <alphalimits unit="DEG"><min>-14</min><max>70</max></alphalimits>
   <function name="aero/harv/p-hat-deg">
     <description>p b/2V in degrees</description>
     <product><property>velocities/p-aero-rad_sec</property><property>aero/bi2vel</property><value>57.2957795</value></product>
