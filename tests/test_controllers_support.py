@@ -139,3 +139,15 @@ def make_state(v_mps=120.0, alpha_deg=20.0, beta_deg=2.0, phi_deg=25.0, theta_de
         x_m=0.0, y_m=0.0, h_m=7000.0, phi_rad=phi, theta_rad=theta, psi_rad=psi,
         qbar_pa=0.5 * rho * v_mps**2 if qbar_pa is None else qbar_pa, mach=v_mps / 310.0,
         thrust_left_n=thrust_n[0], thrust_right_n=thrust_n[1], mass_kg=mass_kg, **pos)
+
+
+def paper_rate_dynamics(airframe, omega_rps, moment_nm) -> np.ndarray:
+    """p_dot, q_dot, r_dot of eq. set 1 written out (independent of controllers.inner)."""
+    ix, iy, iz, ixz = airframe.ixx_kgm2, airframe.iyy_kgm2, airframe.izz_kgm2, airframe.ixz_kgm2
+    p, q, r = omega_rps
+    l, m, n = moment_nm
+    den = ix * iz - ixz**2
+    return np.array([
+        (iz * l + ixz * n + ixz * (ix - iy + iz) * p * q + (iz * (iy - iz) - ixz**2) * q * r) / den,
+        (m + (iz - ix) * p * r + ixz * (r**2 - p**2)) / iy,
+        (ixz * l + ix * n + (ix * (ix - iy) + ixz**2) * p * q - ixz * (ix - iy + iz) * q * r) / den])

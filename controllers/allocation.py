@@ -1,0 +1,200 @@
+"""Control allocation: required moments [l, m + m_T, n + n_T] -> effector positions (eq. 25).
+
+Effectors are the physical vector of ``controllers.onboard.EFFECTORS`` (rad). The model's moment is
+affine in the surfaces and smooth in the nozzle angles, so each allocator solves the linearised
+problem ``B u = v`` with ``B`` the effectiveness at a linearisation point ``u0`` and
+``v = M_req - M(u0) + B u0``; ``allocate`` re-linearises at the solution (``refinements`` times),
+which removes the nozzles' small-angle error.
+
+* ``daisy_chain`` -- the paper's scheme (section 4.4): surfaces first with the nozzles at zero;
+  if a stabilator half saturates the pitch vector takes the rest, if the rudder saturates the yaw
+  vector takes the rest, and (``roll_vectoring``) if the aileron saturates the differential nozzle
+  pitch takes the rest of the roll. Saturated surfaces stay at their limits.
+* ``wls`` -- weighted least squares with box limits, min ||W_u (u - u_p)||^2 +
+  gamma ||W_v (B u - v)||^2, solved by Härkegård's active-set method (2002), warm-started from
+  the previous active set.
+
+Without roll vectoring the two nozzles move together (one pitch-vector variable).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from controllers.onboard import EFFECTORS, ModelPoint, OnboardModel, evaluate
+from controllers.types import FlightState
+
+ALLOCATORS = ("daisy-chain", "wls")
+_LIMIT_OF = ("stab", "stab", "aileron", "rudder", "tv_pitch", "tv_pitch", "tv_yaw")  # per EFFECTORS
+_AT_BOUND_RAD = 1e-9
+
+
+@dataclass(frozen=True)
+class Bounds:
+    """Box on the physical effector vector (rad), EFFECTORS order."""
+
+    lower: np.ndarray
+    upper: np.ndarray
+
+    def at_bound(self, u: np.ndarray) -> np.ndarray:
+        """True where ``u`` rests on its lower or upper bound."""
+        return (u <= self.lower + _AT_BOUND_RAD) | (u >= self.upper - _AT_BOUND_RAD)
+
+
+def position_bounds(limits) -> Bounds:
+    """Position limits of a limit set (``af.limit_sets[name]``) as a box."""
+    return Bounds(np.array([getattr(limits, k).min_rad for k in _LIMIT_OF]),
+                  np.array([getattr(limits, k).max_rad for k in _LIMIT_OF]))
+
+
+def rate_bounds(position: Bounds, limits, u_now: np.ndarray, dt_s: float) -> Bounds:
+    """Position box intersected with what the rate limits allow in ``dt_s`` from ``u_now``."""
+    reach = np.array([getattr(limits, k).rate_rps for k in _LIMIT_OF]) * dt_s
+    lower = np.maximum(position.lower, np.minimum(u_now - reach, position.upper))
+    upper = np.minimum(position.upper, np.maximum(u_now + reach, position.lower))
+    return Bounds(lower, upper)
+
+
+@dataclass(frozen=True)
+class WLSWeights:
+    """Weights of the WLS problem (documented choice, dimensionless once scaled).
+
+    ``W_v = diag(1 / Ixx, 1 / Iyy, 1 / Izz)`` turns moment errors into angular-acceleration errors
+    (rad/s^2); ``gamma`` = 1e6 makes meeting the moment the overriding aim (a 1e-3 rad/s^2 error
+    costs as much as 1 rad of deflection). ``W_u`` penalises deflection (rad): surfaces 1, each
+    nozzle 5, so where surfaces and vectoring can both serve, surfaces are used. The preferred
+    position ``u_p`` is zero.
+    """
+
+    gamma: float = 1e6
+    surface: float = 1.0
+    nozzle: float = 5.0
+
+    def effector_weights(self) -> np.ndarray:
+        return np.array([self.surface] * 4 + [self.nozzle] * 3)
+
+
+def wls_active_set(B: np.ndarray, v: np.ndarray, lower: np.ndarray, upper: np.ndarray,
+                   w_u: np.ndarray, w_v: np.ndarray, gamma: float, u_pref: np.ndarray,
+                   u_start: np.ndarray, active_start: np.ndarray,
+                   max_iterations: int = 100) -> tuple[np.ndarray, np.ndarray]:
+    """Box-constrained WLS allocation by the active-set method (Härkegård 2002, ``wls_alloc``).
+
+    Minimises ||W_u (u - u_pref)||^2 + gamma ||W_v (B u - v)||^2 over lower <= u <= upper.
+    ``active_start`` (-1 lower, +1 upper, 0 free) is the working set to start from, e.g. the
+    previous step's; returns the solution and its active set.
+    """
+    sqrt_gamma = np.sqrt(gamma)
+    A = np.vstack([sqrt_gamma * w_v[:, None] * B, np.diag(w_u)])
+    b = np.concatenate([sqrt_gamma * w_v * v, w_u * u_pref])
+    active = np.array(active_start, dtype=int)
+    u = np.clip(u_start, lower, upper)
+    u = np.where(active < 0, lower, np.where(active > 0, upper, u))
+    for _ in range(max_iterations):
+        free = active == 0
+        step = np.zeros_like(u)
+        if free.any():
+            step[free] = np.linalg.lstsq(A[:, free], b - A @ u, rcond=None)[0]
+        trial = u + step
+        blocked = free & ((trial < lower) | (trial > upper))
+        if not blocked.any():
+            u = trial
+            gradient = A.T @ (A @ u - b)
+            multiplier = np.where(free, 0.0, -active * gradient)    # >= 0 at the optimum
+            worst = int(np.argmin(multiplier))
+            if multiplier[worst] >= -1e-12 * max(1.0, float(np.abs(gradient).max())):
+                return u, active
+            active[worst] = 0
+            continue
+        bound = np.where(step < 0, lower, upper)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            fraction = np.where(blocked, (bound - u) / step, np.inf)
+        hit = int(np.argmin(fraction))
+        u = u + fraction[hit] * step
+        u[hit] = bound[hit]
+        active[hit] = -1 if step[hit] < 0 else 1
+    raise RuntimeError(f"WLS active-set allocation did not converge in {max_iterations} iterations")
+
+
+def daisy_chain(B: np.ndarray, v: np.ndarray, bounds: Bounds, roll_vectoring: bool) -> np.ndarray:
+    """The paper's daisy chain (section 4.4) on the linearised problem B u = v.
+
+    Minimum-norm solution over the free controls, which are at first the four surfaces with the
+    nozzles at zero. The control that overruns its limit most (as a fraction of its range) is
+    held there and, if it has one, its backup joins the free set: the pitch vector (both nozzles) for a stabilator half, the yaw
+    vector for the rudder, the roll vector (differential nozzle pitch, if ``roll_vectoring``)
+    for the aileron. Repeats until nothing overruns; least squares once too few are free.
+    """
+    lo, hi = bounds.lower, bounds.upper
+    # controls: four surfaces, pitch vector, yaw vector, roll vector (left = pitch - roll, right = pitch + roll)
+    controls = np.column_stack([B[:, :4], B[:, 4] + B[:, 5], B[:, 6], B[:, 5] - B[:, 4]])
+    lower = np.concatenate([lo[:4], [max(lo[4], lo[5]), lo[6], 0.0]])
+    upper = np.concatenate([hi[:4], [min(hi[4], hi[5]), hi[6], 0.0]])
+    backup = {0: 4, 1: 4, 3: 5, **({2: 6} if roll_vectoring else {})}
+    z = np.zeros(7)
+    free = np.array([True] * 4 + [False] * 3)
+    held = np.zeros(7, dtype=bool)
+    while free.any():
+        z[free] = np.linalg.lstsq(controls[:, free], v - controls[:, ~free] @ z[~free], rcond=None)[0]
+        lower[6], upper[6] = max(lo[5] - z[4], z[4] - hi[4]), min(hi[5] - z[4], z[4] - lo[4])
+        overrun = np.where(free, np.maximum(lower - z, z - upper) / (upper - lower + 1e-12), 0.0)
+        i = int(np.argmax(overrun))
+        if overrun[i] <= 0.0:
+            break
+        z[i] = min(max(z[i], lower[i]), upper[i])
+        free[i], held[i] = False, True
+        if i in backup and not held[backup[i]]:
+            free[backup[i]] = True
+    z[6] = min(max(z[6], lo[5] - z[4], z[4] - hi[4]), hi[5] - z[4], z[4] - lo[4])  # if pitch moved later
+    return np.array([z[0], z[1], z[2], z[3], z[4] - z[6], z[4] + z[6], z[5]])
+
+
+def _ganging(roll_vectoring: bool) -> np.ndarray:
+    """Map from allocation variables to EFFECTORS: nozzles tied together without roll vectoring."""
+    if roll_vectoring:
+        return np.eye(len(EFFECTORS))
+    gang = np.zeros((len(EFFECTORS), len(EFFECTORS) - 1))
+    gang[:5, :5] = np.eye(5)
+    gang[5, 4] = gang[6, 5] = 1.0
+    return gang
+
+
+@dataclass(frozen=True)
+class Allocation:
+    """Result of one allocation: positions, the WLS active set, and the model's moment at them."""
+
+    u: np.ndarray            # EFFECTORS order, rad
+    active: np.ndarray       # WLS working set over the allocation variables (zeros for daisy-chain)
+    moment_nm: np.ndarray    # (l, m + m_T, n + n_T) the model predicts at u
+
+
+def allocate(model: OnboardModel, state: FlightState, moment_req_nm: np.ndarray, bounds: Bounds,
+             method: str, roll_vectoring: bool, u_lin: np.ndarray, point_lin: ModelPoint,
+             active: np.ndarray | None = None, weights: WLSWeights = WLSWeights(),
+             refinements: int = 1) -> Allocation:
+    """Effector positions within ``bounds`` that produce ``moment_req_nm`` (or the best the
+    allocator can do), starting from the model evaluated at ``u_lin`` (``point_lin``)."""
+    gang = _ganging(roll_vectoring)
+    n_var = gang.shape[1]
+    active = np.zeros(n_var, dtype=int) if active is None else active
+    w_v = 1.0 / np.diag(model.inertia_kgm2)
+    w_u = np.sqrt((gang**2).T @ weights.effector_weights() ** 2)
+    # a tied variable must satisfy both nozzles' boxes
+    lower = np.array([bounds.lower[gang[:, j] > 0].max() for j in range(n_var)])
+    upper = np.array([bounds.upper[gang[:, j] > 0].min() for j in range(n_var)])
+    u, point = u_lin, point_lin
+    for _ in range(refinements + 1):
+        v = moment_req_nm - point.moment_nm + point.effectiveness @ u
+        if method == "wls":
+            z_start = np.clip(gang.T @ u / gang.sum(axis=0), lower, upper)
+            z, active = wls_active_set(point.effectiveness @ gang, v, lower, upper, w_u, w_v,
+                                       weights.gamma, np.zeros(n_var), z_start, active)
+            u = gang @ z
+        elif method == "daisy-chain":
+            u = daisy_chain(point.effectiveness, v, bounds, roll_vectoring)
+        else:
+            raise ValueError(f"allocator {method!r}: expected one of {ALLOCATORS}")
+        point = evaluate(model, state, u)
+    return Allocation(u=u, active=active, moment_nm=point.moment_nm)

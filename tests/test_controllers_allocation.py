@@ -1,0 +1,177 @@
+"""Control allocation (no JSBSim): WLS against an independent solver, the daisy chain's order of
+activation, roll vectoring's sign, and the required acceleration reproduced when nothing saturates."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from scipy.optimize import lsq_linear
+
+from aircraft.model import load_airframe
+from controllers import inner
+from controllers.allocation import (WLSWeights, allocate, daisy_chain, position_bounds,
+                                    rate_bounds, wls_active_set)
+from controllers.onboard import OnboardModel, evaluate, positions
+from test_controllers_support import SmallAirframe, make_state, paper_rate_dynamics
+
+ZERO_POSITIONS = [0.0] * 7
+
+
+@pytest.fixture(scope="module")
+def harv():
+    return load_airframe()
+
+
+@pytest.fixture
+def small():
+    return SmallAirframe()
+
+
+def _setup(airframe, **state_kw):
+    model = OnboardModel.from_airframe(airframe)
+    state = make_state(**state_kw)
+    u0 = positions(state)
+    return model, state, u0, evaluate(model, state, u0)
+
+
+@pytest.mark.parametrize("case", range(40))
+def test_wls_equals_bounded_least_squares_oracle_and_respects_bounds(harv, case):
+    rng = np.random.default_rng(case)
+    model, state, u0, point = _setup(harv, v_mps=rng.uniform(40, 200), alpha_deg=rng.uniform(0, 70),
+                                     beta_deg=rng.uniform(-3, 3))
+    B = point.effectiveness
+    bounds = position_bounds(harv.limit_sets[("paper", "aircraft", "paper-free-aileron")[case % 3]])
+    if case % 2:
+        bounds = rate_bounds(bounds, harv.limit_sets["paper"], u0, 1.0 / 30.0)
+    # demands from well inside the attainable set to far outside it
+    v = B @ rng.uniform(bounds.lower, bounds.upper) * rng.uniform(0.2, 3.0)
+    w_u, w_v, gamma = rng.uniform(0.5, 5.0, 7), 1.0 / np.diag(harv.inertia_kgm2), 1e6
+    u_pref = np.zeros(7)
+    warm = rng.integers(-1, 2, 7)
+    u, active = wls_active_set(B, v, bounds.lower, bounds.upper, w_u, w_v, gamma, u_pref, u0, warm)
+    A = np.vstack([math.sqrt(gamma) * w_v[:, None] * B, np.diag(w_u)])
+    b = np.concatenate([math.sqrt(gamma) * w_v * v, w_u * u_pref])
+    oracle = lsq_linear(A, b, bounds=(bounds.lower, bounds.upper), method="bvls", tol=1e-15).x
+    np.testing.assert_allclose(u, oracle, rtol=0, atol=1e-8)
+    assert np.all(u >= bounds.lower) and np.all(u <= bounds.upper)
+    assert np.array_equal(active != 0, bounds.at_bound(u) & (active != 0))
+
+
+def test_wls_warm_start_from_the_optimal_set_returns_at_once(harv):
+    model, state, u0, point = _setup(harv, v_mps=60.0, alpha_deg=50.0)
+    bounds = position_bounds(harv.limit_sets["paper"])
+    args = (point.effectiveness, point.effectiveness @ bounds.upper * 2, bounds.lower, bounds.upper,
+            np.ones(7), 1.0 / np.diag(harv.inertia_kgm2), 1e6, np.zeros(7))
+    u, active = wls_active_set(*args, u0, np.zeros(7, dtype=int))
+    assert np.any(active != 0)                          # the demand saturates something
+    again, active_again = wls_active_set(*args, u, active, max_iterations=1)
+    np.testing.assert_allclose(again, u, atol=1e-12)
+    assert np.array_equal(active_again, active)
+
+
+def test_daisy_chain_uses_surfaces_only_when_they_suffice(small):
+    model, state, u0, point = _setup(small, positions_deg=ZERO_POSITIONS)
+    bounds = position_bounds(small.limit_sets["paper"])
+    v = point.effectiveness[:, :4] @ np.radians([-5.0, -3.0, 4.0, 6.0])
+    u = daisy_chain(point.effectiveness, v, bounds, roll_vectoring=True)
+    assert np.all(u[4:] == 0.0)
+    np.testing.assert_allclose(point.effectiveness @ u, v, rtol=1e-10)
+
+
+def test_daisy_chain_pitch_vector_only_after_a_stabilator_saturates(small):
+    model, state, u0, point = _setup(small, positions_deg=ZERO_POSITIONS)
+    bounds = position_bounds(small.limit_sets["paper"])
+    B = point.effectiveness
+    for fraction, stab_saturated in ((0.5, False), (1.3, True)):
+        v = np.array([0.0, fraction * B[1, :2].sum() * bounds.lower[0], 0.0])   # full-down stab = nose up
+        u = daisy_chain(B, v, bounds, roll_vectoring=False)
+        assert bool(bounds.at_bound(u)[:2].any()) == stab_saturated
+        assert (u[4] != 0.0) == stab_saturated and u[4] == u[5]
+        assert u[6] == 0.0 and not bounds.at_bound(u)[3]
+    assert u[4] > 0.0                              # nose-up: thrust along +z
+    np.testing.assert_allclose(B @ u, v, rtol=1e-9, atol=1e-6)
+
+
+def test_daisy_chain_yaw_vector_only_after_the_rudder_saturates(small):
+    model, state, u0, point = _setup(small, positions_deg=ZERO_POSITIONS)
+    bounds = position_bounds(small.limit_sets["paper"])
+    B = point.effectiveness
+    for fraction, rudder_saturated in ((0.5, False), (1.5, True)):
+        v = np.array([0.0, 0.0, fraction * B[2, 3] * bounds.upper[3]])           # nose-left
+        u = daisy_chain(B, v, bounds, roll_vectoring=False)
+        assert bool(bounds.at_bound(u)[3]) == rudder_saturated
+        assert (u[6] != 0.0) == rudder_saturated
+        assert u[4] == u[5] == 0.0
+    assert u[6] > 0.0                              # nose-left: thrust along +y
+    np.testing.assert_allclose(B @ u, v, rtol=1e-9, atol=1e-6)
+
+
+def test_roll_vectoring_moment_has_the_geometric_sign(small):
+    model, state, u0, point = _setup(small, positions_deg=ZERO_POSITIONS)
+    B = point.effectiveness
+    roll_column = B[:, 5] - B[:, 4]            # +tv_roll: right nozzle +z, left nozzle -z
+    y_right, y_left = model.nozzles_from_cg_m[1, 1], model.nozzles_from_cg_m[0, 1]
+    expected_l = state.thrust_right_n * y_right - state.thrust_left_n * y_left   # l = y F_z per nozzle
+    assert expected_l > 0.0
+    assert roll_column[0] == pytest.approx(expected_l, rel=1e-12)
+
+
+def test_daisy_chain_rolls_with_the_nozzles_once_the_aileron_saturates(small):
+    model, state, u0, point = _setup(small, v_mps=70.0, alpha_deg=45.0, positions_deg=ZERO_POSITIONS)
+    bounds = position_bounds(small.limit_sets["paper"])
+    B = point.effectiveness
+    v = np.array([5.0 * B[0, :4] @ np.array(bounds.upper[:4]), 0.0, 0.0])
+    without = daisy_chain(B, v, bounds, roll_vectoring=False)
+    with_roll = daisy_chain(B, v, bounds, roll_vectoring=True)
+    assert bounds.at_bound(with_roll)[2]
+    assert with_roll[5] - with_roll[4] > 0.0           # tv_roll > 0 rolls right
+    assert (B @ with_roll)[0] > (B @ without)[0] > 0.0
+    assert np.all(with_roll >= bounds.lower) and np.all(with_roll <= bounds.upper)
+
+
+@pytest.mark.parametrize("method", ["daisy-chain", "wls"])
+@pytest.mark.parametrize("roll_vectoring", [False, True])
+def test_desired_acceleration_is_reproduced_when_nothing_saturates(harv, method, roll_vectoring):
+    model, state, u0, point, moment = _trimmed(harv)
+    omega = np.array([state.p_rps, state.q_rps, state.r_rps])
+    omega_cmd, gains = omega + np.radians([0.5, 0.3, -0.1]), np.array([30.0, 30.0, 30.0])
+    bounds = position_bounds(harv.limit_sets["paper"])
+    result = allocate(model, state, moment, bounds, method, roll_vectoring, u0, point, refinements=2)
+    assert not bounds.at_bound(result.u).any()
+    achieved = paper_rate_dynamics(harv, omega, result.moment_nm)
+    # daisy chain solves exactly; WLS trades 1 rad of deflection for 1e-3 rad/s^2 (gamma = 1e6)
+    tolerance = 1e-9 if method == "daisy-chain" else 1e-4
+    np.testing.assert_allclose(achieved, gains * (omega_cmd - omega), rtol=0, atol=tolerance)
+
+
+def _trimmed(harv, v_mps=110.0, alpha_deg=25.0, rates_dps=(0.5, 0.3, -0.1)):
+    """Model, state and a moment demand the surfaces alone can meet."""
+    model, state, u0, point = _setup(harv, v_mps=v_mps, alpha_deg=alpha_deg)
+    omega = np.array([state.p_rps, state.q_rps, state.r_rps])
+    moment = inner.required_moments(harv.inertia_kgm2, omega, omega + np.radians(rates_dps),
+                                    np.array([30.0, 30.0, 30.0]))
+    return model, state, u0, point, moment
+
+
+def test_wls_allocation_stays_inside_the_rate_box(harv):
+    model, state, u0, point, moment = _trimmed(harv)
+    limits = harv.limit_sets["paper"]
+    bounds = position_bounds(limits)
+    solution = allocate(model, state, moment, bounds, "wls", True, u0, point).u
+    start = np.clip(solution + np.radians([-2.0, 2.0, -2.0, 2.0, 1.0, -1.0, 1.0]), bounds.lower, bounds.upper)
+    box = rate_bounds(bounds, limits, start, 1.0 / 120.0)
+    result = allocate(model, state, moment, box, "wls", True, start, evaluate(model, state, start))
+    assert np.all(result.u >= box.lower) and np.all(result.u <= box.upper)
+    assert np.all(np.abs(result.u - start) <= np.array([40, 40, 100, 82, 80, 80, 80]) * math.pi / 180 / 120 + 1e-15)
+    assert np.linalg.norm(result.u - solution) < np.linalg.norm(start - solution)   # moved toward it
+
+
+def test_wls_weights_prefer_surfaces_to_vectoring(harv):
+    model, state, u0, point, moment = _trimmed(harv)
+    bounds = position_bounds(harv.limit_sets["paper"])
+    default = allocate(model, state, moment, bounds, "wls", True, u0, point).u
+    swapped = allocate(model, state, moment, bounds, "wls", True, u0, point,
+                       weights=WLSWeights(surface=5.0, nozzle=1.0)).u
+    assert np.abs(default[4:]).max() < 0.2 * np.abs(swapped[4:]).max()
