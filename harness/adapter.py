@@ -1,0 +1,280 @@
+"""The one place that knows JSBSim property names: load, initialise, trim, read state, write commands.
+
+Units at this boundary: JSBSim's feet, slugs and pounds are converted here; everything that leaves
+is SI and radians (``controllers.types``). Position is flat-Earth from the start point (lat 0,
+lon 0): x north, y east, h above sea level.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import math
+import os
+import sys
+import dataclasses
+from dataclasses import dataclass
+from pathlib import Path
+from typing import NamedTuple
+
+import jsbsim
+
+from controllers.types import EffectorCommands, FlightState
+from harness import kinematics as kin
+
+FT_M = 0.3048
+LBF_N = 4.4482216152605
+SLUG_KG = 14.593902937
+PSF_PA = 47.880258889
+
+LIMIT_SET_INDEX = {"paper": 0, "aircraft": 1, "paper-free-aileron": 2}
+
+# FlightState fields read straight from JSBSim, in the order of _STATE_PROPS.
+_STATE_PROPS = (
+    "simulation/sim-time-sec",
+    "velocities/vt-fps",
+    "aero/alpha-rad",
+    "aero/beta-rad",
+    "velocities/p-rad_sec",
+    "velocities/q-rad_sec",
+    "velocities/r-rad_sec",
+    "position/lat-geod-rad",
+    "position/long-gc-rad",
+    "position/h-sl-meters",
+    "attitude/phi-rad",
+    "attitude/theta-rad",
+    "attitude/psi-rad",
+    "aero/qbar-psf",
+    "velocities/mach",
+    "propulsion/engine[0]/thrust-lbs",
+    "propulsion/engine[1]/thrust-lbs",
+    "inertia/mass-slugs",
+    "fcs/stab-left-pos-rad",
+    "fcs/stab-right-pos-rad",
+    "fcs/aileron-pos-rad",
+    "fcs/rudder-pos-rad",
+    "fcs/tv-pitch-left-pos-rad",
+    "fcs/tv-pitch-right-pos-rad",
+    "fcs/tv-yaw-pos-rad",
+    "forces/fbz-aero-lbs",
+    "forces/fbz-prop-lbs",
+    "position/h-agl-ft",
+    "fcs/elevator-pos-rad",
+    "fcs/stab-diff-pos-rad",
+    "fcs/tv-pitch-pos-rad",
+    "fcs/tv-roll-pos-rad",
+)
+
+_COMMAND_PROPS = (
+    "fcs/stab-left-cmd-rad",
+    "fcs/stab-right-cmd-rad",
+    "fcs/aileron-cmd-rad",
+    "fcs/rudder-cmd-rad",
+    "fcs/tv-pitch-cmd-rad",
+    "fcs/tv-yaw-cmd-rad",
+    "fcs/tv-roll-cmd-rad",
+    "fcs/throttle-cmd-norm[0]",
+    "fcs/throttle-cmd-norm[1]",
+)
+
+
+class Sample(NamedTuple):
+    """One read of the plant: the controller's state and the extra quantities the log keeps."""
+
+    state: FlightState
+    nz_g: float            # eq. 5
+    h_agl_m: float
+    elevator_rad: float    # (dsl + dsr)/2, eq. 16
+    stab_diff_rad: float   # (dsl - dsr)/2, eq. 16
+    tv_pitch_rad: float    # mean nozzle pitch
+    tv_roll_rad: float     # differential nozzle pitch
+    thrust_lbf: float      # both engines
+
+
+@dataclass(frozen=True)
+class InitialCondition:
+    """A flight condition given by airspeed, wind-axis angles and body rates (SI, rad)."""
+
+    v_mps: float
+    h_m: float
+    alpha_rad: float = 0.0
+    beta_rad: float = 0.0
+    mu_rad: float = 0.0
+    gamma_rad: float = 0.0
+    chi_rad: float = 0.0
+    p_rps: float = 0.0
+    q_rps: float = 0.0
+    r_rps: float = 0.0
+    throttle: float = 1.0
+
+
+TRIM_ALPHA_GUESSES_DEG = (0.0, 6.0, 12.0, 20.0)
+_PILOT_ZERO = tuple((p, 0.0) for p in ("fcs/elevator-cmd-norm", "fcs/pitch-trim-cmd-norm",
+                                       "fcs/aileron-cmd-norm", "fcs/rudder-cmd-norm"))
+
+
+class ICMismatchError(RuntimeError):
+    """JSBSim's state after run_ic differs from the requested initial condition."""
+
+
+class TrimError(RuntimeError):
+    """JSBSim's trim did not converge."""
+
+
+def _silence_jsbsim() -> None:
+    jsbsim.FGJSBBase().debug_lvl = 0
+
+
+@contextlib.contextmanager
+def _stdout_silenced():
+    """Route file descriptor 1 to /dev/null (JSBSim's trim prints its progress there)."""
+    sys.stdout.flush()
+    saved = os.dup(1)
+    devnull = os.open(os.devnull, os.O_WRONLY)
+    try:
+        os.dup2(devnull, 1)
+        yield
+    finally:
+        os.dup2(saved, 1)
+        os.close(saved)
+        os.close(devnull)
+
+
+class JSBSimAdapter:
+    """A loaded JSBSim aircraft stepped at a fixed rate, seen through typed state and commands."""
+
+    def __init__(self, root: str | os.PathLike, name: str, rate_hz: float, limit_set: str = "paper"):
+        _silence_jsbsim()
+        self.fdm = jsbsim.FGFDMExec(str(Path(root)), None)
+        self.fdm.set_debug_level(0)
+        if not self.fdm.load_model(name):
+            raise RuntimeError(f"{root}: JSBSim could not load aircraft {name!r}")
+        self.dt_s = 1.0 / rate_hz
+        self.fdm.set_dt(self.dt_s)
+        pm = self.fdm.get_property_manager()
+        missing = [p for p in _STATE_PROPS + _COMMAND_PROPS + ("fcs/limit-set",) if not pm.hasNode(p)]
+        if missing:
+            raise RuntimeError(f"aircraft {name!r} lacks JSBSim properties: {', '.join(missing)}")
+        self._getters = tuple(pm.get_node(p, False).get_double_value for p in _STATE_PROPS)
+        self._setters = tuple(pm.get_node(p, False).set_double_value for p in _COMMAND_PROPS)
+        self.fdm["fcs/limit-set"] = LIMIT_SET_INDEX[limit_set]
+        self._lat0_rad = 0.0
+        self._lon0_rad = 0.0
+        meridian_m, normal_m = kin.local_radii_m(self._lat0_rad)
+        self._north_m_per_rad = meridian_m
+        self._east_m_per_rad = normal_m * math.cos(self._lat0_rad)
+
+    # --- initial conditions ---------------------------------------------------------------
+
+    def _place(self, h_m: float) -> None:
+        self.fdm["ic/lat-geod-rad"] = self._lat0_rad
+        self.fdm["ic/long-gc-rad"] = self._lon0_rad
+        self.fdm["ic/terrain-elevation-ft"] = 0.0
+        self.fdm["ic/h-sl-ft"] = h_m / FT_M
+
+    def speed_of_sound_mps(self, h_m: float) -> float:
+        """Speed of sound of JSBSim's atmosphere at altitude h (m)."""
+        self._place(h_m)
+        self.fdm["ic/mach"] = 1.0
+        return self.fdm["ic/vt-fps"] * FT_M
+
+    def set_initial(self, ic: InitialCondition) -> None:
+        """Set the state from body velocities and Euler angles, run_ic, and check the result."""
+        phi, theta, psi = kin.euler_from_wind(ic.mu_rad, ic.gamma_rad, ic.chi_rad, ic.alpha_rad, ic.beta_rad)
+        u, v, w = kin.body_velocity(ic.v_mps, ic.alpha_rad, ic.beta_rad)
+        self._place(ic.h_m)
+        for prop, value in (("ic/phi-rad", phi), ("ic/theta-rad", theta), ("ic/psi-true-rad", psi),
+                            ("ic/u-fps", u / FT_M), ("ic/v-fps", v / FT_M), ("ic/w-fps", w / FT_M),
+                            ("ic/p-rad_sec", ic.p_rps), ("ic/q-rad_sec", ic.q_rps), ("ic/r-rad_sec", ic.r_rps)):
+            self.fdm[prop] = value
+        self._start(ic.throttle)
+        s = self.read().state
+        wanted = {"v_mps": ic.v_mps, "alpha_rad": ic.alpha_rad, "beta_rad": ic.beta_rad, "mu_rad": ic.mu_rad,
+                  "gamma_rad": ic.gamma_rad, "chi_rad": ic.chi_rad, "p_rps": ic.p_rps, "q_rps": ic.q_rps,
+                  "r_rps": ic.r_rps, "h_m": ic.h_m}
+        wrong = [f"{k}={getattr(s, k):.9g} (wanted {x:.9g})" for k, x in wanted.items()
+                 if abs(_wrap(getattr(s, k) - x) if k.endswith("_rad") else getattr(s, k) - x)
+                 > 1e-6 * max(1.0, abs(x))]
+        if wrong:
+            raise ICMismatchError("JSBSim initial state differs from the request: " + ", ".join(wrong))
+
+    def trim(self, v_mps: float, h_m: float, gamma_rad: float = 0.0, chi_rad: float = 0.0) -> None:
+        """Wings-level trim with JSBSim's trim at airspeed v, altitude h and flight path gamma.
+
+        JSBSim's trim converges or not depending on where it starts, so it is tried from a few
+        angles of attack, full trim first and then longitudinal trim (the same answer wings level).
+        """
+        for mode in (1, 0):
+            for alpha0_deg in TRIM_ALPHA_GUESSES_DEG:
+                self._place(h_m)
+                for prop, value in (("ic/vt-fps", v_mps / FT_M), ("ic/alpha-rad", math.radians(alpha0_deg)),
+                                    ("ic/beta-rad", 0.0), ("ic/phi-rad", 0.0), ("ic/gamma-rad", gamma_rad),
+                                    ("ic/psi-true-rad", chi_rad), ("ic/p-rad_sec", 0.0),
+                                    ("ic/q-rad_sec", 0.0), ("ic/r-rad_sec", 0.0)) + _PILOT_ZERO:
+                    self.fdm[prop] = value
+                self._start(0.5)
+                with _stdout_silenced():
+                    try:
+                        self.fdm.do_trim(mode)
+                        return
+                    except jsbsim.TrimFailureError:
+                        pass
+        raise TrimError(f"JSBSim could not trim at v={v_mps:.6g} m/s, h={h_m:.6g} m, "
+                        f"gamma={math.degrees(gamma_rad):.6g} deg")
+
+    def _start(self, throttle: float) -> None:
+        self.fdm["propulsion/set-running"] = -1
+        self.write(EffectorCommands(throttle=throttle))
+        if not self.fdm.run_ic():
+            raise RuntimeError("JSBSim run_ic failed")
+        self.fdm.get_propulsion().get_steady_state()
+
+    @property
+    def throttle(self) -> float:
+        """Throttle command of the left engine (trim sets both alike)."""
+        return self.fdm["fcs/throttle-cmd-norm[0]"]
+
+    # --- stepping ---------------------------------------------------------------------------
+
+    def read(self) -> Sample:
+        """The current state as the controller and the log see it."""
+        (t, vt_fps, alpha, beta, p, q, r, lat, lon, h_m, phi, theta, psi, qbar_psf, mach,
+         thr_l, thr_r, mass_slug, dsl, dsr, da, dr, tvl, tvr, tvy, fz_aero, fz_prop, h_agl_ft,
+         de, dsd, tvp, tvroll) = [g() for g in self._getters]
+        mu, gamma, chi = kin.wind_angles(phi, theta, psi, alpha, beta)
+        x_m = (lat - self._lat0_rad) * self._north_m_per_rad     # kin.local_position_m, radii cached
+        y_m = (lon - self._lon0_rad) * self._east_m_per_rad
+        mass_kg = mass_slug * SLUG_KG
+        state = _new_state((t, vt_fps * FT_M, alpha, beta, mu, gamma, chi, p, q, r, x_m, y_m, h_m,
+                            phi, theta, psi, qbar_psf * PSF_PA, mach, thr_l * LBF_N, thr_r * LBF_N, mass_kg,
+                            dsl, dsr, da, dr, tvl, tvr, tvy))
+        nz = kin.load_factor_nz(fz_aero * LBF_N, fz_prop * LBF_N, mass_kg)
+        return Sample(state, nz, h_agl_ft * FT_M, de, dsd, tvp, tvroll, thr_l + thr_r)
+
+    def write(self, cmd: EffectorCommands) -> None:
+        """Send effector commands (rad) and throttle (both engines) to the flight control system."""
+        for setter, value in zip(self._setters, (cmd.stab_left_rad, cmd.stab_right_rad, cmd.aileron_rad,
+                                                 cmd.rudder_rad, cmd.tv_pitch_rad, cmd.tv_yaw_rad,
+                                                 cmd.tv_roll_rad, cmd.throttle, cmd.throttle)):
+            setter(value)
+
+    def step(self, n: int = 1) -> None:
+        """Advance JSBSim n fixed steps."""
+        run = self.fdm.run
+        for _ in range(n):
+            run()
+
+
+_STATE_FIELDS = tuple(f.name for f in dataclasses.fields(FlightState))
+
+
+def _new_state(values: tuple[float, ...]) -> FlightState:
+    """FlightState from all its field values in declaration order. Filling ``__dict__`` directly
+    gives the same object as ``FlightState(*values)`` in a third of the time (the frozen
+    dataclass's ``__init__`` costs a third of a JSBSim step); tests check the equality."""
+    state = object.__new__(FlightState)
+    state.__dict__.update(zip(_STATE_FIELDS, values))
+    return state
+
+
+def _wrap(angle_rad: float) -> float:
+    return (angle_rad + math.pi) % (2.0 * math.pi) - math.pi

@@ -1,0 +1,61 @@
+"""``harv run``, ``harv batch`` and ``harv plot``."""
+
+from __future__ import annotations
+
+import argparse
+import os
+from pathlib import Path
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    run = subparsers.add_parser("run", help="fly one scenario and write DIR/log.csv and DIR/meta.json")
+    run.add_argument("scenario", help="scenario file (TOML)")
+    run.add_argument("--out", required=True, metavar="DIR", help="output folder")
+    run.add_argument("--set", action="append", default=[], metavar="SECTION.KEY=VALUE", dest="overrides",
+                     help="override a scenario key (value read as TOML, else as a string); repeatable")
+    run.add_argument("--aero", metavar="FILE", help="fly with this aerodynamics file (= --set aircraft.aero=FILE)")
+    run.add_argument("--plots", action="store_true", help="also draw the figures into DIR")
+    run.set_defaults(func=_run)
+
+    batch = subparsers.add_parser("batch", help="fly the runs of a batch spec, in parallel")
+    batch.add_argument("spec", help="batch spec (TOML)")
+    batch.add_argument("--out", required=True, metavar="DIR", help="output folder (one sub-folder per run)")
+    batch.add_argument("--jobs", type=int, default=None, metavar="N", help="parallel runs (default: CPU cores)")
+    batch.add_argument("--executor", choices=("local", "dask"), default="local",
+                       help="local process pool (default) or Dask distributed")
+    batch.add_argument("--scheduler", metavar="ADDRESS", help="existing Dask scheduler (with --executor dask)")
+    batch.add_argument("--resume", action="store_true", help="complete an interrupted batch in DIR")
+    batch.set_defaults(func=_batch)
+
+    plot = subparsers.add_parser("plot", help="draw a run's figures (the paper's figs. 2-16) as PNG files")
+    plot.add_argument("run_dir", metavar="DIR", help="a run folder (log.csv and meta.json)")
+    plot.add_argument("--out", metavar="FOLDER", help="where the PNGs go (default: DIR)")
+    plot.set_defaults(func=_plot)
+
+
+def _run(args: argparse.Namespace) -> int:
+    from harness.run import run_scenario
+    from harness.scenario import load_scenario, parse_override
+    overrides = dict(parse_override(text) for text in args.overrides)
+    if args.aero:
+        overrides["aircraft.aero"] = args.aero
+    scenario = load_scenario(args.scenario, overrides)
+    meta = run_scenario(scenario, Path(args.out), plots=True if args.plots else None)
+    m = meta["metrics"]
+    print(f"{meta['status']}{': ' + meta['reason'] if meta['reason'] else ''}; {meta['log_rows']} rows, "
+          f"{meta['jsbsim_steps']} steps in {meta['wall_time_s']:.2f} s; max |beta| {m['max_abs_beta_deg']} deg; "
+          f"wrote {os.path.join(args.out, 'log.csv')}")
+    return 0
+
+
+def _batch(args: argparse.Namespace) -> int:
+    from harness.batch import run_batch
+    return run_batch(args.spec, Path(args.out), jobs=args.jobs, executor=args.executor,
+                     scheduler=args.scheduler, resume=args.resume)
+
+
+def _plot(args: argparse.Namespace) -> int:
+    from harness.plots import plot_run
+    written = plot_run(Path(args.run_dir), Path(args.out) if args.out else None)
+    print(f"wrote {len(written)} figures to {written[0].parent if written else args.run_dir}")
+    return 0

@@ -1,0 +1,156 @@
+"""The fixed-rate loop: JSBSim every step, the controller every k-th step, one log row per
+controller step, and departure detection that ends the flight cleanly.
+
+Log rows go into a preallocated numpy array in the units they are read in (rad, rad/s, SI);
+``FlightLog.table()`` converts the angle columns to degrees once, at the end.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Protocol
+
+import numpy as np
+
+from controllers.types import Controller, EffectorCommands
+from harness.adapter import JSBSimAdapter, Sample
+
+R2D = 180.0 / math.pi
+
+# (column, factor from the stored unit to the logged one), in row order; see _row().
+BASE_COLUMNS: tuple[tuple[str, float], ...] = (
+    ("time_s", 1.0), ("v_mps", 1.0), ("alpha_deg", R2D), ("beta_deg", R2D), ("mu_deg", R2D),
+    ("gamma_deg", R2D), ("chi_deg", R2D), ("p_dps", R2D), ("q_dps", R2D), ("r_dps", R2D),
+    ("x_m", 1.0), ("y_m", 1.0), ("h_m", 1.0), ("nz_g", 1.0),
+    ("de_deg", R2D), ("da_deg", R2D), ("dr_deg", R2D), ("stab_left_deg", R2D), ("stab_right_deg", R2D),
+    ("tv_pitch_deg", R2D), ("tv_yaw_deg", R2D), ("thrust_lbf", 1.0),
+    ("alpha_ref_deg", R2D), ("beta_ref_deg", R2D), ("mu_ref_deg", R2D),
+    ("phi_deg", R2D), ("theta_deg", R2D), ("psi_deg", R2D), ("dsd_deg", R2D),
+    ("tv_pitch_left_deg", R2D), ("tv_pitch_right_deg", R2D), ("tv_roll_deg", R2D),
+    ("qbar_pa", 1.0), ("mach", 1.0), ("mass_kg", 1.0), ("throttle_cmd", 1.0),
+)
+NAN3 = (math.nan, math.nan, math.nan)
+
+
+class Reference(Protocol):
+    """A reference trajectory: ``at(t_s) -> (alpha_rad, beta_rad, mu_rad)``."""
+
+    duration_s: float
+
+    def at(self, t_s: float) -> tuple[float, float, float]: ...
+
+
+@dataclass(frozen=True)
+class DepartureLimits:
+    """The flight ends when the state leaves these bounds (rad, m/s) or goes below ground."""
+
+    alpha_min_rad: float
+    alpha_max_rad: float
+    beta_max_rad: float
+    v_min_mps: float
+
+
+@dataclass(frozen=True)
+class LoopConfig:
+    duration_s: float
+    controller_every: int
+    limits: DepartureLimits
+
+
+@dataclass
+class FlightLog:
+    """The rows flown (stored units), their columns and how the flight ended."""
+
+    columns: tuple[str, ...]
+    scales: np.ndarray
+    rows: np.ndarray          # (n_rows, n_columns), only the first n_rows are valid
+    n_rows: int
+    status: str               # "completed" or "departed"
+    reason: str
+    jsbsim_steps: int
+
+    def table(self) -> np.ndarray:
+        """The valid rows in logged units (degrees for angles)."""
+        return self.rows[: self.n_rows] * self.scales
+
+    def column(self, name: str) -> np.ndarray:
+        return self.table()[:, self.columns.index(name)]
+
+
+def departure_reason(sample: Sample, limits: DepartureLimits) -> str | None:
+    """Why this state is a departure, or None. Checks NaN, the aero-table α range, |β|, speed, ground."""
+    s = sample.state
+    if not math.isfinite(s.v_mps + s.alpha_rad + s.beta_rad + s.p_rps + s.q_rps + s.r_rps + s.h_m):  # NaN/inf propagate
+        return "state is not finite (NaN or inf)"
+    if not limits.alpha_min_rad <= s.alpha_rad <= limits.alpha_max_rad:
+        return (f"alpha {math.degrees(s.alpha_rad):.1f} deg outside the aero tables "
+                f"[{math.degrees(limits.alpha_min_rad):g}, {math.degrees(limits.alpha_max_rad):g}] deg")
+    if abs(s.beta_rad) > limits.beta_max_rad:
+        return f"|beta| {abs(math.degrees(s.beta_rad)):.1f} deg above {math.degrees(limits.beta_max_rad):g} deg"
+    if s.v_mps < limits.v_min_mps:
+        return f"airspeed {s.v_mps:.1f} m/s below the floor {limits.v_min_mps:g} m/s"
+    if sample.h_agl_m < 0.0:
+        return f"below ground (h_agl {sample.h_agl_m:.1f} m)"
+    return None
+
+
+def _row(smp: Sample, ref: tuple[float, float, float], cmd: EffectorCommands) -> tuple[float, ...]:
+    s = smp.state
+    return (s.t_s, s.v_mps, s.alpha_rad, s.beta_rad, s.mu_rad, s.gamma_rad, s.chi_rad,
+            s.p_rps, s.q_rps, s.r_rps, s.x_m, s.y_m, s.h_m, smp.nz_g,
+            smp.elevator_rad, s.aileron_rad, s.rudder_rad, s.stab_left_rad, s.stab_right_rad,
+            smp.tv_pitch_rad, s.tv_yaw_rad, smp.thrust_lbf, ref[0], ref[1], ref[2],
+            s.phi_rad, s.theta_rad, s.psi_rad, smp.stab_diff_rad,
+            s.tv_pitch_left_rad, s.tv_pitch_right_rad, smp.tv_roll_rad,
+            s.qbar_pa, s.mach, s.mass_kg, cmd.throttle)
+
+
+def fly(adapter: JSBSimAdapter, controller: Controller, reference: Reference | None,
+        config: LoopConfig) -> FlightLog:
+    """Fly from the adapter's current state for ``duration_s``; rows at t = 0, k·dt, ..., duration."""
+    k = config.controller_every
+    n_ticks = int(round(config.duration_s / (adapter.dt_s * k)))
+    smp = adapter.read()
+    controller.reset(smp.state)
+    n_base = len(BASE_COLUMNS)
+    rows = extras_keys = None
+    status, reason, steps = "completed", "", 0
+    ref_at = reference.at if reference is not None else (lambda t: NAN3)
+    cmd = None
+    run = adapter.fdm.run
+    for tick in range(n_ticks + 1):
+        if tick:
+            smp = adapter.read()
+        why = departure_reason(smp, config.limits)
+        ref = ref_at(smp.state.t_s)
+        if why is not None:
+            status, reason = "departed", f"t={smp.state.t_s:.3f} s: {why}"
+            if rows is not None:
+                rows[tick, :n_base] = _row(smp, ref, cmd)
+                rows[tick, n_base:] = math.nan
+                tick += 1
+            break
+        cmd = controller.step(smp.state.t_s, smp.state)
+        if rows is None:
+            extras_keys = tuple(cmd.extras)
+            rows = np.empty((n_ticks + 1, n_base + len(extras_keys)))
+        adapter.write(cmd)
+        rows[tick, :n_base] = _row(smp, ref, cmd)
+        if extras_keys:
+            rows[tick, n_base:] = [cmd.extras.get(key, math.nan) for key in extras_keys]
+        if tick < n_ticks:
+            if k == 1:
+                run()
+            else:
+                adapter.step(k)
+            steps += k
+    else:
+        tick = n_ticks + 1
+    if rows is None:      # departed before the first controller step
+        extras_keys, rows = (), np.full((1, n_base), math.nan)
+        rows[0] = _row(smp, ref, EffectorCommands(throttle=math.nan))
+        tick = 1
+    columns = tuple(c for c, _ in BASE_COLUMNS) + extras_keys
+    scales = np.array([f for _, f in BASE_COLUMNS] + [1.0] * len(extras_keys))
+    return FlightLog(columns, scales, rows, tick, status, reason, steps)

@@ -1,0 +1,54 @@
+"""Summary metrics of one flight, from its log table (logged units: degrees, seconds, g)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+# Effector → log columns holding its position(s), for the saturation times.
+EFFECTOR_COLUMNS = {
+    "stab": ("stab_left_deg", "stab_right_deg"),
+    "aileron": ("da_deg",),
+    "rudder": ("dr_deg",),
+    "tv_pitch": ("tv_pitch_left_deg", "tv_pitch_right_deg"),
+    "tv_yaw": ("tv_yaw_deg",),
+}
+SATURATION_TOL_DEG = 0.01   # an actuator clipped at its limit sits exactly on it; this is float slack
+
+
+def _finite_or_none(x: float) -> float | None:
+    return float(x) if math.isfinite(x) else None
+
+
+def _rms(err: np.ndarray) -> float | None:
+    err = err[np.isfinite(err)]
+    return _finite_or_none(float(np.sqrt(np.mean(err ** 2)))) if err.size else None
+
+
+def summarise(columns: tuple[str, ...], table: np.ndarray, period_s: float, limits) -> dict:
+    """max |β|, RMS α and μ tracking errors (deg; None without a reference), n_z range and the time
+    (s) each effector spent at a position limit. ``limits`` is an ``aircraft.model``
+    Limits (``limits.stab.min_rad``, ...), or None to skip saturation."""
+    col = {name: table[:, i] for i, name in enumerate(columns)}
+    mu_err = (col["mu_deg"] - col["mu_ref_deg"] + 180.0) % 360.0 - 180.0
+    nz = col["nz_g"][np.isfinite(col["nz_g"])]
+    beta = np.abs(col["beta_deg"][np.isfinite(col["beta_deg"])])
+    out = {
+        "duration_s": _finite_or_none(float(col["time_s"][-1])) if len(table) else None,
+        "max_abs_beta_deg": _finite_or_none(float(beta.max())) if beta.size else None,
+        "rms_alpha_error_deg": _rms(col["alpha_deg"] - col["alpha_ref_deg"]),
+        "rms_mu_error_deg": _rms(mu_err),
+        "nz_min_g": _finite_or_none(float(nz.min())) if nz.size else None,
+        "nz_max_g": _finite_or_none(float(nz.max())) if nz.size else None,
+    }
+    if limits is not None:
+        for effector, names in EFFECTOR_COLUMNS.items():
+            lim = getattr(limits, effector)
+            lo, hi = math.degrees(lim.min_rad), math.degrees(lim.max_rad)
+            at_limit = np.zeros(len(table), dtype=bool)
+            for name in names:
+                x = col[name]
+                at_limit |= (x <= lo + SATURATION_TOL_DEG) | (x >= hi - SATURATION_TOL_DEG)
+            out[f"saturated_{effector}_s"] = float(np.count_nonzero(at_limit) * period_s)
+    return out

@@ -1,0 +1,107 @@
+"""Run outputs: ``DIR/log.csv`` (fixed ``%.9g`` formatting, so equal runs give equal bytes) and
+``DIR/meta.json``, each written to a temporary name in DIR and renamed into place."""
+
+from __future__ import annotations
+
+import functools
+import io
+import json
+import math
+import os
+import platform
+import subprocess
+import uuid
+from importlib import metadata
+from pathlib import Path
+from typing import Callable
+
+import numpy as np
+
+LOG_NAME = "log.csv"
+META_NAME = "meta.json"
+FLOAT_FORMAT = "%.9g"
+
+
+def atomic_write(path: Path, write: Callable[[io.TextIOBase], None]) -> None:
+    """Write a text file through ``write(fh)`` to a temporary file beside it, then rename it."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(f".{path.name}.{os.getpid()}.{uuid.uuid4().hex[:8]}.tmp")
+    try:
+        with open(tmp, "x", newline="") as fh:
+            write(fh)
+        os.replace(tmp, path)
+    except BaseException:
+        tmp.unlink(missing_ok=True)
+        raise
+
+
+def write_log(out_dir: Path, columns: tuple[str, ...], table: np.ndarray) -> Path:
+    """``log.csv``: a header of column names, then one row per controller step."""
+    path = Path(out_dir) / LOG_NAME
+    atomic_write(path, lambda fh: np.savetxt(fh, table, fmt=FLOAT_FORMAT, delimiter=",",
+                                             header=",".join(columns), comments=""))
+    return path
+
+
+def read_log(run_dir: Path) -> tuple[tuple[str, ...], np.ndarray]:
+    """(columns, table) of a run's ``log.csv``."""
+    path = Path(run_dir) / LOG_NAME
+    with open(path) as fh:
+        columns = tuple(fh.readline().strip().split(","))
+    table = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
+    return columns, table.reshape(-1, len(columns))
+
+
+def _jsonable(x):
+    if isinstance(x, float) and not math.isfinite(x):
+        return None
+    if isinstance(x, dict):
+        return {k: _jsonable(v) for k, v in x.items()}
+    if isinstance(x, (list, tuple)):
+        return [_jsonable(v) for v in x]
+    if isinstance(x, Path):
+        return str(x)
+    return x
+
+
+def write_meta(out_dir: Path, meta: dict) -> Path:
+    """``meta.json`` (NaN written as null)."""
+    path = Path(out_dir) / META_NAME
+    atomic_write(path, lambda fh: json.dump(_jsonable(meta), fh, indent=2, sort_keys=False) or fh.write("\n"))
+    return path
+
+
+def read_meta(run_dir: Path) -> dict | None:
+    """A run's ``meta.json``, or None if it is missing or unreadable (an unfinished run)."""
+    try:
+        with open(Path(run_dir) / META_NAME) as fh:
+            return json.load(fh)
+    except (OSError, ValueError):
+        return None
+
+
+@functools.lru_cache(maxsize=1)
+def versions() -> dict:
+    """Versions of Python, JSBSim and the packages a run depends on."""
+    out = {"python": platform.python_version()}
+    for pkg in ("harv", "jsbsim", "numpy", "scipy", "casadi", "dask", "distributed"):
+        try:
+            out[pkg] = metadata.version(pkg)
+        except metadata.PackageNotFoundError:
+            out[pkg] = None
+    return out
+
+
+@functools.lru_cache(maxsize=1)
+def git_commit() -> dict:
+    """The checkout's commit and whether it has uncommitted changes (None outside a git checkout)."""
+    here = Path(__file__).resolve().parent
+    try:
+        head = subprocess.run(["git", "rev-parse", "HEAD"], cwd=here, capture_output=True, text=True,
+                              timeout=10, check=True).stdout.strip()
+        dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no"], cwd=here,
+                               capture_output=True, text=True, timeout=10, check=True).stdout.strip()
+    except (OSError, subprocess.SubprocessError):
+        return {"commit": None, "dirty": None}
+    return {"commit": head, "dirty": bool(dirty)}

@@ -1,0 +1,305 @@
+"""A scenario file (TOML) read into dataclasses, validated at the edge.
+
+Sections: ``[aircraft]`` (root, name, aero, limit_set), ``[initial]`` (flight condition or
+``trim = true``), ``[simulation]`` (duration_s, rate_hz, controller_every, seed, departure limits),
+``[controller]`` (``type`` and that controller's parameters), ``[reference]`` (file),
+``[output]`` (plots). Every problem is one ``InputError`` line naming the file, the key and what
+was expected. Relative paths are relative to the scenario file (to the working folder for
+``--set`` overrides).
+"""
+
+from __future__ import annotations
+
+import difflib
+import math
+import tomllib
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Mapping
+
+from aircraft.errors import InputError
+
+CONTROLLER_TYPES = ("open-loop", "ndi")
+
+
+@dataclass(frozen=True)
+class Key:
+    """One allowed key: its kind ("float", "int", "bool", "str", "file", "dir", "choice"), default,
+    inclusive range and choices. ``default=None`` means optional."""
+
+    kind: str
+    default: Any = None
+    lo: float = -math.inf
+    hi: float = math.inf
+    choices: tuple[str, ...] = ()
+
+    def expected(self) -> str:
+        if self.kind == "choice":
+            return "one of " + ", ".join(repr(c) for c in self.choices)
+        if self.kind in ("file", "dir"):
+            return f"an existing {self.kind} path (string)"
+        if self.kind in ("float", "int"):
+            name = "a number" if self.kind == "float" else "an integer"
+            if math.isinf(self.lo) and math.isinf(self.hi):
+                return name
+            return f"{name} in [{self.lo:g}, {self.hi:g}]"
+        return {"bool": "true or false", "str": "a string"}[self.kind]
+
+
+SCHEMA: dict[str, dict[str, Key]] = {
+    "aircraft": {
+        "root": Key("dir"),
+        "name": Key("str", "f18harv"),
+        "aero": Key("file"),
+        "limit_set": Key("choice", "paper", choices=("paper", "aircraft", "paper-free-aileron")),
+    },
+    "initial": {
+        "trim": Key("bool", False),
+        "v_mps": Key("float", lo=1.0, hi=1500.0),
+        "mach": Key("float", lo=0.01, hi=3.0),
+        "h_m": Key("float", 3000.0, lo=0.0, hi=25000.0),
+        "alpha_deg": Key("float", 0.0, lo=-90.0, hi=90.0),
+        "beta_deg": Key("float", 0.0, lo=-90.0, hi=90.0),
+        "mu_deg": Key("float", 0.0, lo=-180.0, hi=180.0),
+        "gamma_deg": Key("float", 0.0, lo=-90.0, hi=90.0),
+        "chi_deg": Key("float", 0.0, lo=-360.0, hi=360.0),
+        "p_dps": Key("float", 0.0, lo=-720.0, hi=720.0),
+        "q_dps": Key("float", 0.0, lo=-720.0, hi=720.0),
+        "r_dps": Key("float", 0.0, lo=-720.0, hi=720.0),
+        "throttle": Key("float", 1.0, lo=0.0, hi=1.0),
+    },
+    "simulation": {
+        "duration_s": Key("float", 10.0, lo=0.0, hi=3600.0),
+        "rate_hz": Key("float", 120.0, lo=10.0, hi=2000.0),
+        "controller_every": Key("int", 1, lo=1, hi=1000),
+        "seed": Key("int", 0, lo=0, hi=2**63 - 1),
+        "v_min_mps": Key("float", 15.0, lo=0.0, hi=1000.0),
+        "beta_max_deg": Key("float", 30.0, lo=0.0, hi=90.0),
+    },
+    "controller": {
+        "type": Key("choice", "open-loop", choices=CONTROLLER_TYPES),
+    },
+    "reference": {
+        "file": Key("file"),
+    },
+    "output": {
+        "plots": Key("bool", False),
+    },
+}
+
+# Keys that the trim decides; giving them with trim = true is an error.
+TRIM_SETS = ("alpha_deg", "beta_deg", "mu_deg", "p_dps", "q_dps", "r_dps", "throttle")
+
+
+@dataclass(frozen=True)
+class AircraftConfig:
+    root: Path | None
+    name: str
+    aero: Path | None
+    limit_set: str
+
+
+@dataclass(frozen=True)
+class InitialConfig:
+    """Initial flight condition (m, m/s, deg, deg/s). With ``trim`` the keys in TRIM_SETS are None:
+    the trim decides them."""
+
+    trim: bool
+    v_mps: float | None
+    mach: float | None
+    h_m: float
+    alpha_deg: float | None
+    beta_deg: float | None
+    mu_deg: float | None
+    gamma_deg: float
+    chi_deg: float
+    p_dps: float | None
+    q_dps: float | None
+    r_dps: float | None
+    throttle: float | None
+
+
+@dataclass(frozen=True)
+class SimulationConfig:
+    duration_s: float
+    rate_hz: float
+    controller_every: int
+    seed: int
+    v_min_mps: float
+    beta_max_deg: float
+
+
+@dataclass(frozen=True)
+class ControllerConfig:
+    type: str
+    params: Any   # the controller's own validated parameter dataclass
+
+
+@dataclass(frozen=True)
+class ReferenceConfig:
+    file: Path | None
+
+
+@dataclass(frozen=True)
+class OutputConfig:
+    plots: bool
+
+
+@dataclass(frozen=True)
+class Scenario:
+    source: Path
+    aircraft: AircraftConfig
+    initial: InitialConfig
+    simulation: SimulationConfig
+    controller: ControllerConfig
+    reference: ReferenceConfig
+    output: OutputConfig
+    resolved: dict = field(repr=False, compare=False)   # every key with its value, paths absolute
+    overrides: dict = field(default_factory=dict, compare=False)
+
+
+def parse_override(text: str) -> tuple[str, Any]:
+    """``section.key=value`` → ("section.key", value); the value is read as TOML, else a string."""
+    dotted, sep, raw = text.partition("=")
+    if not sep or "." not in dotted.strip():
+        raise InputError(f"--set {text}: expected section.key=value")
+    try:
+        value = tomllib.loads(f"v = {raw.strip()}")["v"]
+    except tomllib.TOMLDecodeError:
+        value = raw.strip()
+    return dotted.strip(), value
+
+
+def nearest_hint(word: str, options) -> str:
+    """' (did you mean 'x'?)' for the closest of ``options``, or ''."""
+    close = difflib.get_close_matches(word, list(options), n=1, cutoff=0.5)
+    return f" (did you mean {close[0]!r}?)" if close else ""
+
+
+def _check_value(where: str, spec: Key, value: Any, base: Path) -> Any:
+    def bad() -> InputError:
+        return InputError(f"{where}: expected {spec.expected()}, got {value!r}")
+
+    if spec.kind in ("float", "int"):
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            raise bad()
+        if spec.kind == "int" and not isinstance(value, int):
+            raise bad()
+        if not (math.isfinite(value) and spec.lo <= value <= spec.hi):
+            raise bad()
+        return float(value) if spec.kind == "float" else int(value)
+    if spec.kind == "bool":
+        if not isinstance(value, bool):
+            raise bad()
+        return value
+    if not isinstance(value, str):
+        raise bad()
+    if spec.kind == "choice" and value not in spec.choices:
+        raise InputError(f"{where}: expected {spec.expected()}, got {value!r}{nearest_hint(value, spec.choices)}")
+    if spec.kind in ("file", "dir"):
+        path = (base / value).resolve()
+        if not (path.is_file() if spec.kind == "file" else path.is_dir()):
+            raise InputError(f"{where}: {spec.kind} not found: {path}")
+        return path
+    return value
+
+
+def _read_toml(path: Path) -> dict:
+    try:
+        with open(path, "rb") as fh:
+            return tomllib.load(fh)
+    except FileNotFoundError:
+        raise InputError(f"{path}: scenario file not found") from None
+    except tomllib.TOMLDecodeError as err:
+        raise InputError(f"{path}: not valid TOML: {err}") from None
+
+
+def load_scenario(path: str | Path, overrides: Mapping[str, Any] | None = None,
+                  override_base: Path | None = None, override_origin: str = "--set") -> Scenario:
+    """Read, merge ``overrides`` ({"section.key": value}) into, and validate a scenario file."""
+    path = Path(path).resolve()
+    raw = _read_toml(path)
+    base = path.parent
+    override_base = Path.cwd() if override_base is None else override_base
+    overrides = dict(overrides or {})
+    origin: dict[tuple[str, str], str] = {}
+    for dotted, value in overrides.items():
+        section, _, key = dotted.partition(".")
+        table = raw.setdefault(section, {})
+        if not isinstance(table, dict):
+            raise InputError(f"{path}: {override_origin} {dotted}: [{section}] is not a section")
+        table[key] = value
+        origin[(section, key)] = override_origin
+
+    resolved: dict[str, dict[str, Any]] = {}
+    for section, table in raw.items():
+        if section not in SCHEMA:
+            raise InputError(f"{path}: unknown section [{section}]{nearest_hint(section, SCHEMA)}; "
+                             f"expected one of {', '.join(SCHEMA)}")
+        if not isinstance(table, dict):
+            raise InputError(f"{path}: {section}: expected a [{section}] section, got {table!r}")
+    for section, keys in SCHEMA.items():
+        table = raw.get(section, {})
+        out: dict[str, Any] = {}
+        for key, value in table.items():
+            if key not in keys:
+                if section == "controller":
+                    out[key] = value        # the controller's own parameter; checked by it
+                    continue
+                via = origin[(section, key)] + " " if (section, key) in origin else ""
+                raise InputError(f"{path}: {via}unknown key [{section}] {key}{nearest_hint(key, keys)}; "
+                                 f"expected one of {', '.join(keys)}")
+            where = f"{path}: {origin[(section, key)] + ' ' if (section, key) in origin else ''}[{section}] {key}"
+            key_base = override_base if (section, key) in origin else base
+            out[key] = _check_value(where, keys[key], value, key_base)
+        for key, spec in keys.items():
+            out.setdefault(key, spec.default)
+        resolved[section] = out
+
+    ini = resolved["initial"]
+    given = set(raw.get("initial", {}))
+    if ini["trim"]:
+        clash = [k for k in TRIM_SETS if k in given]
+        if clash:
+            raise InputError(f"{path}: [initial] {clash[0]}: set by the trim; remove it or set trim = false")
+        for key in TRIM_SETS:
+            ini[key] = None
+    if (ini["v_mps"] is None) == (ini["mach"] is None):
+        raise InputError(f"{path}: [initial] v_mps: expected exactly one of v_mps or mach")
+    sim = resolved["simulation"]
+    if sim["controller_every"] / sim["rate_hz"] > sim["duration_s"] and sim["duration_s"] > 0:
+        raise InputError(f"{path}: [simulation] controller_every: expected a controller period "
+                         f"no longer than duration_s")
+
+    ctrl = dict(resolved["controller"])
+    ctype = ctrl.pop("type")
+    if ctype == "ndi" and resolved["reference"]["file"] is None:
+        raise InputError(f"{path}: [reference] file: the ndi controller needs a reference trajectory file")
+    params = parse_controller_params(ctype, ctrl, path)
+
+    def paths_as_str(section: dict) -> dict:
+        return {k: (str(v) if isinstance(v, Path) else v) for k, v in section.items()}
+
+    return Scenario(
+        source=path,
+        aircraft=AircraftConfig(**resolved["aircraft"]),
+        initial=InitialConfig(**ini),
+        simulation=SimulationConfig(**sim),
+        controller=ControllerConfig(ctype, params),
+        reference=ReferenceConfig(**resolved["reference"]),
+        output=OutputConfig(**resolved["output"]),
+        resolved={s: paths_as_str(v) for s, v in resolved.items()},
+        overrides=overrides,
+    )
+
+
+def parse_controller_params(ctype: str, mapping: dict, source: Path):
+    """The controller's parameter dataclass from the ``[controller]`` keys other than ``type``."""
+    if ctype == "open-loop":
+        from harness.openloop import OpenLoopParams
+        return OpenLoopParams.from_mapping(mapping, source)
+    try:
+        from controllers.ndi import NDIParams
+    except ImportError as err:
+        raise InputError(f"{source}: [controller] type: 'ndi' is not available ({err})") from None
+    return NDIParams.from_mapping(mapping, source)
