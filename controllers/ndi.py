@@ -1,0 +1,176 @@
+"""The paper's two-time-scale dynamic-inversion controller (section 4) with control allocation.
+
+Outer loop (``controllers.outer``): alpha, beta, mu -> commanded body rates (eq. 27-28).
+Inner loop (``controllers.inner``): body rates -> required moments (eq. 20-24).
+Allocation (``controllers.allocation``): moments -> effector positions (eq. 25), daisy chain or WLS.
+Throttle stays at maximum afterburner (the paper's assumption 4).
+"""
+
+from __future__ import annotations
+
+import difflib
+import math
+from dataclasses import dataclass, fields, replace
+from typing import Mapping, Protocol
+
+import numpy as np
+
+from aircraft.errors import InputError
+from controllers import inner, outer
+from controllers.allocation import ALLOCATORS, allocate, position_bounds, rate_bounds
+from controllers.onboard import OnboardModel, evaluate, positions
+from controllers.types import EffectorCommands, FlightState
+
+AILERON_MODES = ("unconstrained", "constrained")
+LIMIT_SETS = ("paper", "aircraft", "paper-free-aileron")
+_GAIN_KEYS = ("k_p", "k_q", "k_r", "k_alpha", "k_beta", "k_mu")
+_MAX_GAIN_PER_S = 1000.0
+
+
+class Reference(Protocol):
+    """Anything that gives the commanded (alpha, beta, mu) in rad at time ``t_s``."""
+
+    def at(self, t_s: float) -> tuple[float, float, float]: ...
+
+
+@dataclass(frozen=True)
+class NDIParams:
+    """Gains (1/s), allocator and modes of the controller.
+
+    ``aileron`` "unconstrained" or "constrained" (eq. 26) chooses the paper's gain set and, unless
+    ``limit_set`` is given, the limit set: "paper-free-aileron" or "paper".
+    """
+
+    k_p: float = 30.0
+    k_q: float = 30.0
+    k_r: float = 30.0
+    k_alpha: float = 7.0
+    k_beta: float = 7.0
+    k_mu: float = 7.0
+    allocator: str = "daisy-chain"
+    roll_vectoring: bool = False
+    aileron: str = "unconstrained"
+    limit_set: str | None = None
+
+    @property
+    def resolved_limit_set(self) -> str:
+        if self.limit_set is not None:
+            return self.limit_set
+        return "paper-free-aileron" if self.aileron == "unconstrained" else "paper"
+
+    @classmethod
+    def preset(cls, name: str) -> "NDIParams":
+        """The paper's gain sets (section 5): "unconstrained" 30 / 7, "constrained" 30 / 5."""
+        return PRESETS[name]
+
+    @classmethod
+    def from_mapping(cls, mapping: Mapping[str, object], source: str) -> "NDIParams":
+        """Parameters from a scenario's ``[controller]`` table, starting from the preset of its
+        ``aileron`` mode; ``type`` (if present) must be "ndi". Bad input raises ``InputError``
+        naming ``source`` and the key."""
+        where = f"{source}: [controller]"
+        known = {f.name for f in fields(cls)} | {"type"}
+        for key in mapping:
+            if key not in known:
+                near = difflib.get_close_matches(key, sorted(known), n=1)
+                hint = f" (did you mean {near[0]!r}?)" if near else ""
+                raise InputError(f"{where} unknown key {key!r}{hint}; expected one of {', '.join(sorted(known))}")
+        if mapping.get("type", "ndi") != "ndi":
+            raise InputError(f"{where} type must be 'ndi', got {mapping['type']!r}")
+        aileron = _choice(mapping, "aileron", AILERON_MODES, where, PRESETS["unconstrained"].aileron)
+        values: dict[str, object] = {"aileron": aileron}
+        for key in _GAIN_KEYS:
+            if key in mapping:
+                values[key] = _gain(mapping[key], key, where)
+        if "allocator" in mapping:
+            values["allocator"] = _choice(mapping, "allocator", ALLOCATORS, where, None)
+        if "limit_set" in mapping:
+            values["limit_set"] = _choice(mapping, "limit_set", LIMIT_SETS, where, None)
+        if "roll_vectoring" in mapping:
+            if not isinstance(mapping["roll_vectoring"], bool):
+                raise InputError(f"{where} roll_vectoring must be true or false, "
+                                 f"got {type(mapping['roll_vectoring']).__name__} {mapping['roll_vectoring']!r}")
+            values["roll_vectoring"] = mapping["roll_vectoring"]
+        return replace(PRESETS[aileron], **values)
+
+
+def _gain(value: object, key: str, where: str) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise InputError(f"{where} {key} must be a number (1/s), got {type(value).__name__} {value!r}")
+    if not 0.0 < value <= _MAX_GAIN_PER_S:
+        raise InputError(f"{where} {key} must be > 0 and <= {_MAX_GAIN_PER_S:g} (1/s), got {value!r}")
+    return float(value)
+
+
+def _choice(mapping: Mapping[str, object], key: str, allowed: tuple[str, ...], where: str,
+            default: str | None) -> str | None:
+    value = mapping.get(key, default)
+    if value not in allowed:
+        raise InputError(f"{where} {key} must be one of {', '.join(map(repr, allowed))}, got {value!r}")
+    return value
+
+
+PRESETS = {
+    "unconstrained": NDIParams(),
+    "constrained": NDIParams(k_alpha=5.0, k_beta=5.0, k_mu=5.0, aileron="constrained"),
+}
+
+# extras: saturation flag -> allocation effectors (EFFECTORS indices) it watches
+_SATURATION = {"sat_stab": [0, 1], "sat_aileron": [2], "sat_rudder": [3], "sat_tv_pitch": [4, 5],
+               "sat_tv_yaw": [6]}
+
+
+class NDIController:
+    """Two-time-scale dynamic inversion (``controllers.types.Controller``).
+
+    Holds only what must persist between steps: the WLS active set (warm start) and the previous
+    step's time (for the rate box around the current positions).
+    Saturation flags are 1.0 when an effector rests on a bound of the box the allocator used
+    (position limits; for WLS also the rate box); ``sat_tv_roll`` when roll vectoring is on and
+    a nozzle is on a bound.
+    """
+
+    def __init__(self, params: NDIParams, airframe, reference: Reference):
+        self.params = params
+        self.model = OnboardModel.from_airframe(airframe)
+        self.reference = reference
+        self.limits = airframe.limit_sets[params.resolved_limit_set]
+        self._position_bounds = position_bounds(self.limits)
+        self._outer_gains = np.array([params.k_alpha, params.k_beta, params.k_mu])
+        self._inner_gains = np.array([params.k_p, params.k_q, params.k_r])
+        self._previous: tuple[float, np.ndarray] | None = None   # time, WLS active set
+
+    def reset(self, initial_state: FlightState) -> None:
+        self._previous = None
+
+    def step(self, t_s: float, state: FlightState) -> EffectorCommands:
+        alpha_c, _, mu_c = self.reference.at(t_s)
+        command = np.array([alpha_c, 0.0, mu_c])                    # beta_c = 0 (Herbst manoeuvre)
+        u_now = positions(state)
+        point_now = evaluate(self.model, state, u_now)
+        rates_cmd = outer.commanded_rates(state, point_now, command, self._outer_gains)
+        omega = np.array([state.p_rps, state.q_rps, state.r_rps])
+        moment_req = inner.required_moments(self.model.inertia_kgm2, omega, rates_cmd, self._inner_gains)
+
+        bounds, active = self._position_bounds, None
+        if self._previous is not None:
+            t_prev, active = self._previous
+            if self.params.allocator == "wls" and t_s > t_prev:
+                bounds = rate_bounds(bounds, self.limits, u_now, t_s - t_prev)
+        result = allocate(self.model, state, moment_req, bounds, self.params.allocator,
+                          self.params.roll_vectoring, u_now, point_now, active)
+        self._previous = (t_s, result.active)
+
+        u = result.u
+        at_bound = bounds.at_bound(u)
+        extras = {f"{axis}_cmd_dps": math.degrees(w) for axis, w in zip("pqr", rates_cmd)}
+        extras.update({f"{axis}_req_nm": float(m) for axis, m in zip("lmn", moment_req)})
+        extras.update({f"{axis}_ach_nm": float(m) for axis, m in zip("lmn", result.moment_nm)})
+        extras.update(alpha_ref_deg=math.degrees(alpha_c), beta_ref_deg=0.0, mu_ref_deg=math.degrees(mu_c))
+        extras.update({name: float(at_bound[idx].any()) for name, idx in _SATURATION.items()})
+        extras["sat_tv_roll"] = float(self.params.roll_vectoring and at_bound[4:6].any())
+        return EffectorCommands(
+            stab_left_rad=float(u[0]), stab_right_rad=float(u[1]), aileron_rad=float(u[2]),
+            rudder_rad=float(u[3]), tv_pitch_rad=float(0.5 * (u[4] + u[5])),
+            tv_yaw_rad=float(u[6]), tv_roll_rad=float(0.5 * (u[5] - u[4])), throttle=1.0,
+            extras=extras)

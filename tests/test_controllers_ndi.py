@@ -1,0 +1,120 @@
+"""The NDI controller object and its parameters (no JSBSim)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from aircraft.errors import InputError
+from aircraft.model import load_airframe
+from controllers.ndi import NDIController, NDIParams
+from controllers.types import EffectorCommands
+from test_controllers_support import make_state
+
+SOURCE = "runs/step.toml"
+
+
+class StepReference:
+    """alpha_c, mu_c steps at t = 1 s (rad)."""
+
+    def __init__(self, before, after):
+        self.before, self.after = before, after
+
+    def at(self, t_s):
+        return self.after if t_s >= 1.0 else self.before
+
+
+@pytest.fixture(scope="module")
+def harv():
+    return load_airframe()
+
+
+def test_presets_are_the_papers_gain_sets():
+    free, constrained = NDIParams.preset("unconstrained"), NDIParams.preset("constrained")
+    assert (free.k_p, free.k_q, free.k_r, free.k_alpha, free.k_beta, free.k_mu) == (30, 30, 30, 7, 7, 7)
+    assert (constrained.k_p, constrained.k_alpha, constrained.k_beta, constrained.k_mu) == (30, 5, 5, 5)
+    assert free.resolved_limit_set == "paper-free-aileron" and constrained.resolved_limit_set == "paper"
+
+
+def test_mapping_starts_from_the_aileron_modes_preset_and_overrides_gains():
+    params = NDIParams.from_mapping({"type": "ndi", "aileron": "constrained", "k_q": 25, "allocator": "wls",
+                                     "roll_vectoring": True, "limit_set": "aircraft"}, SOURCE)
+    assert (params.k_q, params.k_alpha, params.allocator, params.roll_vectoring) == (25.0, 5.0, "wls", True)
+    assert params.resolved_limit_set == "aircraft"
+
+
+@pytest.mark.parametrize("mapping, expected", [
+    ({"k_alfa": 7.0}, "unknown key 'k_alfa' (did you mean 'k_alpha'?)"),
+    ({"k_p": "fast"}, "k_p must be a number (1/s), got str 'fast'"),
+    ({"k_mu": True}, "k_mu must be a number (1/s), got bool True"),
+    ({"k_r": -3.0}, "k_r must be > 0 and <= 1000 (1/s), got -3.0"),
+    ({"allocator": "pseudo-inverse"}, "allocator must be one of 'daisy-chain', 'wls', got 'pseudo-inverse'"),
+    ({"aileron": "free"}, "aileron must be one of 'unconstrained', 'constrained', got 'free'"),
+    ({"limit_set": "x31"}, "limit_set must be one of 'paper', 'aircraft', 'paper-free-aileron', got 'x31'"),
+    ({"roll_vectoring": 1}, "roll_vectoring must be true or false, got int 1"),
+    ({"type": "pid"}, "type must be 'ndi', got 'pid'"),
+])
+def test_bad_parameters_are_one_line_errors_naming_file_and_key(mapping, expected):
+    with pytest.raises(InputError) as err:
+        NDIParams.from_mapping(mapping, SOURCE)
+    message = str(err.value)
+    assert message.startswith(f"{SOURCE}: [controller] ") and expected in message
+    assert "\n" not in message
+
+
+@pytest.mark.parametrize("allocator", ["daisy-chain", "wls"])
+@pytest.mark.parametrize("roll_vectoring", [False, True])
+def test_commands_never_leave_the_limits(harv, allocator, roll_vectoring):
+    params = NDIParams(allocator=allocator, roll_vectoring=roll_vectoring, aileron="constrained")
+    reference = StepReference((math.radians(10.0), 0.0, 0.0), (math.radians(70.0), 0.0, math.radians(170.0)))
+    controller = NDIController(params, harv, reference)
+    limits = harv.limit_sets["paper"]
+    rng = np.random.default_rng(4)
+    controller.reset(make_state())
+    for k in range(60):
+        state = make_state(v_mps=rng.uniform(40, 200), alpha_deg=rng.uniform(-5, 80), beta_deg=rng.uniform(-5, 5),
+                           p_dps=rng.uniform(-60, 60), q_dps=rng.uniform(-30, 30), r_dps=rng.uniform(-30, 30),
+                           t_s=k / 30.0)
+        cmd = controller.step(state.t_s, state)
+        assert isinstance(cmd, EffectorCommands) and cmd.throttle == 1.0
+        for name, value in ((cmd.stab_left_rad, "stab"), (cmd.stab_right_rad, "stab"), (cmd.aileron_rad, "aileron"),
+                            (cmd.rudder_rad, "rudder"), (cmd.tv_pitch_rad - cmd.tv_roll_rad, "tv_pitch"),
+                            (cmd.tv_pitch_rad + cmd.tv_roll_rad, "tv_pitch"), (cmd.tv_yaw_rad, "tv_yaw")):
+            lim = getattr(limits, value)
+            assert lim.min_rad - 1e-12 <= name <= lim.max_rad + 1e-12, value
+        if not roll_vectoring:
+            assert cmd.tv_roll_rad == 0.0 and cmd.extras["sat_tv_roll"] == 0.0
+
+
+def test_extras_log_rates_moments_references_and_saturation(harv):
+    reference = StepReference((math.radians(20.0), 0.0, 0.0), (math.radians(20.0), 0.0, 0.0))
+    controller = NDIController(NDIParams(allocator="wls"), harv, reference)
+    state = make_state(alpha_deg=20.0, beta_deg=0.0, p_dps=0.0, q_dps=0.0, r_dps=0.0)
+    controller.reset(state)
+    extras = controller.step(0.0, state).extras
+    expected = {"p_cmd_dps", "q_cmd_dps", "r_cmd_dps", "l_req_nm", "m_req_nm", "n_req_nm", "l_ach_nm",
+                "m_ach_nm", "n_ach_nm", "alpha_ref_deg", "beta_ref_deg", "mu_ref_deg", "sat_stab",
+                "sat_aileron", "sat_rudder", "sat_tv_pitch", "sat_tv_yaw", "sat_tv_roll"}
+    assert set(extras) == expected
+    assert extras["alpha_ref_deg"] == pytest.approx(20.0) and extras["beta_ref_deg"] == 0.0
+    assert all(extras[k] in (0.0, 1.0) for k in expected if k.startswith("sat_"))
+
+
+def test_wls_commands_move_at_most_one_rate_step_from_the_positions(harv):
+    params = NDIParams(allocator="wls", roll_vectoring=True)
+    controller = NDIController(params, harv, StepReference(*[(math.radians(60.0), 0.0, 1.5)] * 2))
+    state = make_state(alpha_deg=20.0)
+    controller.reset(state)
+    controller.step(0.0, state)
+    dt = 1.0 / 120.0
+    state = make_state(alpha_deg=20.0, t_s=dt)
+    cmd = controller.step(dt, state)
+    limits = harv.limit_sets[params.resolved_limit_set]
+    moves = [(cmd.stab_left_rad - state.stab_left_rad, "stab"), (cmd.rudder_rad - state.rudder_rad, "rudder"),
+             (cmd.tv_pitch_rad + cmd.tv_roll_rad - state.tv_pitch_right_rad, "tv_pitch"),
+             (cmd.tv_yaw_rad - state.tv_yaw_rad, "tv_yaw"), (cmd.aileron_rad - state.aileron_rad, "aileron")]
+    assert any(abs(m) == pytest.approx(getattr(limits, k).rate_rps * dt) for m, k in moves)  # a rate limit bites
+    assert all(abs(m) <= getattr(limits, k).rate_rps * dt + 1e-12 for m, k in moves)
+    assert cmd.extras["sat_tv_pitch"] + cmd.extras["sat_stab"] + cmd.extras["sat_rudder"] > 0.0
