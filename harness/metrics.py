@@ -15,6 +15,8 @@ EFFECTOR_COLUMNS = {
     "tv_yaw": ("tv_yaw_deg",),
 }
 SATURATION_TOL_DEG = 0.01   # an actuator clipped at its limit sits exactly on it; this is float slack
+METRIC_NAMES = ("duration_s", "max_abs_beta_deg", "rms_alpha_error_deg", "rms_mu_error_deg", "nz_min_g",
+                "nz_max_g") + tuple(f"saturated_{e}_s" for e in EFFECTOR_COLUMNS)
 
 
 def _finite_or_none(x: float) -> float | None:

@@ -1,0 +1,265 @@
+"""``harv batch``: many runs from one spec, in parallel, each in its own folder.
+
+A spec (TOML) lists base scenarios and how to vary them; paths are relative to the spec::
+
+    scenarios = ["demo-level.toml"]        # required
+    [sweep]                                # optional: Cartesian product of these lists
+    initial.h_m = [3000.0, 7620.0]
+    [[overrides]]                          # optional: override sets, each crossed with the sweep
+    simulation.duration_s = 5.0
+
+Runs are numbered in that order (scenario, sweep point, override set): ``DIR/0001-<scenario>/``
+holds ``log.csv`` and ``meta.json``; ``DIR/batch.json`` the run list; ``DIR/summary.csv`` one row
+per finished run, rewritten as runs finish. Executors: ``local`` (one forked process per run, at
+most ``jobs`` at a time) or ``dask`` (a LocalCluster, or an existing scheduler whose workers share
+this file system). A run that crashes is "failed" with its error; a worker that dies marks its
+run "failed"; Ctrl-C stops, keeping finished runs; ``--resume`` runs what is not finished (runs
+without a meta.json, or "failed").
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import itertools
+import json
+import multiprocessing
+import multiprocessing.connection
+import os
+import signal
+import sys
+import time
+import tomllib
+import traceback
+from pathlib import Path
+
+from aircraft.errors import InputError
+from harness import runlog
+from harness.metrics import METRIC_NAMES
+from harness.scenario import load_scenario, nearest_hint
+
+SPEC_KEYS = ("scenarios", "sweep", "overrides")
+BATCH_FILE = "batch.json"
+SUMMARY_FILE = "summary.csv"
+FINISHED = ("completed", "departed")
+
+
+def _flatten(table: dict, where: str, prefix: str = "") -> dict:
+    out = {}
+    for key, value in table.items():
+        dotted = f"{prefix}{key}"
+        if isinstance(value, dict):
+            out.update(_flatten(value, where, dotted + "."))
+        elif "." not in dotted:
+            raise InputError(f"{where} {dotted}: expected section.key (e.g. initial.h_m)")
+        else:
+            out[dotted] = value
+    return out
+
+
+def expand_spec(spec_path: Path) -> list[dict]:
+    """The runs of a spec, each {"id", "scenario" (absolute path), "overrides"}, every one validated."""
+    spec_path = Path(spec_path).resolve()
+    try:
+        spec = tomllib.loads(spec_path.read_text())
+    except FileNotFoundError:
+        raise InputError(f"{spec_path}: batch spec not found") from None
+    except tomllib.TOMLDecodeError as err:
+        raise InputError(f"{spec_path}: not valid TOML: {err}") from None
+    for key in spec:
+        if key not in SPEC_KEYS:
+            raise InputError(f"{spec_path}: unknown key {key}{nearest_hint(key, SPEC_KEYS)}; "
+                             f"expected one of {', '.join(SPEC_KEYS)}")
+    scenarios = spec.get("scenarios")
+    if not isinstance(scenarios, list) or not scenarios or not all(isinstance(s, str) for s in scenarios):
+        raise InputError(f"{spec_path}: scenarios: expected a non-empty list of scenario file paths")
+    sweep = spec.get("sweep", {})
+    if not isinstance(sweep, dict):
+        raise InputError(f"{spec_path}: sweep: expected a [sweep] table of lists")
+    sweep = _flatten(sweep, f"{spec_path}: [sweep]")
+    for key, values in sweep.items():
+        if not isinstance(values, list) or not values:
+            raise InputError(f"{spec_path}: [sweep] {key}: expected a non-empty list of values, got {values!r}")
+    override_sets = spec.get("overrides", [{}])
+    if not isinstance(override_sets, list) or not all(isinstance(o, dict) for o in override_sets):
+        raise InputError(f"{spec_path}: overrides: expected [[overrides]] tables")
+    override_sets = [_flatten(o, f"{spec_path}: [[overrides]]") for o in override_sets] or [{}]
+    runs = []
+    points = list(itertools.product(*sweep.values()))
+    for scenario in scenarios:
+        path = (spec_path.parent / scenario).resolve()
+        for point in points:
+            for extra in override_sets:
+                both = set(sweep) & set(extra)
+                if both:
+                    raise InputError(f"{spec_path}: {sorted(both)[0]}: given in [sweep] and in [[overrides]]")
+                overrides = {**dict(zip(sweep, point)), **extra}
+                run_id = f"{len(runs) + 1:04d}-{path.stem}"
+                load_scenario(path, overrides, override_base=spec_path.parent,
+                              override_origin=f"{spec_path.name} run {run_id}")
+                runs.append({"id": run_id, "scenario": str(path), "overrides": overrides,
+                             "override_base": str(spec_path.parent)})
+    return runs
+
+
+def execute(run: dict, out_dir: str) -> dict:
+    """Fly one run into ``out_dir/<id>``; a crash becomes a "failed" meta.json. Returns its summary row."""
+    from harness.run import run_scenario
+    run_dir = Path(out_dir) / run["id"]
+    t0 = time.perf_counter()
+    try:
+        sc = load_scenario(run["scenario"], run["overrides"], override_base=Path(run["override_base"]),
+                           override_origin=f"run {run['id']}")
+        meta = run_scenario(sc, run_dir)
+    except Exception as err:    # a crashed run is recorded, and the batch goes on
+        meta = {"status": "failed", "reason": f"{type(err).__name__}: {err}".splitlines()[0],
+                "traceback": traceback.format_exc(), "scenario_file": run["scenario"],
+                "overrides": run["overrides"], "wall_time_s": time.perf_counter() - t0, "metrics": {}}
+        runlog.write_meta(run_dir, meta)
+    return summary_row(run, meta)
+
+
+def summary_row(run: dict, meta: dict) -> dict:
+    row = {"run": run["id"], "scenario": Path(run["scenario"]).name, **run["overrides"],
+           "status": meta["status"], "reason": meta.get("reason", ""), "wall_time_s": meta.get("wall_time_s")}
+    row.update({k: meta.get("metrics", {}).get(k) for k in METRIC_NAMES})
+    return row
+
+
+def _failed_row(run: dict, reason: str) -> dict:
+    return summary_row(run, {"status": "failed", "reason": reason})
+
+
+def write_summary(out_dir: Path, runs: list[dict], rows: dict[str, dict]) -> None:
+    """``summary.csv``: finished runs in run order, overrides as columns."""
+    keys = list(dict.fromkeys(k for run in runs for k in run["overrides"]))
+    columns = ["run", "scenario", *keys, "status", "reason", "wall_time_s", *METRIC_NAMES]
+
+    def write(fh: io.TextIOBase) -> None:
+        w = csv.DictWriter(fh, fieldnames=columns, extrasaction="ignore", lineterminator="\n")
+        w.writeheader()
+        for run in runs:
+            if run["id"] in rows:
+                w.writerow({k: ("" if v is None else v) for k, v in rows[run["id"]].items()})
+
+    runlog.atomic_write(out_dir / SUMMARY_FILE, write)
+
+
+def _child(run: dict, out_dir: str) -> None:
+    signal.signal(signal.SIGINT, signal.SIG_DFL)   # Ctrl-C ends an unfinished run without a meta.json
+    execute(run, out_dir)
+
+
+def _exit_reason(code: int) -> str:
+    if code < 0:
+        return f"worker killed by {signal.Signals(-code).name}"
+    return f"worker exited with status {code}"
+
+
+def _run_local(todo: list[dict], out_dir: Path, jobs: int, finished) -> None:
+    ctx = multiprocessing.get_context("fork")   # a forked child starts in milliseconds, imports done
+    pending = list(reversed(todo))
+    running: dict[int, tuple] = {}
+    try:
+        while pending or running:
+            while pending and len(running) < jobs:
+                run = pending.pop()
+                proc = ctx.Process(target=_child, args=(run, str(out_dir)), name=f"harv-{run['id']}")
+                proc.start()
+                running[proc.sentinel] = (proc, run)
+            for sentinel in multiprocessing.connection.wait(list(running)):
+                proc, run = running.pop(sentinel)
+                proc.join()
+                meta = runlog.read_meta(out_dir / run["id"]) if proc.exitcode == 0 else None
+                finished(summary_row(run, meta) if meta else _failed_row(run, _exit_reason(proc.exitcode)))
+    finally:
+        for proc, _ in running.values():
+            proc.terminate()
+            proc.join()
+
+
+def _run_dask(todo: list[dict], out_dir: Path, jobs: int, scheduler: str | None, finished) -> None:
+    import logging
+
+    import dask
+    from distributed import Client, LocalCluster, as_completed
+    from distributed.scheduler import KilledWorker
+
+    if scheduler:
+        client, cluster = Client(scheduler), None
+    else:
+        with dask.config.set({"distributed.scheduler.allowed-failures": 0}):  # a dead worker fails its run
+            cluster = LocalCluster(n_workers=jobs, threads_per_worker=1, processes=True,
+                                   dashboard_address=None, silence_logs=logging.ERROR)
+        client = Client(cluster)
+    try:
+        futures = {client.submit(execute, run, str(out_dir), key=f"harv-{run['id']}-{os.getpid()}",
+                                 pure=False, retries=0): run for run in todo}
+        for future in as_completed(futures):
+            run = futures[future]
+            try:
+                finished(future.result())
+            except KilledWorker as err:
+                finished(_failed_row(run, f"worker died: {err}".splitlines()[0]))
+            except Exception as err:
+                finished(_failed_row(run, f"{type(err).__name__}: {err}".splitlines()[0]))
+    finally:
+        client.close()
+        if cluster is not None:
+            cluster.close()
+
+
+def run_batch(spec: str | Path, out_dir: Path, jobs: int | None = None, executor: str = "local",
+              scheduler: str | None = None, resume: bool = False) -> int:
+    """Run a spec into ``out_dir``. Returns 0 if no run failed, 1 if some did, 130 on Ctrl-C."""
+    if jobs is not None and jobs < 1:
+        raise InputError(f"--jobs {jobs}: expected a positive number of parallel runs")
+    if scheduler and executor != "dask":
+        raise InputError("--scheduler: only with --executor dask")
+    runs = expand_spec(Path(spec))
+    out_dir = Path(out_dir)
+    batch_file = out_dir / BATCH_FILE
+    if batch_file.exists():
+        if not resume:
+            raise InputError(f"{out_dir}: already holds a batch; use --resume to complete it or another --out")
+        if json.loads(batch_file.read_text())["runs"] != runs:
+            raise InputError(f"{batch_file}: the spec's runs differ from the batch begun in this folder")
+    jobs = jobs or os.cpu_count() or 1
+    rows: dict[str, dict] = {}
+    todo = []
+    for run in runs:
+        meta = runlog.read_meta(out_dir / run["id"]) if resume else None
+        if meta is not None and meta.get("status") in FINISHED:
+            rows[run["id"]] = summary_row(run, meta)
+        else:
+            todo.append(run)
+    runlog.atomic_write(batch_file, lambda fh: json.dump({"spec": str(Path(spec).resolve()), "runs": runs},
+                                                         fh, indent=2))
+    write_summary(out_dir, runs, rows)
+
+    from tqdm import tqdm
+    quiet = not sys.stderr.isatty() or bool(os.environ.get("CI"))
+    failures = 0
+    with tqdm(total=len(todo), disable=quiet, unit="run", desc="harv batch") as bar:
+        def finished(row: dict) -> None:
+            nonlocal failures
+            rows[row["run"]] = row
+            failures += row["status"] == "failed"
+            write_summary(out_dir, runs, rows)
+            bar.set_postfix(failed=failures)
+            bar.update()
+
+        try:
+            if executor == "dask":
+                _run_dask(todo, out_dir, jobs, scheduler, finished)
+            else:
+                _run_local(todo, out_dir, jobs, finished)
+        except KeyboardInterrupt:
+            done = sum(1 for r in rows.values() if r["status"] in FINISHED)
+            print(f"harv batch: interrupted; {done} of {len(runs)} runs finished in {out_dir}; "
+                  f"complete them with --resume", file=sys.stderr)
+            return 130
+    counts = {s: sum(1 for r in rows.values() if r["status"] == s) for s in ("completed", "departed", "failed")}
+    print(f"harv batch: {len(runs)} runs: " + ", ".join(f"{n} {s}" for s, n in counts.items())
+          + f"; {out_dir / SUMMARY_FILE}")
+    return 1 if counts["failed"] else 0
