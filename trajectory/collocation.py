@@ -229,7 +229,7 @@ def solve(problem: Problem) -> Solution:
             weights = np.ones(m)
             weights[1::2] = 4.0
             weights[2:-1:2] = 2.0
-            running = h / 6 * ca.dot(lagr, ca.DM(weights))
+            running = h / 6 * ca.mtimes(lagr, ca.DM(weights))
         ends.append(Endpoints(x0=x[:, 0], xf=x[:, -1], t0=t0, duration=duration,
                               running_cost=running))
         t0 = t0 + duration

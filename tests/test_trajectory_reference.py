@@ -1,0 +1,94 @@
+"""Reference table reader and the `harv optimise` command line (bad input, solver failure)."""
+
+import json
+import math
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from aircraft.errors import InputError
+from harness.cli import main
+from trajectory.reference import COLUMNS, read_reference, write_reference
+
+
+def _table(n=5):
+    t = np.linspace(0.0, 2.0, n)
+    data = {c: np.zeros(n) for c in COLUMNS}
+    data.update(time_s=t, alpha_deg=10.0 * t, mu_deg=-20.0 * t, v_mps=100.0 - t, stage=np.ones(n))
+    return pd.DataFrame(data)[list(COLUMNS)]
+
+
+def test_reader_interpolates_linearly_and_holds_the_ends(tmp_path):
+    path = tmp_path / "ref.csv"
+    write_reference(path, _table(), {"problem": "test"})
+    ref = read_reference(path)
+    assert ref.duration_s == pytest.approx(2.0)
+    alpha, beta, mu = ref.at(0.75)
+    assert alpha == pytest.approx(math.radians(7.5)) and mu == pytest.approx(math.radians(-15.0))
+    assert beta == 0.0
+    assert ref.at(-1.0)[0] == pytest.approx(0.0)
+    assert ref.at(99.0)[0] == pytest.approx(math.radians(20.0))
+    assert json.loads(path.with_suffix(".json").read_text())["problem"] == "test"
+
+
+def test_reader_names_the_missing_columns(tmp_path):
+    path = tmp_path / "bad.csv"
+    _table().drop(columns=["mu_deg", "nz_g"]).to_csv(path, index=False)
+    with pytest.raises(InputError, match=r"bad\.csv: missing columns mu_deg, nz_g"):
+        read_reference(path)
+
+
+def test_reader_rejects_non_numbers_and_unordered_time(tmp_path):
+    table = _table().astype({"alpha_deg": object})
+    table.loc[2, "alpha_deg"] = "abc"
+    path = tmp_path / "nan.csv"
+    table.to_csv(path, index=False)
+    with pytest.raises(InputError, match="line 4, column alpha_deg"):
+        read_reference(path)
+    table = _table()
+    table.loc[3, "time_s"] = 0.1
+    table.to_csv(path, index=False)
+    with pytest.raises(InputError, match="time_s: times must increase"):
+        read_reference(path)
+
+
+def test_reader_reports_a_missing_file(tmp_path):
+    with pytest.raises(InputError, match="not found"):
+        read_reference(tmp_path / "none.csv")
+
+
+@pytest.mark.parametrize("argv", [
+    ["--problem", "cobra"],
+    ["--method", "simplex"],
+    ["--alpha-max-deg", "120"],
+    ["--intervals", "1"],
+])
+def test_cli_bad_input_exits_2_and_writes_nothing(tmp_path, capsys, argv):
+    out = tmp_path / "ref.csv"
+    assert main(["optimise", "herbst", "--out", str(out), *argv]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith("harv: error:")
+    assert not out.exists() and not out.with_suffix(".json").exists()
+
+
+def test_cli_solver_failure_exits_1_with_ipopt_status_and_no_file(tmp_path, capsys):
+    out = tmp_path / "ref.csv"
+    assert main(["optimise", "herbst", "--max-iter", "3", "--intervals", "6",
+                 "--out", str(out)]) == 1
+    assert "Maximum_Iterations_Exceeded" in capsys.readouterr().err
+    assert not out.exists() and not out.with_suffix(".json").exists()
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_cli_writes_a_readable_reference_with_its_record(tmp_path):
+    out = tmp_path / "min-time.csv"
+    assert main(["optimise", "herbst", "--problem", "min-time", "--intervals", "16",
+                 "--out", str(out)]) == 0
+    ref = read_reference(out)
+    meta = json.loads(out.with_suffix(".json").read_text())
+    assert meta["problem"] == "min-time" and meta["method"] == "collocation"
+    assert meta["solver"]["status"] == "Solve_Succeeded"
+    assert ref.duration_s == pytest.approx(meta["cost"]["final_time_s"])
+    assert any(p.endswith("f18harv.xml") for p in meta["model_files"])
+    assert [c for c in pd.read_csv(out).columns] == list(COLUMNS)

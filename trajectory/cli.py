@@ -1,0 +1,124 @@
+"""``harv optimise herbst|bryson``: the optimal Herbst reference table, and the collocation check.
+
+``herbst`` writes FILE.csv (``trajectory.reference.COLUMNS``) and FILE.json; bad input exits 2
+with one line, a solver failure exits 1 with the solver's status and writes nothing.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from aircraft.errors import InputError
+
+METHODS = ("collocation",)
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    from trajectory.herbst_problems import PROBLEMS
+
+    opt = subparsers.add_parser("optimise", help="trajectory optimisation (reference tables)")
+    sub = opt.add_subparsers(dest="optimise_command", required=True, metavar="PROBLEM")
+    herbst = sub.add_parser("herbst", help="the optimal Herbst manoeuvre -> reference table",
+                            description="Solve a Herbst problem and write its reference table.")
+    herbst.add_argument("--method", default="collocation",
+                        help=f"solution method: {', '.join(METHODS)} (default collocation)")
+    herbst.add_argument("--problem", default="paper",
+                        help=f"{' or '.join(PROBLEMS)} (default paper)")
+    herbst.add_argument("--out", required=True, help="reference table to write (FILE.csv)")
+    herbst.add_argument("--h0-m", type=float, default=0.0, help="start altitude, m (0 = sea level)")
+    herbst.add_argument("--v0-mps", type=float, default=100.0, help="start speed, m/s")
+    herbst.add_argument("--final-speed-mps", type=float, default=None,
+                        help="paper stage-3 target speed, m/s (default 60)")
+    herbst.add_argument("--min-end-speed-mps", type=float, default=None,
+                        help="min-time end speed floor, m/s (default 50)")
+    herbst.add_argument("--alpha-max-deg", type=float, default=None,
+                        help="largest alpha, deg (paper 90, min-time 70)")
+    herbst.add_argument("--intervals", type=int, default=None,
+                        help="collocation intervals per stage (paper 20, min-time 40)")
+    herbst.add_argument("--trim-constraint", choices=("on", "off"), default=None,
+                        help="pitch-trim path constraint (default: on for min-time only)")
+    herbst.add_argument("--max-iter", type=int, default=3000, help="IPOPT iteration limit")
+    herbst.add_argument("--dt-s", type=float, default=0.05, help="output time step, s")
+    herbst.set_defaults(func=_herbst)
+
+    bryson = sub.add_parser("bryson", help="Bryson's minimum-time-to-climb (collocation check)")
+    bryson.add_argument("--intervals", type=int, default=40, help="collocation intervals")
+    bryson.add_argument("--table", default=None, help="thrust table CSV (default shared data)")
+    bryson.set_defaults(func=_bryson)
+
+
+def _config(args: argparse.Namespace):
+    from trajectory.herbst_problems import HerbstConfig
+
+    overrides = {"h0_m": args.h0_m, "v0_mps": args.v0_mps, "max_iterations": args.max_iter}
+    if args.final_speed_mps is not None:
+        overrides["final_speed_mps"] = args.final_speed_mps
+    if args.min_end_speed_mps is not None:
+        overrides["min_end_speed_mps"] = args.min_end_speed_mps
+    if args.intervals is not None:
+        overrides["n_intervals"] = args.intervals
+    if args.trim_constraint is not None:
+        overrides["trim_constraint"] = args.trim_constraint == "on"
+    cfg = HerbstConfig.for_problem(args.problem, **overrides)
+    if args.alpha_max_deg is not None:
+        cfg = HerbstConfig.for_problem(
+            args.problem, **overrides, alpha_bounds_deg=(cfg.alpha_bounds_deg[0], args.alpha_max_deg))
+    cfg.validate("harv optimise herbst")
+    return cfg
+
+
+def _herbst(args: argparse.Namespace) -> int:
+    from aircraft.model import load_airframe
+    from trajectory.herbst_solve import SolverFailure, solve_collocation
+    from trajectory.reference import write_reference
+
+    if args.method not in METHODS:
+        raise InputError(f"harv optimise herbst: --method {args.method!r} unknown, expected one of "
+                         f"{', '.join(METHODS)}")
+    out = Path(args.out)
+    if out.suffix != ".csv":
+        raise InputError(f"{out}: --out must name a .csv file")
+    if not out.parent.is_dir():
+        raise InputError(f"{out}: folder {out.parent} does not exist")
+    if not 0.0 < args.dt_s <= 1.0:
+        raise InputError(f"harv optimise herbst: --dt-s {args.dt_s}: expected 0 < dt <= 1")
+    cfg = _config(args)
+    try:
+        table, meta, _ = solve_collocation(cfg, load_airframe(), dt_s=args.dt_s)
+    except SolverFailure as err:
+        print(f"harv: {err}", file=sys.stderr)
+        return 1
+    write_reference(out, table, meta)
+    cost = meta["cost"]
+    print(f"wrote {out} ({len(table)} rows) and {out.with_suffix('.json').name}: "
+          f"{meta['solver']['status']}, final time {cost['final_time_s']:.3f} s, "
+          f"wall {meta['wall_time_s']['total']:.2f} s")
+    return 0
+
+
+def _bryson(args: argparse.Namespace) -> int:
+    import numpy as np
+
+    from trajectory import bryson, collocation as col
+
+    path = Path(args.table) if args.table else bryson.default_table_path()
+    if not path.is_file():
+        raise InputError(f"{path}: thrust table not found")
+    if not 2 <= args.intervals <= 1000:
+        raise InputError(f"harv optimise bryson: --intervals {args.intervals}: expected 2..1000")
+    problem, fit = bryson.problem(bryson.ThrustTable.read(path), n_intervals=args.intervals)
+    sol = col.solve(problem)
+    if not sol.success:
+        print(f"harv: solver failed: {sol.status}", file=sys.stderr)
+        return 1
+    _, x_sim = col.resimulate(sol.phases[0])
+    err = np.max(np.abs(x_sim - sol.phases[0].x), axis=0)
+    print(f"t_f = {sol.duration_s:.3f} s (published {bryson.PUBLISHED_TF_S} s, "
+          f"{100 * (sol.duration_s / bryson.PUBLISHED_TF_S - 1):+.2f} %), {sol.status}, "
+          f"{sol.iterations} iterations, IPOPT {sol.wall_time_s:.2f} s")
+    print("re-simulation max |error|: " + ", ".join(
+        f"{n} {e:.3g}" for n, e in zip(bryson.STATES, err)))
+    print("interpolant fit: " + ", ".join(f"{k} {v:.3g}" for k, v in fit.items()))
+    return 0

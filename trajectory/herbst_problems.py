@@ -1,0 +1,269 @@
+"""The Herbst optimal-control problems as collocation problems (paper section 3.3 and min-time).
+
+``paper``: three stages from v0 level at the origin; stage 1 ends at (v, gamma) = (30 m/s, 60 deg),
+stage 2 at (v, chi) = (32 m/s, -150 deg), stage 3 at (v, chi) = (``final_speed_mps``, -180 deg),
+every target a hard constraint (the terminal cost of eq. 6 is then zero), states continuous across
+the stage joins. With the targets hard, the free stage durations are fixed by minimising the total
+time plus the integral of the squared control rates, each normalised by its bound (weight
+``rate_weight`` = 1 s per unit: without it the minimum-time stages pitch to alpha = 90 deg and
+dive; with it the rates stay smooth for the tracking controller). Added to the paper's targets:
+stage 3 ends level (gamma = 0), so the tracking run ends in steady flight.
+Default final speed 60 m/s: the manoeuvre should end accelerating out of the turn (section 3.1);
+60 m/s is about twice the stage-2 speed, reached in a few seconds at full afterburner.
+
+``min-time``: one phase, the shortest 180 deg heading reversal from the same initial state, ending
+level (gamma = 0, mu = 0), altitude never below the start, end speed at least
+``min_end_speed_mps``, alpha at most 70 deg; its rate penalty weight is 0.01, so the cost is
+the final time to within a fraction of a percent.
+
+Both: vector angle limits (eq. 3) and rates (eq. 4) from the aircraft's limit set, -2 <= n_z <= 4.3
+(eq. 5), |alpha'| and |mu'| bounded (defaults 30 deg/s: the DI outer loop must follow them), the
+flight starts in level equilibrium (gamma' = 0, mu = 0, vectors neutral), h >= h0 (h0 is the ground
+for the default h0 = 0, sea level). The quasi-static pitch-trim condition (``PointMassModel.
+trim_margins``) is a hard path constraint when ``trim_constraint`` is set (default: min-time only,
+so that the paper problem stays the paper's formulation and can be checked against it).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+from typing import Callable
+
+import casadi as ca
+import numpy as np
+
+from aircraft.errors import InputError
+from trajectory import collocation as col
+from trajectory.herbst_model import CONTROLS, IX, STATES, PointMassModel
+
+PROBLEMS = ("paper", "min-time")
+DEG = np.pi / 180.0
+
+
+@dataclass(frozen=True)
+class HerbstConfig:
+    """Settings of one Herbst problem (degrees and SI in the names' units)."""
+
+    problem: str = "paper"
+    h0_m: float = 0.0
+    v0_mps: float = 100.0
+    limit_set: str = "paper"
+    nz_bounds_g: tuple[float, float] = (-2.0, 4.3)            # eq. 5
+    alpha_bounds_deg: tuple[float, float] = (-14.0, 90.0)     # range of the aero tables
+    alpha_rate_max_dps: float = 30.0
+    mu_rate_max_dps: float = 30.0
+    stage1_target: tuple[float, float] = (30.0, 60.0)         # (v_mps, gamma_deg)
+    stage2_target: tuple[float, float] = (32.0, -150.0)       # (v_mps, chi_deg)
+    final_speed_mps: float = 60.0                             # stage 3: (v, chi = -180 deg)
+    min_end_speed_mps: float = 50.0                           # min-time only
+    n_intervals: int = 20                                     # per stage
+    trim_constraint: bool | None = None                       # None: problem's default
+    rate_weight: float = 1.0
+    max_iterations: int = 3000                                # IPOPT iteration limit
+
+    @classmethod
+    def for_problem(cls, problem: str, **overrides) -> "HerbstConfig":
+        if problem not in PROBLEMS:
+            raise InputError(f"problem {problem!r}: unknown, expected one of {', '.join(PROBLEMS)}")
+        base = cls(problem=problem)
+        if problem == "min-time":
+            base = replace(base, alpha_bounds_deg=(-14.0, 70.0), n_intervals=40, rate_weight=0.01)
+        return replace(base, **overrides)
+
+    @property
+    def use_trim_constraint(self) -> bool:
+        return self.problem == "min-time" if self.trim_constraint is None else self.trim_constraint
+
+    def validate(self, source: str = "herbst problem") -> None:
+        """InputError (one line, naming the key) for unknown problems and infeasible bounds."""
+        def bad(key, why):
+            raise InputError(f"{source}: {key} {why}")
+
+        if self.problem not in PROBLEMS:
+            bad("problem", f"{self.problem!r} unknown, expected one of {', '.join(PROBLEMS)}")
+        for key in ("nz_bounds_g", "alpha_bounds_deg"):
+            lo, hi = getattr(self, key)
+            if not lo < hi:
+                bad(key, f"= ({lo}, {hi}): lower bound not below upper bound")
+        if not self.nz_bounds_g[0] < 1.0 < self.nz_bounds_g[1]:
+            bad("nz_bounds_g", f"= {self.nz_bounds_g}: must contain 1 g (the level start)")
+        if self.alpha_bounds_deg[0] < -14.0 or self.alpha_bounds_deg[1] > 90.0:
+            bad("alpha_bounds_deg", f"= {self.alpha_bounds_deg}: outside the aero tables' -14..90")
+        for key in ("v0_mps", "alpha_rate_max_dps", "mu_rate_max_dps", "final_speed_mps"):
+            if not getattr(self, key) > 0.0:
+                bad(key, f"= {getattr(self, key)}: must be positive")
+        if not 0.0 <= self.min_end_speed_mps < 200.0:
+            bad("min_end_speed_mps", f"= {self.min_end_speed_mps}: expected 0..200")
+        if not -500.0 <= self.h0_m <= 15000.0:
+            bad("h0_m", f"= {self.h0_m}: expected -500..15000 (the atmosphere fit's range)")
+        if not self.max_iterations >= 1:
+            bad("max_iterations", f"= {self.max_iterations}: must be at least 1")
+        if not 2 <= self.n_intervals <= 400:
+            bad("n_intervals", f"= {self.n_intervals}: expected 2..400")
+        for key in ("stage1_target", "stage2_target"):
+            if not getattr(self, key)[0] > 0.0:
+                bad(key, f"= {getattr(self, key)}: speed must be positive")
+
+
+def _bounds(cfg: HerbstConfig, model: PointMassModel, limits) -> dict:
+    tvp, tvy = limits.tv_pitch, limits.tv_yaw
+    big = 1e6
+    state_lb = [10.0, -85 * DEG, -2 * np.pi, -big, -big, cfg.h0_m,
+                cfg.alpha_bounds_deg[0] * DEG, -np.pi, tvp.min_rad, tvy.min_rad]
+    state_ub = [250.0, 85 * DEG, np.pi, big, big, 20000.0,
+                cfg.alpha_bounds_deg[1] * DEG, np.pi, tvp.max_rad, tvy.max_rad]
+    rate_max = [cfg.alpha_rate_max_dps * DEG, cfg.mu_rate_max_dps * DEG, tvp.rate_rps, tvy.rate_rps]
+    path_lb, path_ub = [cfg.nz_bounds_g[0]], [cfg.nz_bounds_g[1]]
+    if cfg.use_trim_constraint:
+        path_lb += [0.0, 0.0]
+        path_ub += [np.inf, np.inf]
+    return dict(state_lb=state_lb, state_ub=state_ub, control_lb=[-r for r in rate_max],
+                control_ub=rate_max, path_lb=path_lb, path_ub=path_ub)
+
+
+def _path(cfg: HerbstConfig, model: PointMassModel):
+    if cfg.use_trim_constraint:
+        return lambda x, u: ca.vertcat(model.load_factor(x), model.trim_margins(x))
+    return lambda x, u: model.load_factor(x)
+
+
+def initial_state(cfg: HerbstConfig, model: PointMassModel) -> np.ndarray:
+    """Level flight at v0, at the origin, wings level, vectors neutral, alpha for gamma' = 0."""
+    x = np.zeros(len(STATES))
+    x[IX["v_mps"]], x[IX["h_m"]] = cfg.v0_mps, cfg.h0_m
+    xs = ca.MX.sym("x", len(STATES))
+    gamma_dot = ca.Function("gd", [xs], [model.path_rates(xs)[1]])
+    lo, hi = 0.0, 30.0 * DEG
+    for _ in range(60):                       # bisection: gamma' rises with alpha below stall
+        x[IX["alpha_rad"]] = 0.5 * (lo + hi)
+        if float(gamma_dot(x)) > 0.0:
+            hi = x[IX["alpha_rad"]]
+        else:
+            lo = x[IX["alpha_rad"]]
+    return x
+
+
+@dataclass(frozen=True)
+class _GuessStage:
+    """One stage of the guess: alpha command (a CasADi expression of the state), wind-axis bank
+    command, the stage's end event (a numpy function of the state samples, first crossing of
+    zero from above) and its longest duration."""
+
+    alpha_cmd: Callable[[ca.MX], ca.MX]
+    mu_deg: float
+    done: Callable[[np.ndarray], np.ndarray]
+    t_max_s: float
+
+
+def simulated_turn(cfg: HerbstConfig, model: PointMassModel, x0: np.ndarray,
+                   stages: list[_GuessStage], dt_s: float = 0.05) -> list[col.PhaseGuess]:
+    """Initial guesses: the point-mass model flown (RK4, step ``dt_s``) with rate-limited first
+    order tracking of each stage's (alpha, mu) commands, each stage ending at its event."""
+    rates = ca.DM([cfg.alpha_rate_max_dps * DEG, cfg.mu_rate_max_dps * DEG])
+    alpha_lo, alpha_hi = (a * DEG for a in cfg.alpha_bounds_deg)
+    guesses = []
+    x = x0.copy()
+    for st in stages:
+        xs = ca.MX.sym("x", len(STATES))
+        alpha_c = ca.fmin(ca.fmax(st.alpha_cmd(xs), alpha_lo), alpha_hi)
+        err = ca.vertcat(alpha_c - xs[IX["alpha_rad"]], st.mu_deg * DEG - xs[IX["mu_rad"]])
+        u = ca.vertcat(ca.fmin(ca.fmax(3.0 * err, -rates), rates), 0.0, 0.0)
+        f = ca.Function("f", [xs], [model.dynamics(xs, u), u])
+        k1, u0 = f(xs)
+        k2 = f(xs + dt_s / 2 * k1)[0]
+        k3 = f(xs + dt_s / 2 * k2)[0]
+        k4 = f(xs + dt_s * k3)[0]
+        step = ca.Function("step", [xs], [xs + dt_s / 6 * (k1 + 2 * k2 + 2 * k3 + k4), u0])
+        n = int(round(st.t_max_s / dt_s))
+        xs_traj, us_traj = step.mapaccum("sim", n)(x)
+        traj = np.column_stack([x, np.asarray(xs_traj)]).T          # (n+1, nx)
+        controls = np.asarray(us_traj).T
+        controls = np.vstack([controls, controls[-1:]])
+        over = np.flatnonzero(st.done(traj) <= 0.0)
+        last = int(over[0]) if over.size else n
+        traj, controls = traj[: last + 1], controls[: last + 1]
+        t = np.arange(last + 1) * dt_s
+        guesses.append(col.PhaseGuess(duration_s=float(t[-1]), tau=t / t[-1], x=traj, u=controls))
+        x = traj[-1].copy()
+    return guesses
+
+
+STATE_SCALE = [100.0, 1.0, 1.0, 1000.0, 1000.0, 1000.0, 1.0, 1.0, 0.3, 0.3]
+
+
+def build(cfg: HerbstConfig, model: PointMassModel, limits) -> col.Problem:
+    """The collocation problem of ``cfg`` (``limits``: the aircraft's ``Limits`` set)."""
+    cfg.validate()
+    b = _bounds(cfg, model, limits)
+    x0 = initial_state(cfg, model)
+    control_scale = [abs(v) for v in b["control_ub"]]
+    path = _path(cfg, model)
+    rate_cost = lambda x, u: cfg.rate_weight * ca.sumsqr(u / ca.DM(control_scale))
+    if cfg.problem == "paper":
+        v1, g1 = cfg.stage1_target
+        v2, c2 = cfg.stage2_target
+        pull = lambda gamma_c: (lambda y: x0[IX["alpha_rad"]]
+                                + 1.0 * (gamma_c - y[IX["gamma_rad"]]))
+        guesses = simulated_turn(cfg, model, x0, [
+            _GuessStage(pull(g1 * DEG), -20.0, lambda y: y[:, IX["v_mps"]] - v1, 30.0),
+            _GuessStage(lambda y: 45.0 * DEG + 0 * y[0], -80.0,
+                        lambda y: y[:, IX["chi_rad"]] - c2 * DEG, 30.0),
+            _GuessStage(lambda y: 15.0 * DEG + 0 * y[0], -40.0,
+                        lambda y: y[:, IX["chi_rad"]] + np.pi, 30.0),
+        ])
+        names = ("stage1", "stage2", "stage3")
+    else:
+        guesses = simulated_turn(cfg, model, x0, [
+            _GuessStage(lambda y: 45.0 * DEG + 0 * y[0], -70.0,
+                        lambda y: y[:, IX["chi_rad"]] + np.pi, 60.0)])
+        names = ("reversal",)
+    phases = [col.Phase(name=name, states=STATES, controls=CONTROLS, dynamics=model.dynamics,
+                        n_intervals=cfg.n_intervals, state_scale=STATE_SCALE,
+                        control_scale=control_scale, guess=guess, duration_bounds_s=(0.5, 120.0),
+                        state_lb=b["state_lb"], state_ub=b["state_ub"],
+                        control_lb=b["control_lb"], control_ub=b["control_ub"],
+                        path=path, path_lb=b["path_lb"], path_ub=b["path_ub"],
+                        running_cost=rate_cost)
+              for name, guess in zip(names, guesses)]
+
+    gamma_dot0 = lambda x: model.path_rates(x)[1]
+    fixed0 = [IX[k] for k in ("v_mps", "gamma_rad", "chi_rad", "x_m", "y_m", "h_m", "mu_rad",
+                              "tv_pitch_rad", "tv_yaw_rad")]
+
+    def boundary(ends):
+        first = ends[0].x0
+        cons = [(first[i] - x0[i], 0.0, 0.0) for i in fixed0]
+        cons.append((gamma_dot0(first), 0.0, 0.0))
+        if cfg.problem == "paper":
+            e1, e2, e3 = (e.xf for e in ends)
+            cons += [((e1[IX["v_mps"]] - v1) / 10.0, 0.0, 0.0),
+                     (e1[IX["gamma_rad"]] - g1 * DEG, 0.0, 0.0),
+                     ((e2[IX["v_mps"]] - v2) / 10.0, 0.0, 0.0),
+                     (e2[IX["chi_rad"]] - c2 * DEG, 0.0, 0.0),
+                     ((e3[IX["v_mps"]] - cfg.final_speed_mps) / 10.0, 0.0, 0.0),
+                     (e3[IX["chi_rad"]] + np.pi, 0.0, 0.0),
+                     (e3[IX["gamma_rad"]], 0.0, 0.0)]
+        else:
+            e = ends[0].xf
+            cons += [(e[IX["chi_rad"]] + np.pi, 0.0, 0.0), (e[IX["gamma_rad"]], 0.0, 0.0),
+                     (e[IX["mu_rad"]], 0.0, 0.0),
+                     ((e[IX["v_mps"]] - cfg.min_end_speed_mps) / 10.0, 0.0, np.inf)]
+        return cons
+
+    objective = lambda ends: sum(e.duration + e.running_cost for e in ends) / 10.0
+    return col.Problem(phases=phases, objective=objective, boundary=boundary,
+                       ipopt_options={"ipopt.max_iter": cfg.max_iterations})
+
+
+def terminal_cost(cfg: HerbstConfig, stage_ends: list[np.ndarray]) -> float:
+    """Eq. 6 with K = diag(1 per (m/s)^2, 1 per rad^2) on each stage's two target states,
+    summed over the stages (min-time: its end conditions)."""
+    if cfg.problem == "paper":
+        (v1, g1), (v2, c2) = cfg.stage1_target, cfg.stage2_target
+        targets = [(IX["v_mps"], v1, IX["gamma_rad"], g1 * DEG),
+                   (IX["v_mps"], v2, IX["chi_rad"], c2 * DEG),
+                   (IX["v_mps"], cfg.final_speed_mps, IX["chi_rad"], -np.pi)]
+    else:
+        targets = [(IX["gamma_rad"], 0.0, IX["chi_rad"], -np.pi)]
+    return float(sum((x[i] - a) ** 2 + (x[j] - b) ** 2
+                     for x, (i, a, j, b) in zip(stage_ends, targets)))

@@ -1,0 +1,115 @@
+"""The reference table the controller tracks: writing it (CSV + JSON sidecar) and reading it.
+
+Columns, in this order, on a uniform time grid: ``COLUMNS``. Angles in degrees, SI otherwise;
+``stage`` counts from 1. The sidecar ``FILE.json`` next to ``FILE.csv`` records how the table was
+made (problem, method, solver status, cost, constraint violations, wall time, model file hashes).
+Both files are written to a temporary file in the target folder first, then moved into place.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import tempfile
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from aircraft.errors import InputError
+
+COLUMNS = ("time_s", "alpha_deg", "mu_deg", "beta_deg", "v_mps", "gamma_deg", "chi_deg", "x_m",
+           "y_m", "h_m", "tv_pitch_deg", "tv_yaw_deg", "nz_g", "stage")
+
+
+def _atomic_write(path: Path, text: str) -> None:
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    try:
+        with os.fdopen(fd, "w") as fh:
+            fh.write(text)
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise
+
+
+def sidecar_path(csv_path: str | os.PathLike) -> Path:
+    return Path(csv_path).with_suffix(".json")
+
+
+def write_reference(path: str | os.PathLike, table: pd.DataFrame, meta: dict) -> None:
+    """Write ``table`` (exactly ``COLUMNS``) to ``path`` and ``meta`` to its JSON sidecar."""
+    path = Path(path)
+    if tuple(table.columns) != COLUMNS:
+        raise ValueError(f"reference table columns {tuple(table.columns)} != {COLUMNS}")
+    if not path.parent.is_dir():
+        raise InputError(f"{path}: folder {path.parent} does not exist")
+    _atomic_write(sidecar_path(path), json.dumps(meta, indent=2, default=_json_default) + "\n")
+    _atomic_write(path, table.to_csv(index=False, float_format="%.9g"))
+
+
+def _json_default(obj):
+    if isinstance(obj, (np.floating, np.integer)):
+        return obj.item()
+    if isinstance(obj, np.ndarray):
+        return obj.tolist()
+    if isinstance(obj, Path):
+        return str(obj)
+    raise TypeError(f"not JSON serialisable: {type(obj).__name__}")
+
+
+@dataclass(frozen=True)
+class ReferenceTable:
+    """A read reference: the columns as arrays (``data[name]``) and the interpolation the
+    controller uses."""
+
+    path: Path
+    data: dict[str, np.ndarray]
+
+    @property
+    def time_s(self) -> np.ndarray:
+        return self.data["time_s"]
+
+    @property
+    def duration_s(self) -> float:
+        return float(self.time_s[-1] - self.time_s[0])
+
+    def at(self, t_s: float) -> tuple[float, float, float]:
+        """(alpha_rad, beta_rad, mu_rad) at ``t_s``: linear interpolation, held at the ends."""
+        t = self.time_s
+        return tuple(math.radians(float(np.interp(t_s, t, self.data[name])))
+                     for name in ("alpha_deg", "beta_deg", "mu_deg"))
+
+    def column_at(self, name: str, t_s: float) -> float:
+        """Any column at ``t_s`` (linear interpolation, held at the ends)."""
+        return float(np.interp(t_s, self.time_s, self.data[name]))
+
+
+def read_reference(path: str | os.PathLike) -> ReferenceTable:
+    """Read and validate a reference CSV; InputError (naming the file) if it is unusable."""
+    path = Path(path)
+    try:
+        frame = pd.read_csv(path)
+    except FileNotFoundError:
+        raise InputError(f"{path}: reference table not found") from None
+    except (pd.errors.EmptyDataError, pd.errors.ParserError, UnicodeDecodeError) as err:
+        raise InputError(f"{path}: not a readable CSV table ({str(err).splitlines()[0]})") from None
+    missing = [c for c in COLUMNS if c not in frame.columns]
+    if missing:
+        raise InputError(f"{path}: missing columns {', '.join(missing)}")
+    data = {}
+    for name in COLUMNS:
+        values = pd.to_numeric(frame[name], errors="coerce").to_numpy(dtype=float)
+        bad = np.flatnonzero(~np.isfinite(values))
+        if bad.size:
+            raise InputError(f"{path}: line {bad[0] + 2}, column {name}: not a finite number")
+        data[name] = values
+    if len(data["time_s"]) < 2:
+        raise InputError(f"{path}: needs at least two rows, has {len(data['time_s'])}")
+    if np.any(np.diff(data["time_s"]) <= 0.0):
+        line = int(np.flatnonzero(np.diff(data["time_s"]) <= 0.0)[0]) + 3
+        raise InputError(f"{path}: line {line}, column time_s: times must increase")
+    return ReferenceTable(path=path, data=data)
