@@ -62,6 +62,7 @@ _STATE_PROPS = (
     "fcs/stab-diff-pos-rad",
     "fcs/tv-pitch-pos-rad",
     "fcs/tv-roll-pos-rad",
+    "gear/wow",
 )
 
 _COMMAND_PROPS = (
@@ -88,6 +89,7 @@ class Sample(NamedTuple):
     tv_pitch_rad: float    # mean nozzle pitch
     tv_roll_rad: float     # differential nozzle pitch
     thrust_lbf: float      # both engines
+    on_ground: bool        # a landing-gear contact touches the ground
 
 
 @dataclass(frozen=True)
@@ -159,13 +161,15 @@ class JSBSimAdapter:
         self.fdm["fcs/limit-set"] = LIMIT_SET_INDEX[limit_set]
         self._lat0_rad = 0.0
         self._lon0_rad = 0.0
-        meridian_m, normal_m = kin.local_radii_m(self._lat0_rad)
-        self._north_m_per_rad = meridian_m
-        self._east_m_per_rad = normal_m * math.cos(self._lat0_rad)
+        self._place(0.0)
 
     # --- initial conditions ---------------------------------------------------------------
 
     def _place(self, h_m: float) -> None:
+        """Start point (lat 0, lon 0, altitude h) and the flat-Earth scales of x and y there."""
+        meridian_m, normal_m = kin.local_radii_m(self._lat0_rad)
+        self._north_m_per_rad = meridian_m + h_m
+        self._east_m_per_rad = (normal_m + h_m) * math.cos(self._lat0_rad)
         self.fdm["ic/lat-geod-rad"] = self._lat0_rad
         self.fdm["ic/long-gc-rad"] = self._lon0_rad
         self.fdm["ic/terrain-elevation-ft"] = 0.0
@@ -178,13 +182,15 @@ class JSBSimAdapter:
         return self.fdm["ic/vt-fps"] * FT_M
 
     def set_initial(self, ic: InitialCondition) -> None:
-        """Set the state from body velocities and Euler angles, run_ic, and check the result."""
+        """Set the state from body velocities and Euler angles (pilot and trim inputs zero), run_ic,
+        and check that JSBSim holds the requested state."""
         phi, theta, psi = kin.euler_from_wind(ic.mu_rad, ic.gamma_rad, ic.chi_rad, ic.alpha_rad, ic.beta_rad)
         u, v, w = kin.body_velocity(ic.v_mps, ic.alpha_rad, ic.beta_rad)
         self._place(ic.h_m)
         for prop, value in (("ic/phi-rad", phi), ("ic/theta-rad", theta), ("ic/psi-true-rad", psi),
                             ("ic/u-fps", u / FT_M), ("ic/v-fps", v / FT_M), ("ic/w-fps", w / FT_M),
-                            ("ic/p-rad_sec", ic.p_rps), ("ic/q-rad_sec", ic.q_rps), ("ic/r-rad_sec", ic.r_rps)):
+                            ("ic/p-rad_sec", ic.p_rps), ("ic/q-rad_sec", ic.q_rps),
+                            ("ic/r-rad_sec", ic.r_rps)) + _PILOT_ZERO:
             self.fdm[prop] = value
         self._start(ic.throttle)
         s = self.read().state
@@ -239,16 +245,16 @@ class JSBSimAdapter:
         """The current state as the controller and the log see it."""
         (t, vt_fps, alpha, beta, p, q, r, lat, lon, h_m, phi, theta, psi, qbar_psf, mach,
          thr_l, thr_r, mass_slug, dsl, dsr, da, dr, tvl, tvr, tvy, fz_aero, fz_prop, h_agl_ft,
-         de, dsd, tvp, tvroll) = [g() for g in self._getters]
+         de, dsd, tvp, tvroll, wow) = [g() for g in self._getters]
         mu, gamma, chi = kin.wind_angles(phi, theta, psi, alpha, beta)
-        x_m = (lat - self._lat0_rad) * self._north_m_per_rad     # kin.local_position_m, radii cached
+        x_m = (lat - self._lat0_rad) * self._north_m_per_rad     # kin.local_position_m, scales cached
         y_m = (lon - self._lon0_rad) * self._east_m_per_rad
         mass_kg = mass_slug * SLUG_KG
         state = _new_state((t, vt_fps * FT_M, alpha, beta, mu, gamma, chi, p, q, r, x_m, y_m, h_m,
                             phi, theta, psi, qbar_psf * PSF_PA, mach, thr_l * LBF_N, thr_r * LBF_N, mass_kg,
                             dsl, dsr, da, dr, tvl, tvr, tvy))
         nz = kin.load_factor_nz(fz_aero * LBF_N, fz_prop * LBF_N, mass_kg)
-        return Sample(state, nz, h_agl_ft * FT_M, de, dsd, tvp, tvroll, thr_l + thr_r)
+        return Sample(state, nz, h_agl_ft * FT_M, de, dsd, tvp, tvroll, thr_l + thr_r, wow != 0.0)
 
     def write(self, cmd: EffectorCommands) -> None:
         """Send effector commands (rad) and throttle (both engines) to the flight control system."""

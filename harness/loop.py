@@ -2,7 +2,8 @@
 controller step, and departure detection that ends the flight cleanly.
 
 Log rows go into a preallocated numpy array in the units they are read in (rad, rad/s, SI);
-``FlightLog.table()`` converts the angle columns to degrees once, at the end.
+``FlightLog.table()`` converts the angle columns to degrees once, at the end. Controller
+``extras`` follow the base columns; one that repeats a base column's name is logged as ``ctrl_<name>``.
 """
 
 from __future__ import annotations
@@ -43,7 +44,7 @@ class Reference(Protocol):
 
 @dataclass(frozen=True)
 class DepartureLimits:
-    """The flight ends when the state leaves these bounds (rad, m/s) or goes below ground."""
+    """The flight ends when the state leaves these bounds (rad, m/s) or touches the ground."""
 
     alpha_min_rad: float
     alpha_max_rad: float
@@ -90,8 +91,8 @@ def departure_reason(sample: Sample, limits: DepartureLimits) -> str | None:
         return f"|beta| {abs(math.degrees(s.beta_rad)):.1f} deg above {math.degrees(limits.beta_max_rad):g} deg"
     if s.v_mps < limits.v_min_mps:
         return f"airspeed {s.v_mps:.1f} m/s below the floor {limits.v_min_mps:g} m/s"
-    if sample.h_agl_m < 0.0:
-        return f"below ground (h_agl {sample.h_agl_m:.1f} m)"
+    if sample.on_ground or sample.h_agl_m < 0.0:
+        return f"ground contact (CG {sample.h_agl_m:.1f} m above ground)"
     return None
 
 
@@ -151,6 +152,7 @@ def fly(adapter: JSBSimAdapter, controller: Controller, reference: Reference | N
         extras_keys, rows = (), np.full((1, n_base), math.nan)
         rows[0] = _row(smp, ref, EffectorCommands(throttle=math.nan))
         tick = 1
-    columns = tuple(c for c, _ in BASE_COLUMNS) + extras_keys
+    base_names = tuple(c for c, _ in BASE_COLUMNS)
+    columns = base_names + tuple(f"ctrl_{key}" if key in base_names else key for key in extras_keys)
     scales = np.array([f for _, f in BASE_COLUMNS] + [1.0] * len(extras_keys))
     return FlightLog(columns, scales, rows, tick, status, reason, steps)

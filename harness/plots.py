@@ -1,0 +1,92 @@
+"""``harv plot DIR``: a run's time histories as the paper's figures 2-16, PNG, reference overlaid.
+
+fig02 α, fig03 μ, fig04 β, fig05 v, fig06 χ, fig07 γ, fig08 h versus x, fig09 y versus x,
+fig10 3-D path, fig11 δa, fig12 δr, fig13 δe, fig14 δy (yaw vector), fig15 δz (pitch vector),
+fig16 n_z with the eq. 5 bounds. Each file is drawn to a temporary name and renamed.
+"""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402  (after choosing the Agg backend)
+import numpy as np  # noqa: E402
+
+from aircraft.errors import InputError  # noqa: E402
+from harness import runlog  # noqa: E402
+
+# (file stem, y column, y label, reference column or None), plotted against time.
+TIME_FIGURES = (
+    ("fig02_alpha", "alpha_deg", "α (deg)", "alpha_ref_deg"),
+    ("fig03_mu", "mu_deg", "μ (deg)", "mu_ref_deg"),
+    ("fig04_beta", "beta_deg", "β (deg)", "beta_ref_deg"),
+    ("fig05_v", "v_mps", "v (m/s)", None),
+    ("fig06_chi", "chi_deg", "χ (deg)", None),
+    ("fig07_gamma", "gamma_deg", "γ (deg)", None),
+    ("fig11_da", "da_deg", "δa (deg)", None),
+    ("fig12_dr", "dr_deg", "δr (deg)", None),
+    ("fig13_de", "de_deg", "δe (deg)", None),
+    ("fig14_dy", "tv_yaw_deg", "δy, yaw vector (deg)", None),
+    ("fig15_dz", "tv_pitch_deg", "δz, pitch vector (deg)", None),
+    ("fig16_nz", "nz_g", "n_z (g)", None),
+)
+NZ_BOUNDS_G = (-2.0, 4.3)   # eq. 5
+
+
+def _save(fig, path: Path) -> Path:
+    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+    try:
+        fig.savefig(tmp, format="png", dpi=100)
+        os.replace(tmp, path)
+    finally:
+        plt.close(fig)
+        tmp.unlink(missing_ok=True)
+    return path
+
+
+def plot_run(run_dir: Path, out_dir: Path | None = None) -> list[Path]:
+    """Draw the figures of the run in ``run_dir`` into ``out_dir`` (default: ``run_dir``)."""
+    run_dir = Path(run_dir)
+    if not (run_dir / runlog.LOG_NAME).is_file():
+        raise InputError(f"{run_dir / runlog.LOG_NAME}: run log not found")
+    columns, table = runlog.read_log(run_dir)
+    col = {name: table[:, i] for i, name in enumerate(columns)}
+    missing = [c for _, c, _, _ in TIME_FIGURES if c not in col] + [c for c in ("time_s", "x_m", "y_m", "h_m")
+                                                                   if c not in col]
+    if missing:
+        raise InputError(f"{run_dir / runlog.LOG_NAME}: line 1: missing column {missing[0]}")
+    meta = runlog.read_meta(run_dir) or {}
+    title = f"{run_dir.name}: {meta.get('status', '?')}"
+    out_dir = Path(out_dir) if out_dir else run_dir
+    out_dir.mkdir(parents=True, exist_ok=True)
+    t = col["time_s"]
+    written = []
+    for stem, name, label, ref in TIME_FIGURES:
+        fig, ax = plt.subplots(figsize=(7, 4))
+        ax.plot(t, col[name], label="flown")
+        if ref is not None and np.isfinite(col[ref]).any():
+            ax.plot(t, col[ref], "--", label="reference")
+        if name == "nz_g":
+            for bound in NZ_BOUNDS_G:
+                ax.axhline(bound, color="grey", linestyle=":", linewidth=1)
+        ax.set(xlabel="t (s)", ylabel=label, title=title)
+        ax.grid(True, alpha=0.3)
+        if ax.get_legend_handles_labels()[0][1:]:
+            ax.legend()
+        written.append(_save(fig, out_dir / f"{stem}.png"))
+    for stem, y, label in (("fig08_h_vs_x", "h_m", "h (m)"), ("fig09_y_vs_x", "y_m", "y (m)")):
+        fig, ax = plt.subplots(figsize=(7, 4))
+        ax.plot(col["x_m"], col[y])
+        ax.set(xlabel="x (m)", ylabel=label, title=title)
+        ax.grid(True, alpha=0.3)
+        written.append(_save(fig, out_dir / f"{stem}.png"))
+    fig = plt.figure(figsize=(7, 6))
+    ax = fig.add_subplot(projection="3d")
+    ax.plot(col["x_m"], col["y_m"], col["h_m"])
+    ax.set(xlabel="x (m)", ylabel="y (m)", zlabel="h (m)", title=title)
+    written.append(_save(fig, out_dir / "fig10_path3d.png"))
+    return sorted(written)

@@ -1,0 +1,159 @@
+"""``harv run`` flying f18harv with the open-loop controller: logs, meta data, determinism,
+departures, decimation, command tables, swapped aero files and plots."""
+
+import hashlib
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from harness.cli import main
+from harness.loop import BASE_COLUMNS
+from harness.runlog import read_log
+
+REPO = Path(__file__).resolve().parent.parent
+POLY_AERO = REPO / "aircraft" / "f18harv" / "aero" / "harv_polynomial.xml"
+
+LEVEL = """
+[initial]
+trim = true
+mach = 0.4
+h_m = 7620.0
+[simulation]
+duration_s = 2.0
+[controller]
+type = "open-loop"
+"""
+
+FREE = """
+[initial]
+v_mps = 150.0
+h_m = 3000.0
+alpha_deg = 6.0
+[simulation]
+duration_s = 3.0
+[controller]
+type = "open-loop"
+"""
+
+
+def scenario(tmp_path: Path, text: str, name: str = "s.toml") -> Path:
+    path = tmp_path / name
+    path.write_text(text)
+    return path
+
+
+def fly(path: Path, out: Path, *extra: str) -> dict:
+    assert main(["run", str(path), "--out", str(out), *extra]) == 0
+    return json.loads((out / "meta.json").read_text())
+
+
+def logged(run_dir: Path) -> dict:
+    columns, table = read_log(run_dir)
+    return dict(zip(columns, table.T))
+
+
+def test_trimmed_open_loop_flight_logs_every_column_and_holds_level(tmp_path):
+    meta = fly(scenario(tmp_path, LEVEL), tmp_path / "out")
+    columns, table = read_log(tmp_path / "out")
+    assert columns[:25] == ("time_s", "v_mps", "alpha_deg", "beta_deg", "mu_deg", "gamma_deg", "chi_deg",
+                            "p_dps", "q_dps", "r_dps", "x_m", "y_m", "h_m", "nz_g", "de_deg", "da_deg",
+                            "dr_deg", "stab_left_deg", "stab_right_deg", "tv_pitch_deg", "tv_yaw_deg",
+                            "thrust_lbf", "alpha_ref_deg", "beta_ref_deg", "mu_ref_deg")
+    assert columns == tuple(c for c, _ in BASE_COLUMNS)
+    assert table.shape == (241, len(columns))
+    col = dict(zip(columns, table.T))
+    assert np.diff(col["time_s"]) == pytest.approx(np.full(240, 1 / 120.0), abs=1e-7)   # %.9g
+    assert meta["status"] == "completed" and meta["jsbsim_steps"] == 240 and meta["log_rows"] == 241
+    assert col["v_mps"][0] == pytest.approx(0.4 * 309.7, rel=1e-3)      # Mach 0.4 at 7620 m
+    assert np.ptp(col["h_m"]) < 0.2 and np.ptp(col["alpha_deg"]) < 0.01  # trimmed: it stays put
+    assert col["x_m"][-1] == pytest.approx(2 * col["v_mps"][0], rel=1e-3)  # 2 s due north
+    assert 0.9 < col["nz_g"].min() <= col["nz_g"].max() < 1.0            # eq. 5: thrust carries some weight
+    assert np.isnan(col["alpha_ref_deg"]).all()                           # no [reference]
+    assert meta["metrics"]["max_abs_beta_deg"] < 1e-6
+    assert meta["metrics"]["rms_alpha_error_deg"] is None
+    assert meta["metrics"]["saturated_stab_s"] == 0.0
+    assert meta["versions"]["jsbsim"] == "1.3.3" and meta["seed"] == 0 and meta["rate_hz"] == 120.0
+    assert "commit" in meta["git"] and meta["scenario"]["initial"]["trim"] is True
+    shipped = REPO / "aircraft" / "f18harv" / "aero" / "harv_tables.xml"
+    assert meta["aircraft"]["files_sha256"][str(shipped)] == hashlib.sha256(shipped.read_bytes()).hexdigest()
+    assert meta["initial"]["throttle"] == pytest.approx(col["throttle_cmd"][0])
+
+
+def test_same_scenario_and_seed_give_identical_bytes(tmp_path):
+    path = scenario(tmp_path, FREE)
+    fly(path, tmp_path / "a", "--set", "controller.rudder_deg=3")
+    fly(path, tmp_path / "b", "--set", "controller.rudder_deg=3")
+    assert (tmp_path / "a" / "log.csv").read_bytes() == (tmp_path / "b" / "log.csv").read_bytes()
+
+
+def test_controller_every_k_steps_logs_one_row_per_controller_step(tmp_path):
+    meta = fly(scenario(tmp_path, FREE), tmp_path / "out", "--set", "simulation.controller_every=4")
+    columns, table = read_log(tmp_path / "out")
+    assert table.shape[0] == 3 * 120 // 4 + 1 and meta["jsbsim_steps"] == 360
+    assert np.diff(table[:, 0]) == pytest.approx(np.full(90, 4 / 120.0), abs=1e-7)
+
+
+def test_command_table_is_interpolated_in_time(tmp_path):
+    (tmp_path / "cmd.csv").write_text("time_s,stab_left_deg,stab_right_deg,throttle\n"
+                                      "0,0,0,0.6\n1.0,0,0,0.6\n1.5,-4,-2,0.6\n")
+    path = scenario(tmp_path, FREE.replace('type = "open-loop"', 'type = "open-loop"\ntable = "cmd.csv"'))
+    fly(path, tmp_path / "out")
+    columns, table = read_log(tmp_path / "out")
+    col = dict(zip(columns, table.T))
+    t = col["time_s"]
+    assert col["stab_left_deg"][t < 1.0] == pytest.approx(0.0, abs=1e-9)
+    # held beyond the last row; the actuator (lag + rate limit) has settled 1.5 s later
+    assert col["stab_left_deg"][-1] == pytest.approx(-4.0, abs=0.01)
+    assert col["stab_right_deg"][-1] == pytest.approx(-2.0, abs=0.01)
+    assert col["de_deg"][-1] == pytest.approx(-3.0, abs=0.01)
+    assert col["throttle_cmd"] == pytest.approx(0.6)
+
+
+def test_flight_into_the_ground_departs_and_keeps_the_partial_log(tmp_path):
+    path = scenario(tmp_path, FREE.replace("h_m = 3000.0", "h_m = 60.0\ngamma_deg = -30.0"))
+    meta = fly(path, tmp_path / "out")
+    assert meta["status"] == "departed" and "ground contact" in meta["reason"]
+    columns, table = read_log(tmp_path / "out")
+    assert 10 < table.shape[0] < 3 * 120           # 60 m at 75 m/s down: about 0.8 s
+    assert table[-1, columns.index("h_m")] < 5.0 and table[-2, columns.index("h_m")] > 1.0
+    assert meta["log_rows"] == table.shape[0]
+
+
+def test_sideslip_beyond_the_limit_departs(tmp_path):
+    path = scenario(tmp_path, FREE)
+    meta = fly(path, tmp_path / "out", "--set", "controller.rudder_deg=-25", "--set",
+               "simulation.beta_max_deg=2.0")
+    assert meta["status"] == "departed" and "|beta|" in meta["reason"]
+    columns, table = read_log(tmp_path / "out")
+    assert abs(table[-1, columns.index("beta_deg")]) > 2.0 > np.abs(table[:-1, columns.index("beta_deg")]).max()
+
+
+def test_alpha_outside_the_aero_tables_departs_at_once(tmp_path):
+    meta = fly(scenario(tmp_path, FREE.replace("alpha_deg = 6.0", "alpha_deg = -20.0")), tmp_path / "out")
+    assert meta["status"] == "departed" and "outside the aero tables [-14, 90]" in meta["reason"]
+    columns, table = read_log(tmp_path / "out")
+    assert table.shape[0] == 1 and table[0, columns.index("alpha_deg")] == pytest.approx(-20.0)
+
+
+def test_swapped_aero_file_is_flown_and_hashed(tmp_path):
+    path = scenario(tmp_path, FREE)
+    fly(path, tmp_path / "tables")
+    meta = fly(path, tmp_path / "poly", "--aero", str(POLY_AERO))
+    assert meta["aircraft"]["aero_file"] == str(POLY_AERO)
+    assert meta["aircraft"]["files_sha256"][str(POLY_AERO)] == hashlib.sha256(POLY_AERO.read_bytes()).hexdigest()
+    a, b = logged(tmp_path / "tables"), logged(tmp_path / "poly")
+    # a polynomial fit of the same tables: close, but another model
+    assert 0.0 < np.abs(a["alpha_deg"] - b["alpha_deg"]).max() < 2.0
+    assert not (REPO / "aircraft" / "f18harv" / "aero" / "harv_tables.xml").read_text().count("harv_polynomial")
+
+
+def test_plot_draws_the_paper_figures(tmp_path):
+    fly(scenario(tmp_path, FREE), tmp_path / "out")
+    assert main(["plot", str(tmp_path / "out")]) == 0
+    pngs = sorted(p.name for p in (tmp_path / "out").glob("*.png"))
+    assert len(pngs) == 15 and pngs[0] == "fig02_alpha.png" and pngs[-1] == "fig16_nz.png"
+    assert all((tmp_path / "out" / p).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" for p in pngs)
+    assert not list((tmp_path / "out").glob(".*"))         # no temporary files left
