@@ -71,42 +71,9 @@
     </location>
   </mass_balance>
 
-  <ground_reactions>
-    <!-- Tyres for standing on the ground only; the harness ends a flight below ground. -->
-    <contact type="BOGEY" name="NOSE">
-      <location unit="IN"><x> 190.0 </x><y> 0.0 </y><z> 30.0 </z></location>
-      <static_friction> 0.8 </static_friction>
-      <dynamic_friction> 0.5 </dynamic_friction>
-      <rolling_friction> 0.02 </rolling_friction>
-      <spring_coeff unit="LBS/FT"> 40000.0 </spring_coeff>
-      <damping_coeff unit="LBS/FT/SEC"> 12000.0 </damping_coeff>
-      <max_steer unit="DEG"> 0.0 </max_steer>
-      <brake_group> NONE </brake_group>
-      <retractable>0</retractable>
-    </contact>
-    <contact type="BOGEY" name="LEFT_MAIN">
-      <location unit="IN"><x> 490.0 </x><y> -62.0 </y><z> 30.0 </z></location>
-      <static_friction> 0.8 </static_friction>
-      <dynamic_friction> 0.5 </dynamic_friction>
-      <rolling_friction> 0.02 </rolling_friction>
-      <spring_coeff unit="LBS/FT"> 120000.0 </spring_coeff>
-      <damping_coeff unit="LBS/FT/SEC"> 30000.0 </damping_coeff>
-      <max_steer unit="DEG"> 0.0 </max_steer>
-      <brake_group> LEFT </brake_group>
-      <retractable>0</retractable>
-    </contact>
-    <contact type="BOGEY" name="RIGHT_MAIN">
-      <location unit="IN"><x> 490.0 </x><y> 62.0 </y><z> 30.0 </z></location>
-      <static_friction> 0.8 </static_friction>
-      <dynamic_friction> 0.5 </dynamic_friction>
-      <rolling_friction> 0.02 </rolling_friction>
-      <spring_coeff unit="LBS/FT"> 120000.0 </spring_coeff>
-      <damping_coeff unit="LBS/FT/SEC"> 30000.0 </damping_coeff>
-      <max_steer unit="DEG"> 0.0 </max_steer>
-      <brake_group> RIGHT </brake_group>
-      <retractable>0</retractable>
-    </contact>
-  </ground_reactions>
+  <!-- No landing gear: the model is for flight, and the harness ends a flight that reaches the
+       ground. (Tyres would also push a flight that starts at sea level, as the paper's does.) -->
+  <ground_reactions/>
 
   <!-- Two F404-GE-400 engines, each with its own nozzle: 16.4 ft (196.8 in) aft of the CG,
        0.55 ft (6.6 in) above it, 1.775 ft (21.3 in) either side of the centre line. The
