@@ -1,0 +1,157 @@
+"""``harv batch``: sweeps, summary, local and Dask executors giving the same logs, failures that do
+not stop the others, a killed worker, Ctrl-C and --resume."""
+
+import csv
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+from harness.cli import main
+
+REPO = Path(__file__).resolve().parent.parent
+
+SCENARIO = """
+[initial]
+trim = true
+mach = 0.5
+h_m = 3000.0
+[simulation]
+duration_s = 1.0
+[controller]
+type = "open-loop"
+"""
+
+
+def write(tmp_path: Path, spec: str, duration_s: float = 1.0) -> Path:
+    (tmp_path / "level.toml").write_text(SCENARIO.replace("duration_s = 1.0", f"duration_s = {duration_s}"))
+    path = tmp_path / "spec.toml"
+    path.write_text(spec)
+    return path
+
+
+def summary(out: Path) -> list[dict]:
+    with open(out / "summary.csv") as fh:
+        return list(csv.DictReader(fh))
+
+
+def test_sweep_crossed_with_override_sets_gives_one_run_each(tmp_path):
+    spec = write(tmp_path, 'scenarios = ["level.toml"]\n[sweep]\ninitial.h_m = [3000.0, 6000.0]\n'
+                           '[[overrides]]\ncontroller.rudder_deg = 1.0\n[[overrides]]\ncontroller.rudder_deg = -1.0\n')
+    assert main(["batch", str(spec), "--out", str(tmp_path / "out"), "--jobs", "2"]) == 0
+    rows = summary(tmp_path / "out")
+    assert [r["run"] for r in rows] == ["0001-level", "0002-level", "0003-level", "0004-level"]
+    assert [(r["initial.h_m"], r["controller.rudder_deg"]) for r in rows] == \
+        [("3000.0", "1.0"), ("3000.0", "-1.0"), ("6000.0", "1.0"), ("6000.0", "-1.0")]
+    assert all(r["status"] == "completed" for r in rows)
+    assert float(rows[0]["max_abs_beta_deg"]) > 0.0 and float(rows[0]["nz_max_g"]) > 0.5
+    meta = json.loads((tmp_path / "out" / "0003-level" / "meta.json").read_text())
+    assert meta["overrides"] == {"initial.h_m": 6000.0, "controller.rudder_deg": 1.0}
+    assert meta["initial"]["h_m"] == pytest.approx(6000.0)
+
+
+def test_a_run_that_fails_is_recorded_and_the_others_complete(tmp_path):
+    # 20 km at Mach 0.1 cannot be trimmed: that run fails at run time, after validation
+    spec = write(tmp_path, 'scenarios = ["level.toml"]\n[[overrides]]\ninitial.h_m = 3000.0\n'
+                           '[[overrides]]\ninitial.mach = 0.1\ninitial.h_m = 20000.0\n'
+                           '[[overrides]]\ninitial.h_m = 4000.0\n')
+    assert main(["batch", str(spec), "--out", str(tmp_path / "out"), "--jobs", "2"]) == 1
+    rows = summary(tmp_path / "out")
+    assert [r["status"] for r in rows] == ["completed", "failed", "completed"]
+    assert "could not trim" in rows[1]["reason"]
+    meta = json.loads((tmp_path / "out" / "0002-level" / "meta.json").read_text())
+    assert meta["status"] == "failed" and "InputError" in meta["traceback"]
+
+
+def test_local_and_dask_executors_give_identical_logs(tmp_path):
+    spec = write(tmp_path, 'scenarios = ["level.toml"]\n[sweep]\ncontroller.aileron_deg = [2.0, -3.0]\n')
+    assert main(["batch", str(spec), "--out", str(tmp_path / "local"), "--jobs", "2"]) == 0
+    assert main(["batch", str(spec), "--out", str(tmp_path / "dask"), "--jobs", "2", "--executor", "dask"]) == 0
+    for run in ("0001-level", "0002-level"):
+        local = (tmp_path / "local" / run / "log.csv").read_bytes()
+        assert local == (tmp_path / "dask" / run / "log.csv").read_bytes()
+        assert len(local) > 10_000
+    assert [r["status"] for r in summary(tmp_path / "dask")] == ["completed", "completed"]
+
+
+def _children(pid: int) -> list[int]:
+    kids = []
+    for tid in os.listdir(f"/proc/{pid}/task"):
+        with open(f"/proc/{pid}/task/{tid}/children") as fh:
+            kids += [int(k) for k in fh.read().split()]
+    return kids
+
+
+def _start_batch(spec: Path, out: Path, *extra: str) -> subprocess.Popen:
+    return subprocess.Popen([sys.executable, "-m", "harness.cli", "batch", str(spec), "--out", str(out), *extra],
+                            cwd=REPO, start_new_session=True, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                            text=True)
+
+
+def _wait_for(condition, timeout_s: float = 60.0) -> None:
+    deadline = time.monotonic() + timeout_s
+    while not condition():
+        assert time.monotonic() < deadline, "timed out"
+        time.sleep(0.02)
+
+
+def test_a_killed_worker_marks_its_run_failed(tmp_path):
+    # runs of 300 s simulated take a few seconds of wall time: long enough to be killed
+    spec = write(tmp_path, 'scenarios = ["level.toml"]\n[sweep]\ninitial.h_m = [3000.0, 4000.0]\n', 300.0)
+    proc = _start_batch(spec, tmp_path / "out", "--jobs", "2")
+    _wait_for(lambda: _children(proc.pid))
+    os.kill(_children(proc.pid)[0], signal.SIGKILL)
+    _, err = proc.communicate(timeout=120)
+    assert proc.returncode == 1, err
+    rows = summary(tmp_path / "out")
+    assert sorted(r["status"] for r in rows) == ["completed", "failed"]
+    failed = next(r for r in rows if r["status"] == "failed")
+    assert failed["reason"] == "worker killed by SIGKILL"
+    assert not (tmp_path / "out" / failed["run"] / "meta.json").exists()
+
+
+def test_ctrl_c_keeps_finished_runs_and_resume_completes_the_rest(tmp_path):
+    spec = write(tmp_path, 'scenarios = ["level.toml"]\n[sweep]\ninitial.h_m = [3000.0, 4000.0, 5000.0]\n', 200.0)
+    out = tmp_path / "out"
+    proc = _start_batch(spec, out, "--jobs", "1")
+    _wait_for(lambda: (out / "0001-level" / "meta.json").exists())
+    os.killpg(proc.pid, signal.SIGINT)
+    _, err = proc.communicate(timeout=60)
+    assert proc.returncode == 130 and "--resume" in err
+    first = (out / "0001-level" / "log.csv").read_bytes()
+    assert json.loads((out / "0001-level" / "meta.json").read_text())["status"] == "completed"
+    assert not (out / "0003-level" / "meta.json").exists()
+    assert [r["run"] for r in summary(out)][0] == "0001-level"
+    stamp = (out / "0001-level" / "log.csv").stat().st_mtime_ns
+
+    assert main(["batch", str(spec), "--out", str(out)]) == 2             # refuses to start over
+    assert main(["batch", str(spec), "--out", str(out), "--resume"]) == 0
+    rows = summary(out)
+    assert [r["status"] for r in rows] == ["completed"] * 3
+    assert (out / "0001-level" / "log.csv").stat().st_mtime_ns == stamp   # not flown again
+    assert (out / "0001-level" / "log.csv").read_bytes() == first
+    assert not list(out.glob("*/.*.tmp"))
+
+
+@pytest.mark.parametrize("spec,expected", [
+    ('scenario = ["level.toml"]', "spec.toml: unknown key scenario (did you mean 'scenarios'?)"),
+    ("scenarios = []", "spec.toml: scenarios: expected a non-empty list of scenario file paths"),
+    ('scenarios = ["level.toml"]\n[sweep]\ninitial.h_m = 3000.0',
+     "spec.toml: [sweep] initial.h_m: expected a non-empty list of values, got 3000.0"),
+    ('scenarios = ["level.toml"]\n[sweep]\ninitial.h_n = [1.0]',
+     "level.toml: spec.toml run 0001-level unknown key [initial] h_n (did you mean 'h_m'?)"),
+    ('scenarios = ["level.toml"]\n[sweep]\ninitial.h_m = [1000.0, -5.0]',
+     "level.toml: spec.toml run 0002-level [initial] h_m: expected a number in [0, 25000], got -5.0"),
+    ('scenarios = ["nope.toml"]', "nope.toml: scenario file not found"),
+])
+def test_bad_spec_is_refused_and_nothing_is_written(tmp_path, capsys, spec, expected):
+    path = write(tmp_path, spec)
+    assert main(["batch", str(path), "--out", str(tmp_path / "out")]) == 2
+    err = capsys.readouterr().err
+    assert expected in err and err.count("\n") == 1
+    assert not (tmp_path / "out").exists()

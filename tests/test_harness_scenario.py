@@ -1,0 +1,119 @@
+"""Bad input to ``harv run``: one line naming the file, the key and what was expected; exit 2;
+nothing written. Plus what good input resolves to."""
+
+from pathlib import Path
+
+import pytest
+
+from harness.cli import main
+from harness.scenario import load_scenario, parse_override
+
+GOOD = """
+[aircraft]
+limit_set = "paper"
+[initial]
+v_mps = 150.0
+h_m = 3000.0
+alpha_deg = 6.0
+[simulation]
+duration_s = 0.5
+[controller]
+type = "open-loop"
+"""
+
+
+def run_bad(tmp_path: Path, capsys, text: str | None, *extra: str) -> str:
+    path = tmp_path / "s.toml"
+    if text is not None:
+        path.write_text(text)
+    out = tmp_path / "out"
+    assert main(["run", str(path), "--out", str(out), *extra]) == 2
+    err = capsys.readouterr().err
+    assert not out.exists(), "nothing may be written on bad input"
+    assert err.startswith("harv: error: ") and err.count("\n") == 1, err
+    return err
+
+
+@pytest.mark.parametrize("old,new,expected", [
+    ("duration_s = 0.5", "duratoin_s = 0.5",
+     "s.toml: unknown key [simulation] duratoin_s (did you mean 'duration_s'?)"),
+    ("[simulation]", "[simulaton]", "s.toml: unknown section [simulaton] (did you mean 'simulation'?)"),
+    ("duration_s = 0.5", 'duration_s = "long"',
+     "s.toml: [simulation] duration_s: expected a number in [0, 3600], got 'long'"),
+    ("duration_s = 0.5", "duration_s = 0.5\nrate_hz = 5", "s.toml: [simulation] rate_hz: expected a number in [10, 2000], got 5"),
+    ("duration_s = 0.5", "duration_s = 0.5\ncontroller_every = 2.5",
+     "s.toml: [simulation] controller_every: expected an integer in [1, 1000], got 2.5"),
+    ('limit_set = "paper"', 'limit_set = "paper-free"',
+     "s.toml: [aircraft] limit_set: expected one of 'paper', 'aircraft', 'paper-free-aileron', got 'paper-free' "
+     "(did you mean 'paper-free-aileron'?)"),
+    ('limit_set = "paper"', 'aero = "missing.xml"', "s.toml: [aircraft] aero: file not found: "),
+    ("[controller]", '[reference]\nfile = "ref.csv"\n[controller]', "s.toml: [reference] file: file not found: "),
+    ("v_mps = 150.0", "v_mps = 150.0\nmach = 0.5", "s.toml: [initial] v_mps: expected exactly one of v_mps or mach"),
+    ("v_mps = 150.0", "v_mps = 150.0\ntrim = true", "s.toml: [initial] alpha_deg: set by the trim"),
+    ("alpha_deg = 6.0", "alpha_deg = true", "s.toml: [initial] alpha_deg: expected a number in [-90, 90], got True"),
+    ('type = "open-loop"', 'type = "open-lop"', "s.toml: [controller] type: expected one of 'open-loop', 'ndi'"),
+    ('type = "open-loop"', 'type = "open-loop"\nrudder_dg = 3',
+     "s.toml: unknown key [controller] rudder_dg (did you mean 'rudder_deg'?)"),
+    ('type = "open-loop"', 'type = "open-loop"\nthrottle = 1.5',
+     "s.toml: [controller] throttle: expected a number in [0, 1], got 1.5"),
+    ('type = "open-loop"', 'type = "open-loop"\ntable = "none.csv"', "none.csv: command table not found"),
+    ('type = "open-loop"', 'type = "ndi"', "s.toml: [reference] file: the ndi controller needs a reference"),
+    ("h_m = 3000.0", "h_m = [3000.0]", "s.toml: [initial] h_m: expected a number in [0, 25000], got [3000.0]"),
+    ("[aircraft]", "output = 3\n[aircraft]", "s.toml: output: expected a [output] section, got 3"),
+])
+def test_bad_scenario_key(tmp_path, capsys, old, new, expected):
+    assert old in GOOD
+    assert expected in run_bad(tmp_path, capsys, GOOD.replace(old, new))
+
+
+@pytest.mark.parametrize("args,expected", [
+    (["--set", "simulation.rate=60"], "s.toml: --set unknown key [simulation] rate (did you mean 'rate_hz'?)"),
+    (["--set", "duration_s=3"], "--set duration_s=3: expected section.key=value"),
+    (["--set", "simulation.duration_s=-1"], "s.toml: --set [simulation] duration_s: expected a number in [0, 3600], got -1"),
+    (["--set", "initial.mach=fast"], "s.toml: --set [initial] mach: expected a number in [0.01, 3], got 'fast'"),
+    (["--aero", "nowhere.xml"], "s.toml: --set [aircraft] aero: file not found: "),
+])
+def test_bad_override(tmp_path, capsys, args, expected):
+    assert expected in run_bad(tmp_path, capsys, GOOD, *args)
+
+
+def test_missing_and_malformed_scenario_files(tmp_path, capsys):
+    assert "s.toml: scenario file not found" in run_bad(tmp_path, capsys, None)
+    assert "s.toml: not valid TOML: " in run_bad(tmp_path, capsys, "[initial\nv_mps = 1")
+
+
+@pytest.mark.parametrize("table,expected", [
+    ("time_s,stab_left_dg\n0,1\n", "cmd.csv: line 1: unknown column 'stab_left_dg' (did you mean 'stab_left_deg'?)"),
+    ("stab_left_deg\n1\n", "cmd.csv: line 1: expected a header starting with time_s"),
+    ("time_s,rudder_deg\n0,1\n1,x\n", "cmd.csv: line 3: expected numbers, got 1,x"),
+    ("time_s,rudder_deg\n0,1\n0,2\n", "cmd.csv: line 3: time_s must increase, 0 after 0"),
+    ("time_s,rudder_deg\n0,1,2\n", "cmd.csv: line 2: expected 2 values, got 3"),
+    ("time_s,rudder_deg\n", "cmd.csv: expected at least one data row"),
+])
+def test_bad_command_table(tmp_path, capsys, table, expected):
+    (tmp_path / "cmd.csv").write_text(table)
+    text = GOOD.replace('type = "open-loop"', 'type = "open-loop"\ntable = "cmd.csv"')
+    assert expected in run_bad(tmp_path, capsys, text)
+
+
+def test_bad_aero_file_is_refused_before_flying(tmp_path, capsys):
+    (tmp_path / "junk.xml").write_text("<aerodynamics><axis name='LIFT'></aerodynamics>")
+    err = run_bad(tmp_path, capsys, GOOD, "--aero", str(tmp_path / "junk.xml"))
+    assert "junk.xml" in err
+
+
+def test_untrimmable_condition_is_an_input_error_and_writes_nothing(tmp_path, capsys):
+    text = GOOD.replace("v_mps = 150.0", "v_mps = 40.0\ntrim = true").replace("alpha_deg = 6.0\n", "")
+    text = text.replace("h_m = 3000.0", "h_m = 20000.0")
+    assert "s.toml: [initial] trim: JSBSim could not trim at v=40 m/s, h=20000 m" in run_bad(tmp_path, capsys, text)
+
+
+def test_good_scenario_resolves_defaults_and_overrides(tmp_path):
+    path = tmp_path / "s.toml"
+    path.write_text(GOOD)
+    sc = load_scenario(path, dict([parse_override("simulation.rate_hz=60"), parse_override("aircraft.name='f18harv'")]))
+    assert sc.simulation.rate_hz == 60.0 and sc.simulation.controller_every == 1 and sc.simulation.seed == 0
+    assert sc.initial.mach is None and sc.initial.beta_deg == 0.0 and sc.aircraft.aero is None
+    assert sc.resolved["simulation"]["beta_max_deg"] == 30.0
+    assert parse_override("output.plots=true") == ("output.plots", True)
+    assert parse_override("aircraft.name=f18harv") == ("aircraft.name", "f18harv")
