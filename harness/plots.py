@@ -19,21 +19,22 @@ import numpy as np  # noqa: E402
 from aircraft.errors import InputError  # noqa: E402
 from harness import runlog  # noqa: E402
 
-# (file stem, y column, y label, reference column or None), plotted against time.
+# (file stem, y column, y label, logged reference column, reference-table column), against time.
 TIME_FIGURES = (
-    ("fig02_alpha", "alpha_deg", "α (deg)", "alpha_ref_deg"),
-    ("fig03_mu", "mu_deg", "μ (deg)", "mu_ref_deg"),
-    ("fig04_beta", "beta_deg", "β (deg)", "beta_ref_deg"),
-    ("fig05_v", "v_mps", "v (m/s)", None),
-    ("fig06_chi", "chi_deg", "χ (deg)", None),
-    ("fig07_gamma", "gamma_deg", "γ (deg)", None),
-    ("fig11_da", "da_deg", "δa (deg)", None),
-    ("fig12_dr", "dr_deg", "δr (deg)", None),
-    ("fig13_de", "de_deg", "δe (deg)", None),
-    ("fig14_dy", "tv_yaw_deg", "δy, yaw vector (deg)", None),
-    ("fig15_dz", "tv_pitch_deg", "δz, pitch vector (deg)", None),
-    ("fig16_nz", "nz_g", "n_z (g)", None),
+    ("fig02_alpha", "alpha_deg", "α (deg)", "alpha_ref_deg", None),
+    ("fig03_mu", "mu_deg", "μ (deg)", "mu_ref_deg", None),
+    ("fig04_beta", "beta_deg", "β (deg)", "beta_ref_deg", None),
+    ("fig05_v", "v_mps", "v (m/s)", None, "v_mps"),
+    ("fig06_chi", "chi_deg", "χ (deg)", None, "chi_deg"),
+    ("fig07_gamma", "gamma_deg", "γ (deg)", None, "gamma_deg"),
+    ("fig11_da", "da_deg", "δa (deg)", None, None),
+    ("fig12_dr", "dr_deg", "δr (deg)", None, None),
+    ("fig13_de", "de_deg", "δe (deg)", None, None),
+    ("fig14_dy", "tv_yaw_deg", "δy, yaw vector (deg)", None, "tv_yaw_deg"),
+    ("fig15_dz", "tv_pitch_deg", "δz, pitch vector (deg)", None, "tv_pitch_deg"),
+    ("fig16_nz", "nz_g", "n_z (g)", None, "nz_g"),
 )
+WRAPPED = ("mu_deg", "mu_ref_deg", "chi_deg")   # drawn unwrapped, without ±180° jumps
 NZ_BOUNDS_G = (-2.0, 4.3)   # eq. 5
 
 
@@ -55,38 +56,69 @@ def plot_run(run_dir: Path, out_dir: Path | None = None) -> list[Path]:
         raise InputError(f"{run_dir / runlog.LOG_NAME}: run log not found")
     columns, table = runlog.read_log(run_dir)
     col = {name: table[:, i] for i, name in enumerate(columns)}
-    missing = [c for _, c, _, _ in TIME_FIGURES if c not in col] + [c for c in ("time_s", "x_m", "y_m", "h_m")
-                                                                   if c not in col]
+    needed = [f[1] for f in TIME_FIGURES] + [f[3] for f in TIME_FIGURES if f[3]] + ["time_s", "x_m", "y_m", "h_m"]
+    missing = [c for c in needed if c not in col]
     if missing:
         raise InputError(f"{run_dir / runlog.LOG_NAME}: line 1: missing column {missing[0]}")
     meta = runlog.read_meta(run_dir) or {}
+    ref = _reference_table(meta)
+    for name in WRAPPED:
+        col[name] = _unwrap_deg(col[name])
+    if ref is not None:
+        ref["chi_deg"] = _unwrap_deg(ref["chi_deg"])
     title = f"{run_dir.name}: {meta.get('status', '?')}"
     out_dir = Path(out_dir) if out_dir else run_dir
     out_dir.mkdir(parents=True, exist_ok=True)
     t = col["time_s"]
     written = []
-    for stem, name, label, ref in TIME_FIGURES:
+    for stem, name, label, logged_ref, table_ref in TIME_FIGURES:
         fig, ax = plt.subplots(figsize=(7, 4))
         ax.plot(t, col[name], label="flown")
-        if ref is not None and np.isfinite(col[ref]).any():
-            ax.plot(t, col[ref], "--", label="reference")
+        if logged_ref is not None and np.isfinite(col[logged_ref]).any():
+            ax.plot(t, col[logged_ref], "--", label="reference")
+        elif table_ref is not None and ref is not None:
+            ax.plot(ref["time_s"], ref[table_ref], "--", label="reference")
         if name == "nz_g":
             for bound in NZ_BOUNDS_G:
                 ax.axhline(bound, color="grey", linestyle=":", linewidth=1)
         ax.set(xlabel="t (s)", ylabel=label, title=title)
         ax.grid(True, alpha=0.3)
-        if ax.get_legend_handles_labels()[0][1:]:
+        if len(ax.get_lines()) > 1:
             ax.legend()
         written.append(_save(fig, out_dir / f"{stem}.png"))
+    # the reference path is drawn from the flown start point (a scenario may start it elsewhere)
+    path_ref = None if ref is None else {k: ref[k] - ref[k][0] + col[k][0] for k in ("x_m", "y_m", "h_m")}
     for stem, y, label in (("fig08_h_vs_x", "h_m", "h (m)"), ("fig09_y_vs_x", "y_m", "y (m)")):
         fig, ax = plt.subplots(figsize=(7, 4))
-        ax.plot(col["x_m"], col[y])
+        ax.plot(col["x_m"], col[y], label="flown")
+        if path_ref is not None:
+            ax.plot(path_ref["x_m"], path_ref[y], "--", label="reference (from the flown start)")
+            ax.legend()
         ax.set(xlabel="x (m)", ylabel=label, title=title)
         ax.grid(True, alpha=0.3)
         written.append(_save(fig, out_dir / f"{stem}.png"))
     fig = plt.figure(figsize=(7, 6))
     ax = fig.add_subplot(projection="3d")
-    ax.plot(col["x_m"], col["y_m"], col["h_m"])
+    ax.plot(col["x_m"], col["y_m"], col["h_m"], label="flown")
+    if path_ref is not None:
+        ax.plot(path_ref["x_m"], path_ref["y_m"], path_ref["h_m"], "--", label="reference (from the flown start)")
+        ax.legend()
     ax.set(xlabel="x (m)", ylabel="y (m)", zlabel="h (m)", title=title)
     written.append(_save(fig, out_dir / "fig10_path3d.png"))
     return sorted(written)
+
+
+def _unwrap_deg(x: np.ndarray) -> np.ndarray:
+    ok = np.isfinite(x)
+    out = x.copy()
+    out[ok] = np.degrees(np.unwrap(np.radians(x[ok])))
+    return out
+
+
+def _reference_table(meta: dict) -> dict | None:
+    """The run's reference table columns (``trajectory.reference``), if it had one and it is there."""
+    file = meta.get("scenario", {}).get("reference", {}).get("file")
+    if not file or not Path(file).is_file():
+        return None
+    from trajectory.reference import read_reference
+    return {k: v.copy() for k, v in read_reference(file).data.items()}

@@ -276,6 +276,12 @@ def load_scenario(path: str | Path, overrides: Mapping[str, Any] | None = None,
     if ctype == "ndi" and resolved["reference"]["file"] is None:
         raise InputError(f"{path}: [reference] file: the ndi controller needs a reference trajectory file")
     params = parse_controller_params(ctype, ctrl, path)
+    if ctype == "ndi":      # the plant flies with the limits the controller allocates within
+        wanted = params.resolved_limit_set
+        if "limit_set" in raw.get("aircraft", {}) and resolved["aircraft"]["limit_set"] != wanted:
+            raise InputError(f"{path}: [aircraft] limit_set: {resolved['aircraft']['limit_set']!r} differs from "
+                             f"the ndi controller's {wanted!r}; set [controller] limit_set or aileron to match")
+        resolved["aircraft"]["limit_set"] = wanted
 
     def paths_as_str(section: dict) -> dict:
         return {k: (str(v) if isinstance(v, Path) else v) for k, v in section.items()}

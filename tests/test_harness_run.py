@@ -118,7 +118,7 @@ def test_flight_into_the_ground_departs_and_keeps_the_partial_log(tmp_path):
     assert meta["status"] == "departed" and "ground contact" in meta["reason"]
     columns, table = read_log(tmp_path / "out")
     assert 10 < table.shape[0] < 3 * 120           # 60 m at 75 m/s down: about 0.8 s
-    assert table[-1, columns.index("h_m")] < 5.0 and table[-2, columns.index("h_m")] > 1.0
+    assert table[-1, columns.index("h_m")] < 0.0 < table[-2, columns.index("h_m")]   # no landing gear
     assert meta["log_rows"] == table.shape[0]
 
 
@@ -157,3 +157,32 @@ def test_plot_draws_the_paper_figures(tmp_path):
     assert len(pngs) == 15 and pngs[0] == "fig02_alpha.png" and pngs[-1] == "fig16_nz.png"
     assert all((tmp_path / "out" / p).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" for p in pngs)
     assert not list((tmp_path / "out").glob(".*"))         # no temporary files left
+
+
+NDI = f"""
+[initial]
+v_mps = 100.0
+alpha_deg = 6.65545998
+h_m = 1000.0
+[simulation]
+duration_s = 1.0
+[controller]
+type = "ndi"
+[reference]
+file = "{REPO / 'runs' / 'optimise' / 'paper-collocation.csv'}"
+"""
+
+
+def test_ndi_controller_tracks_the_reference_table_and_logs_its_outputs(tmp_path):
+    meta = fly(scenario(tmp_path, NDI), tmp_path / "out")
+    col = logged(tmp_path / "out")
+    assert meta["scenario"]["aircraft"]["limit_set"] == "paper-free-aileron"   # the controller's
+    for name in ("p_cmd_dps", "q_cmd_dps", "r_cmd_dps", "sat_stab", "sat_tv_pitch", "ctrl_alpha_ref_deg"):
+        assert name in col
+    assert col["alpha_ref_deg"] == pytest.approx(col["ctrl_alpha_ref_deg"], abs=1e-6)
+    assert col["alpha_ref_deg"][0] == pytest.approx(6.65545998, abs=1e-6)
+    assert col["alpha_ref_deg"][-1] > col["alpha_ref_deg"][0] + 5.0            # the pull-up has begun
+    assert meta["metrics"]["rms_alpha_error_deg"] == pytest.approx(
+        math.sqrt(np.mean((col["alpha_deg"] - col["alpha_ref_deg"]) ** 2)), rel=1e-6)
+    assert meta["metrics"]["rms_mu_error_deg"] is not None
+    assert col["throttle_cmd"] == pytest.approx(1.0)                           # paper's assumption 4

@@ -77,6 +77,13 @@ def test_bad_override(tmp_path, capsys, args, expected):
     assert expected in run_bad(tmp_path, capsys, GOOD, *args)
 
 
+def test_plant_limit_set_must_match_the_ndi_controllers(tmp_path, capsys):
+    ref = Path(__file__).resolve().parent.parent / "runs" / "optimise" / "paper-collocation.csv"
+    text = GOOD.replace('type = "open-loop"', f'type = "ndi"\naileron = "constrained"\n[reference]\nfile = "{ref}"')
+    assert "s.toml: [aircraft] limit_set: 'aircraft' differs from the ndi controller's 'paper'" in \
+        run_bad(tmp_path, capsys, text.replace('limit_set = "paper"', 'limit_set = "aircraft"'))
+
+
 def test_missing_and_malformed_scenario_files(tmp_path, capsys):
     assert "s.toml: scenario file not found" in run_bad(tmp_path, capsys, None)
     assert "s.toml: not valid TOML: " in run_bad(tmp_path, capsys, "[initial\nv_mps = 1")
