@@ -19,6 +19,7 @@ Without roll vectoring the two nozzles move together (one pitch-vector variable)
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -118,14 +119,25 @@ def wls_active_set(B: np.ndarray, v: np.ndarray, lower: np.ndarray, upper: np.nd
     raise RuntimeError(f"WLS active-set allocation did not converge in {max_iterations} iterations")
 
 
+def _least_norm(A: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Minimum-norm least-squares solution of A z = b for a short, wide or tall A (3 x k)."""
+    try:
+        if A.shape[1] >= A.shape[0]:
+            return A.T @ np.linalg.solve(A @ A.T, b)
+        return np.linalg.solve(A.T @ A, A.T @ b)
+    except np.linalg.LinAlgError:          # rank-deficient: fall back to the SVD
+        return np.linalg.lstsq(A, b, rcond=None)[0]
+
+
 def daisy_chain(B: np.ndarray, v: np.ndarray, bounds: Bounds, roll_vectoring: bool) -> np.ndarray:
     """The paper's daisy chain (section 4.4) on the linearised problem B u = v.
 
     Minimum-norm solution over the free controls, which are at first the four surfaces with the
     nozzles at zero. The control that overruns its limit most (as a fraction of its range) is
-    held there and, if it has one, its backup joins the free set: the pitch vector (both nozzles) for a stabilator half, the yaw
-    vector for the rudder, the roll vector (differential nozzle pitch, if ``roll_vectoring``)
-    for the aileron. Repeats until nothing overruns; least squares once too few are free.
+    held there and, if it has one, its backup joins the free set: the pitch vector (both
+    nozzles) for a stabilator half, the yaw vector for the rudder, the roll vector (differential
+    nozzle pitch, if ``roll_vectoring``) for the aileron. Repeats until nothing overruns; least
+    squares (in the row scaling of B and v) once too few are free.
     """
     lo, hi = bounds.lower, bounds.upper
     # controls: four surfaces, pitch vector, yaw vector, roll vector (left = pitch - roll, right = pitch + roll)
@@ -137,7 +149,7 @@ def daisy_chain(B: np.ndarray, v: np.ndarray, bounds: Bounds, roll_vectoring: bo
     free = np.array([True] * 4 + [False] * 3)
     held = np.zeros(7, dtype=bool)
     while free.any():
-        z[free] = np.linalg.lstsq(controls[:, free], v - controls[:, ~free] @ z[~free], rcond=None)[0]
+        z[free] = _least_norm(controls[:, free], v - controls[:, ~free] @ z[~free])
         lower[6], upper[6] = max(lo[5] - z[4], z[4] - hi[4]), min(hi[5] - z[4], z[4] - lo[4])
         overrun = np.where(free, np.maximum(lower - z, z - upper) / (upper - lower + 1e-12), 0.0)
         i = int(np.argmax(overrun))
@@ -151,14 +163,11 @@ def daisy_chain(B: np.ndarray, v: np.ndarray, bounds: Bounds, roll_vectoring: bo
     return np.array([z[0], z[1], z[2], z[3], z[4] - z[6], z[4] + z[6], z[5]])
 
 
-def _ganging(roll_vectoring: bool) -> np.ndarray:
-    """Map from allocation variables to EFFECTORS: nozzles tied together without roll vectoring."""
-    if roll_vectoring:
-        return np.eye(len(EFFECTORS))
-    gang = np.zeros((len(EFFECTORS), len(EFFECTORS) - 1))
-    gang[:5, :5] = np.eye(5)
-    gang[5, 4] = gang[6, 5] = 1.0
-    return gang
+# Without roll vectoring the nozzles are one variable: allocation variable j -> EFFECTORS rows
+_GANG = np.zeros((len(EFFECTORS), len(EFFECTORS) - 1))
+_GANG[:5, :5] = np.eye(5)
+_GANG[5, 4] = _GANG[6, 5] = 1.0
+_GANG_ROWS = [0, 1, 2, 3, 4, 6]
 
 
 @dataclass(frozen=True)
@@ -173,28 +182,37 @@ class Allocation:
 def allocate(model: OnboardModel, state: FlightState, moment_req_nm: np.ndarray, bounds: Bounds,
              method: str, roll_vectoring: bool, u_lin: np.ndarray, point_lin: ModelPoint,
              active: np.ndarray | None = None, weights: WLSWeights = WLSWeights(),
-             refinements: int = 1) -> Allocation:
+             refinements: int = 0) -> Allocation:
     """Effector positions within ``bounds`` that produce ``moment_req_nm`` (or the best the
-    allocator can do), starting from the model evaluated at ``u_lin`` (``point_lin``)."""
-    gang = _ganging(roll_vectoring)
-    n_var = gang.shape[1]
-    active = np.zeros(n_var, dtype=int) if active is None else active
+    allocator can do), starting from the model evaluated at ``u_lin`` (``point_lin``).
+
+    Moment errors are weighed as angular-acceleration errors (rows scaled by 1 / I_ii) by both
+    allocators. ``refinements`` re-linearisations at the solution remove the nozzles'
+    small-angle error (second order in the nozzle move; the controller uses none).
+    """
     w_v = 1.0 / np.diag(model.inertia_kgm2)
-    w_u = np.sqrt((gang**2).T @ weights.effector_weights() ** 2)
-    # a tied variable must satisfy both nozzles' boxes
-    lower = np.array([bounds.lower[gang[:, j] > 0].max() for j in range(n_var)])
-    upper = np.array([bounds.upper[gang[:, j] > 0].min() for j in range(n_var)])
+    w_u = weights.effector_weights()
+    lower, upper = bounds.lower, bounds.upper
+    if not roll_vectoring:      # a tied variable must satisfy both nozzles' boxes
+        w_u, lower, upper = w_u[_GANG_ROWS], lower[_GANG_ROWS], upper[_GANG_ROWS]
+        w_u[4] *= math.sqrt(2.0)
+        lower[4], upper[4] = max(bounds.lower[4], bounds.lower[5]), min(bounds.upper[4], bounds.upper[5])
     u, point = u_lin, point_lin
     for _ in range(refinements + 1):
         v = moment_req_nm - point.moment_nm + point.effectiveness @ u
         if method == "wls":
-            z_start = np.clip(gang.T @ u / gang.sum(axis=0), lower, upper)
-            z, active = wls_active_set(point.effectiveness @ gang, v, lower, upper, w_u, w_v,
-                                       weights.gamma, np.zeros(n_var), z_start, active)
-            u = gang @ z
+            B = point.effectiveness if roll_vectoring else point.effectiveness @ _GANG
+            z_start = u if roll_vectoring else u[_GANG_ROWS]
+            if not roll_vectoring:
+                z_start[4] = 0.5 * (u[4] + u[5])
+            active = np.zeros(B.shape[1], dtype=int) if active is None else active
+            z, active = wls_active_set(B, v, lower, upper, w_u, w_v, weights.gamma,
+                                       np.zeros(B.shape[1]), z_start, active)
+            u = z if roll_vectoring else _GANG @ z
         elif method == "daisy-chain":
-            u = daisy_chain(point.effectiveness, v, bounds, roll_vectoring)
+            u = daisy_chain(w_v[:, None] * point.effectiveness, w_v * v, bounds, roll_vectoring)
         else:
             raise ValueError(f"allocator {method!r}: expected one of {ALLOCATORS}")
         point = evaluate(model, state, u)
-    return Allocation(u=u, active=active, moment_nm=point.moment_nm)
+    return Allocation(u=u, active=np.zeros(0, dtype=int) if active is None else active,
+                      moment_nm=point.moment_nm)

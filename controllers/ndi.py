@@ -25,6 +25,7 @@ AILERON_MODES = ("unconstrained", "constrained")
 LIMIT_SETS = ("paper", "aircraft", "paper-free-aileron")
 _GAIN_KEYS = ("k_p", "k_q", "k_r", "k_alpha", "k_beta", "k_mu")
 _MAX_GAIN_PER_S = 1000.0
+_RATE_CLIP_KEYS = ("alpha_dot_max_dps", "mu_dot_max_dps")
 
 
 class Reference(Protocol):
@@ -35,7 +36,7 @@ class Reference(Protocol):
 
 @dataclass(frozen=True)
 class NDIParams:
-    """Gains (1/s), allocator and modes of the controller.
+    """Gains (1/s), desired-rate clips (deg/s), allocator and modes of the controller.
 
     ``aileron`` "unconstrained" or "constrained" (eq. 26) chooses the paper's gain set and, unless
     ``limit_set`` is given, the limit set: "paper-free-aileron" or "paper".
@@ -47,6 +48,8 @@ class NDIParams:
     k_alpha: float = 7.0
     k_beta: float = 7.0
     k_mu: float = 7.0
+    alpha_dot_max_dps: float = math.inf   # clip of the desired alpha_dot (not in the paper)
+    mu_dot_max_dps: float = math.inf      # clip of the desired mu_dot (not in the paper)
     allocator: str = "daisy-chain"
     roll_vectoring: bool = False
     aileron: str = "unconstrained"
@@ -65,23 +68,24 @@ class NDIParams:
 
     @classmethod
     def from_mapping(cls, mapping: Mapping[str, object], source: str) -> "NDIParams":
-        """Parameters from a scenario's ``[controller]`` table, starting from the preset of its
-        ``aileron`` mode; ``type`` (if present) must be "ndi". Bad input raises ``InputError``
-        naming ``source`` and the key."""
+        """Parameters from a scenario's ``[controller]`` keys (other than ``type``), starting from
+        the preset of its ``aileron`` mode. Bad input raises ``InputError`` naming ``source`` and
+        the key."""
         where = f"{source}: [controller]"
-        known = {f.name for f in fields(cls)} | {"type"}
+        known = {f.name for f in fields(cls)}
         for key in mapping:
             if key not in known:
                 near = difflib.get_close_matches(key, sorted(known), n=1)
                 hint = f" (did you mean {near[0]!r}?)" if near else ""
                 raise InputError(f"{where} unknown key {key!r}{hint}; expected one of {', '.join(sorted(known))}")
-        if mapping.get("type", "ndi") != "ndi":
-            raise InputError(f"{where} type must be 'ndi', got {mapping['type']!r}")
         aileron = _choice(mapping, "aileron", AILERON_MODES, where, PRESETS["unconstrained"].aileron)
         values: dict[str, object] = {"aileron": aileron}
         for key in _GAIN_KEYS:
             if key in mapping:
-                values[key] = _gain(mapping[key], key, where)
+                values[key] = _positive(mapping[key], key, where, _MAX_GAIN_PER_S, "1/s")
+        for key in _RATE_CLIP_KEYS:
+            if key in mapping:
+                values[key] = _positive(mapping[key], key, where, math.inf, "deg/s")
         if "allocator" in mapping:
             values["allocator"] = _choice(mapping, "allocator", ALLOCATORS, where, None)
         if "limit_set" in mapping:
@@ -94,11 +98,11 @@ class NDIParams:
         return replace(PRESETS[aileron], **values)
 
 
-def _gain(value: object, key: str, where: str) -> float:
+def _positive(value: object, key: str, where: str, upper: float, unit: str) -> float:
     if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise InputError(f"{where} {key} must be a number (1/s), got {type(value).__name__} {value!r}")
-    if not 0.0 < value <= _MAX_GAIN_PER_S:
-        raise InputError(f"{where} {key} must be > 0 and <= {_MAX_GAIN_PER_S:g} (1/s), got {value!r}")
+        raise InputError(f"{where} {key} must be a number ({unit}), got {type(value).__name__} {value!r}")
+    if not 0.0 < value <= upper:
+        raise InputError(f"{where} {key} must be > 0 and <= {upper:g} ({unit}), got {value!r}")
     return float(value)
 
 
@@ -123,8 +127,10 @@ _SATURATION = {"sat_stab": [0, 1], "sat_aileron": [2], "sat_rudder": [3], "sat_t
 class NDIController:
     """Two-time-scale dynamic inversion (``controllers.types.Controller``).
 
-    Holds only what must persist between steps: the WLS active set (warm start) and the previous
-    step's time (for the rate box around the current positions).
+    Holds only what must persist between steps: the WLS active set (warm start), the previous
+    command and its time. The WLS rate box is centred on the previous command, not on the
+    measured positions: the actuators lag their command (first order, 30-40 rad/s), and a box
+    around the position would hold them to a fraction of their rate limit.
     Saturation flags are 1.0 when an effector rests on a bound of the box the allocator used
     (position limits; for WLS also the rate box); ``sat_tv_roll`` when roll vectoring is on and
     a nozzle is on a bound.
@@ -138,7 +144,8 @@ class NDIController:
         self._position_bounds = position_bounds(self.limits)
         self._outer_gains = np.array([params.k_alpha, params.k_beta, params.k_mu])
         self._inner_gains = np.array([params.k_p, params.k_q, params.k_r])
-        self._previous: tuple[float, np.ndarray] | None = None   # time, WLS active set
+        self._max_wind_rates = np.radians([params.alpha_dot_max_dps, math.inf, params.mu_dot_max_dps])
+        self._previous: tuple[float, np.ndarray, np.ndarray] | None = None   # time, active set, command
 
     def reset(self, initial_state: FlightState) -> None:
         self._previous = None
@@ -148,18 +155,18 @@ class NDIController:
         command = np.array([alpha_c, 0.0, mu_c])                    # beta_c = 0 (Herbst manoeuvre)
         u_now = positions(state)
         point_now = evaluate(self.model, state, u_now)
-        rates_cmd = outer.commanded_rates(state, point_now, command, self._outer_gains)
+        rates_cmd = outer.commanded_rates(state, point_now, command, self._outer_gains, self._max_wind_rates)
         omega = np.array([state.p_rps, state.q_rps, state.r_rps])
         moment_req = inner.required_moments(self.model.inertia_kgm2, omega, rates_cmd, self._inner_gains)
 
         bounds, active = self._position_bounds, None
         if self._previous is not None:
-            t_prev, active = self._previous
+            t_prev, active, u_prev = self._previous
             if self.params.allocator == "wls" and t_s > t_prev:
-                bounds = rate_bounds(bounds, self.limits, u_now, t_s - t_prev)
+                bounds = rate_bounds(bounds, self.limits, u_prev, t_s - t_prev)
         result = allocate(self.model, state, moment_req, bounds, self.params.allocator,
                           self.params.roll_vectoring, u_now, point_now, active)
-        self._previous = (t_s, result.active)
+        self._previous = (t_s, result.active, result.u)
 
         u = result.u
         at_bound = bounds.at_bound(u)

@@ -32,8 +32,7 @@ N_SURFACES = 4
 # Coefficient names are "<axis>[_<variable>]" (CD0 is the static drag), as in the data README.
 AXES = ("CL", "CD", "CY", "Cl", "Cm", "Cn")
 VARIABLES = ("", "beta", "p", "q", "r", "dsl", "dsr", "da", "dr")
-_SURFACE_VARIABLES = ("dsl", "dsr", "da", "dr")   # same order as EFFECTORS[:4]
-_RATE_VARIABLES = ("p", "q", "r")
+# VARIABLES[5:9] are the surfaces in EFFECTORS order, VARIABLES[2:5] the rates p, q, r
 
 _DEG = 180.0 / math.pi
 
@@ -58,6 +57,11 @@ def _variable_mask(variable: np.ndarray, wanted: tuple[str, ...]) -> np.ndarray:
     return (variable[:, None] == np.array([VARIABLES.index(w) for w in wanted])[None, :]).astype(float)
 
 
+def _skew(r: np.ndarray) -> np.ndarray:
+    """Matrix of r x (.): skew(r) @ f == np.cross(r, f)."""
+    return np.array([[0.0, -r[2], r[1]], [r[2], 0.0, -r[0]], [-r[1], r[0], 0.0]])
+
+
 @dataclass(frozen=True, eq=False)
 class OnboardModel:
     """Geometry, inertia and aerodynamic tables of the airframe, arranged for fast evaluation."""
@@ -70,26 +74,27 @@ class OnboardModel:
     nozzles_from_cg_m: np.ndarray   # (2, 3): left, right nozzle exit
     aero: object                    # AeroModel: .names, .coefficients(alpha_deg)
     selector: np.ndarray            # (6, 33) axis of each coefficient
-    variable: np.ndarray            # (33,) index into VARIABLES
-    surface_mask: np.ndarray        # (33, 4)
-    rate_mask: np.ndarray           # (33, 3)
+    variable_mask: np.ndarray       # (33, 9) which of VARIABLES each coefficient multiplies
+    ref_cross: np.ndarray           # (3, 3) skew(aero_ref_from_cg_m)
+    nozzle_cross: np.ndarray        # (2, 3, 3) skew of each nozzle arm
 
     @classmethod
     def from_airframe(cls, airframe) -> "OnboardModel":
         selector, variable = _parse_names(tuple(airframe.aero.names))
+        r_ref = np.asarray(airframe.aero_ref_from_cg_m, dtype=float)
+        nozzles = np.array([airframe.nozzle_left_from_cg_m, airframe.nozzle_right_from_cg_m], dtype=float)
         return cls(
             wing_area_m2=float(airframe.wing_area_m2),
             span_m=float(airframe.span_m),
             chord_m=float(airframe.chord_m),
             inertia_kgm2=np.asarray(airframe.inertia_kgm2, dtype=float),
-            aero_ref_from_cg_m=np.asarray(airframe.aero_ref_from_cg_m, dtype=float),
-            nozzles_from_cg_m=np.array([airframe.nozzle_left_from_cg_m,
-                                        airframe.nozzle_right_from_cg_m], dtype=float),
+            aero_ref_from_cg_m=r_ref,
+            nozzles_from_cg_m=nozzles,
             aero=airframe.aero,
             selector=selector,
-            variable=variable,
-            surface_mask=_variable_mask(variable, _SURFACE_VARIABLES),
-            rate_mask=_variable_mask(variable, _RATE_VARIABLES),
+            variable_mask=_variable_mask(variable, VARIABLES),
+            ref_cross=_skew(r_ref),
+            nozzle_cross=np.array([_skew(r) for r in nozzles]),
         )
 
 
@@ -147,41 +152,44 @@ def evaluate(model: OnboardModel, state: FlightState, u: np.ndarray) -> ModelPoi
     x = np.array([1.0, state.beta_rad, state.p_rps * half_span_s, state.q_rps * half_chord_s,
                   state.r_rps * half_span_s, u[0], u[1], u[2], u[3]])
     x[1:] *= _DEG
-    weighted = model.selector * table                       # (6, 33)
-    coefficients = weighted @ x[model.variable]             # (6,)
-    per_surface = (weighted @ model.surface_mask) * _DEG    # (6, 4) per rad
-    per_rate = (weighted @ model.rate_mask) * (_DEG * np.array([half_span_s, half_chord_s,
-                                                                half_span_s]))  # per rad/s
+    per_variable = (model.selector * table) @ model.variable_mask   # (6, 9): axis x variable
+    coefficients = per_variable @ x                                 # (6,)
+    per_surface = per_variable[:, 5:] * _DEG                        # (6, 4) per rad
+    per_rate = per_variable[:, 2:5] * (_DEG * np.array([half_span_s, half_chord_s, half_span_s]))
 
     qs = state.qbar_pa * model.wing_area_m2
     to_wind_force = np.array([[0.0, -qs, 0.0], [0.0, 0.0, qs], [-qs, 0.0, 0.0]])  # (CL,CD,CY)->F_w
-    to_moment = qs * np.array([model.span_m, model.chord_m, model.span_m])
+    to_moment = qs * np.array([[model.span_m], [model.chord_m], [model.span_m]])
     c_bw = body_from_wind(state.alpha_rad, state.beta_rad)
-    r_ref = model.aero_ref_from_cg_m
+    ref_cross_c_bw = model.ref_cross @ c_bw
 
     force_wind = to_wind_force @ coefficients[:3]
-    moment = to_moment * coefficients[3:] + np.cross(r_ref, c_bw @ force_wind)
-    d_force_body = c_bw @ (to_wind_force @ per_surface[:3])                    # (3, 4)
-    d_moment_surface = to_moment[:, None] * per_surface[3:] + np.cross(r_ref, d_force_body.T).T
+    d_force_wind = to_wind_force @ per_surface[:3]                                   # (3, 4)
+    moment = to_moment[:, 0] * coefficients[3:] + ref_cross_c_bw @ force_wind
+    d_moment_surface = to_moment * per_surface[3:] + ref_cross_c_bw @ d_force_wind
 
-    thrust = np.array([state.thrust_left_n, state.thrust_right_n])
-    pitch = np.array([u[4], u[5]])
-    cp, sp = np.cos(pitch), np.sin(pitch)
+    t_left, t_right = state.thrust_left_n, state.thrust_right_n
     cy, sy = math.cos(u[6]), math.sin(u[6])
-    nozzle_force = thrust[:, None] * np.column_stack([cp * cy, cp * sy, sp])       # (2, 3)
-    d_force_pitch = thrust[:, None] * np.column_stack([-sp * cy, -sp * sy, cp])    # (2, 3)
-    d_force_yaw = thrust[:, None] * np.column_stack([-cp * sy, cp * cy, np.zeros(2)])
-    arms = model.nozzles_from_cg_m
-    moment = moment + np.cross(arms, nozzle_force).sum(axis=0)
-    d_moment_pitch = np.cross(arms, d_force_pitch).T                             # (3, 2)
-    d_moment_yaw = np.cross(arms, d_force_yaw).sum(axis=0)[:, None]               # (3, 1)
+    cl, sl, cr, sr = math.cos(u[4]), math.sin(u[4]), math.cos(u[5]), math.sin(u[5])
+    cross_left, cross_right = model.nozzle_cross
+    force_left = t_left * np.array([cl * cy, cl * sy, sl])
+    force_right = t_right * np.array([cr * cy, cr * sy, sr])
+    d_moment_pitch_left = cross_left @ (t_left * np.array([-sl * cy, -sl * sy, cl]))
+    d_moment_pitch_right = cross_right @ (t_right * np.array([-sr * cy, -sr * sy, cr]))
+    d_moment_yaw = (cross_left @ (t_left * np.array([-cl * sy, cl * cy, 0.0]))
+                    + cross_right @ (t_right * np.array([-cr * sy, cr * cy, 0.0])))
 
+    effectiveness = np.empty((3, 7))
+    effectiveness[:, :4] = d_moment_surface
+    effectiveness[:, 4] = d_moment_pitch_left
+    effectiveness[:, 5] = d_moment_pitch_right
+    effectiveness[:, 6] = d_moment_yaw
     return ModelPoint(
         coefficients=coefficients,
         force_wind_n=force_wind,
         force_wind_rate=to_wind_force @ per_rate[:3],
         body_from_wind=c_bw,
-        thrust_body_n=nozzle_force.sum(axis=0),
-        moment_nm=moment,
-        effectiveness=np.hstack([d_moment_surface, d_moment_pitch, d_moment_yaw]),
+        thrust_body_n=force_left + force_right,
+        moment_nm=moment + cross_left @ force_left + cross_right @ force_right,
+        effectiveness=effectiveness,
     )

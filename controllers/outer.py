@@ -57,12 +57,17 @@ def wrap_angle_rad(angle: float) -> float:
 
 
 def commanded_rates(state: FlightState, point: ModelPoint, command_rad: np.ndarray,
-                    gains_per_s: np.ndarray) -> np.ndarray:
+                    gains_per_s: np.ndarray, max_rate_rps: np.ndarray | None = None) -> np.ndarray:
     """[p_c, q_c, r_c] (rad/s) from eq. 27 (desired alpha, beta, mu dynamics) inverted by eq. 28.
 
-    ``command_rad`` is (alpha_c, beta_c, mu_c); the mu error is taken the short way round.
+    ``command_rad`` is (alpha_c, beta_c, mu_c); the mu error is taken the short way round. With
+    ``max_rate_rps`` the desired (alpha_dot, beta_dot, mu_dot) are clipped to +-that (not in the
+    paper: it keeps a large step from asking for rates the effectors cannot stop in time).
     """
     error = np.array([command_rad[0] - state.alpha_rad, command_rad[1] - state.beta_rad,
                       wrap_angle_rad(command_rad[2] - state.mu_rad)])
+    desired = gains_per_s * error
+    if max_rate_rps is not None:
+        desired = np.clip(desired, -max_rate_rps, max_rate_rps)
     h, c = wind_angle_dynamics(state, point)
-    return np.linalg.solve(c, gains_per_s * error - h)
+    return np.linalg.solve(c, desired - h)

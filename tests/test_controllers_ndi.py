@@ -17,13 +17,13 @@ SOURCE = "runs/step.toml"
 
 
 class StepReference:
-    """alpha_c, mu_c steps at t = 1 s (rad)."""
+    """(alpha_c, beta_c, mu_c) in rad, stepping from ``before`` to ``after`` at ``t_step_s``."""
 
-    def __init__(self, before, after):
-        self.before, self.after = before, after
+    def __init__(self, before, after, t_step_s=1.0):
+        self.before, self.after, self.t_step_s = before, after, t_step_s
 
     def at(self, t_s):
-        return self.after if t_s >= 1.0 else self.before
+        return self.after if t_s >= self.t_step_s else self.before
 
 
 @pytest.fixture(scope="module")
@@ -39,7 +39,7 @@ def test_presets_are_the_papers_gain_sets():
 
 
 def test_mapping_starts_from_the_aileron_modes_preset_and_overrides_gains():
-    params = NDIParams.from_mapping({"type": "ndi", "aileron": "constrained", "k_q": 25, "allocator": "wls",
+    params = NDIParams.from_mapping({"aileron": "constrained", "k_q": 25, "allocator": "wls",
                                      "roll_vectoring": True, "limit_set": "aircraft"}, SOURCE)
     assert (params.k_q, params.k_alpha, params.allocator, params.roll_vectoring) == (25.0, 5.0, "wls", True)
     assert params.resolved_limit_set == "aircraft"
@@ -50,11 +50,11 @@ def test_mapping_starts_from_the_aileron_modes_preset_and_overrides_gains():
     ({"k_p": "fast"}, "k_p must be a number (1/s), got str 'fast'"),
     ({"k_mu": True}, "k_mu must be a number (1/s), got bool True"),
     ({"k_r": -3.0}, "k_r must be > 0 and <= 1000 (1/s), got -3.0"),
+    ({"alpha_dot_max_dps": 0}, "alpha_dot_max_dps must be > 0 and <= inf (deg/s), got 0"),
     ({"allocator": "pseudo-inverse"}, "allocator must be one of 'daisy-chain', 'wls', got 'pseudo-inverse'"),
     ({"aileron": "free"}, "aileron must be one of 'unconstrained', 'constrained', got 'free'"),
     ({"limit_set": "x31"}, "limit_set must be one of 'paper', 'aircraft', 'paper-free-aileron', got 'x31'"),
     ({"roll_vectoring": 1}, "roll_vectoring must be true or false, got int 1"),
-    ({"type": "pid"}, "type must be 'ndi', got 'pid'"),
 ])
 def test_bad_parameters_are_one_line_errors_naming_file_and_key(mapping, expected):
     with pytest.raises(InputError) as err:
@@ -79,11 +79,9 @@ def test_commands_never_leave_the_limits(harv, allocator, roll_vectoring):
                            t_s=k / 30.0)
         cmd = controller.step(state.t_s, state)
         assert isinstance(cmd, EffectorCommands) and cmd.throttle == 1.0
-        for name, value in ((cmd.stab_left_rad, "stab"), (cmd.stab_right_rad, "stab"), (cmd.aileron_rad, "aileron"),
-                            (cmd.rudder_rad, "rudder"), (cmd.tv_pitch_rad - cmd.tv_roll_rad, "tv_pitch"),
-                            (cmd.tv_pitch_rad + cmd.tv_roll_rad, "tv_pitch"), (cmd.tv_yaw_rad, "tv_yaw")):
-            lim = getattr(limits, value)
-            assert lim.min_rad - 1e-12 <= name <= lim.max_rad + 1e-12, value
+        for value, name in _effectors(cmd):
+            lim = getattr(limits, name)
+            assert lim.min_rad - 1e-12 <= value <= lim.max_rad + 1e-12, name
         if not roll_vectoring:
             assert cmd.tv_roll_rad == 0.0 and cmd.extras["sat_tv_roll"] == 0.0
 
@@ -102,19 +100,24 @@ def test_extras_log_rates_moments_references_and_saturation(harv):
     assert all(extras[k] in (0.0, 1.0) for k in expected if k.startswith("sat_"))
 
 
-def test_wls_commands_move_at_most_one_rate_step_from_the_positions(harv):
+def _effectors(cmd):
+    """(value, limit name) of every effector the plant sees, nozzles one by one."""
+    return [(cmd.stab_left_rad, "stab"), (cmd.stab_right_rad, "stab"), (cmd.aileron_rad, "aileron"),
+            (cmd.rudder_rad, "rudder"), (cmd.tv_pitch_rad - cmd.tv_roll_rad, "tv_pitch"),
+            (cmd.tv_pitch_rad + cmd.tv_roll_rad, "tv_pitch"), (cmd.tv_yaw_rad, "tv_yaw")]
+
+
+def test_wls_commands_move_at_most_one_rate_step_from_the_previous_command(harv):
     params = NDIParams(allocator="wls", roll_vectoring=True)
-    controller = NDIController(params, harv, StepReference(*[(math.radians(60.0), 0.0, 1.5)] * 2))
+    dt = 1.0 / 120.0
+    reference = StepReference((math.radians(60.0), 0.0, 1.5), (math.radians(-10.0), 0.0, -1.5), t_step_s=dt)
+    controller = NDIController(params, harv, reference)       # full demand one way, then the other
     state = make_state(alpha_deg=20.0)
     controller.reset(state)
-    controller.step(0.0, state)
-    dt = 1.0 / 120.0
-    state = make_state(alpha_deg=20.0, t_s=dt)
-    cmd = controller.step(dt, state)
+    first = controller.step(0.0, state)
+    second = controller.step(dt, make_state(alpha_deg=20.0, t_s=dt))
     limits = harv.limit_sets[params.resolved_limit_set]
-    moves = [(cmd.stab_left_rad - state.stab_left_rad, "stab"), (cmd.rudder_rad - state.rudder_rad, "rudder"),
-             (cmd.tv_pitch_rad + cmd.tv_roll_rad - state.tv_pitch_right_rad, "tv_pitch"),
-             (cmd.tv_yaw_rad - state.tv_yaw_rad, "tv_yaw"), (cmd.aileron_rad - state.aileron_rad, "aileron")]
-    assert any(abs(m) == pytest.approx(getattr(limits, k).rate_rps * dt) for m, k in moves)  # a rate limit bites
+    moves = [(b - a, k) for (a, k), (b, _) in zip(_effectors(first), _effectors(second))]
     assert all(abs(m) <= getattr(limits, k).rate_rps * dt + 1e-12 for m, k in moves)
-    assert cmd.extras["sat_tv_pitch"] + cmd.extras["sat_stab"] + cmd.extras["sat_rudder"] > 0.0
+    assert any(abs(m) == pytest.approx(getattr(limits, k).rate_rps * dt) for m, k in moves)  # a rate limit bites
+    assert second.extras["sat_tv_pitch"] + second.extras["sat_stab"] + second.extras["sat_rudder"] > 0.0
