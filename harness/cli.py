@@ -13,7 +13,7 @@ import sys
 
 from aircraft.errors import InputError
 
-SUBCOMMAND_MODULES = ("aircraft.cli", "harness.commands", "trajectory.cli", "harness.compare")
+SUBCOMMAND_MODULES = ("aircraft.cli", "harness.commands", "trajectory.cli", "harness.compare", "harness.herbst")
 
 
 def build_parser() -> argparse.ArgumentParser:
