@@ -155,3 +155,33 @@ def test_bad_spec_is_refused_and_nothing_is_written(tmp_path, capsys, spec, expe
     err = capsys.readouterr().err
     assert expected in err and err.count("\n") == 1
     assert not (tmp_path / "out").exists()
+
+
+def _dask_workers(pid: int) -> list[int]:
+    def cmdline(k: int) -> str:
+        with open(f"/proc/{k}/cmdline", "rb") as fh:
+            return fh.read().decode(errors="replace")
+    return [k for k in _children(pid) if "spawn_main" in cmdline(k)]
+
+
+def _flying(pids: list[int]) -> list[int]:
+    """Workers that have loaded JSBSim: a run is under way there (imported only inside a run)."""
+    def has_jsbsim(k: int) -> bool:
+        try:
+            with open(f"/proc/{k}/maps") as fh:
+                return "_jsbsim" in fh.read()
+        except OSError:
+            return False
+    return [k for k in pids if has_jsbsim(k)]
+
+
+def test_a_killed_dask_worker_marks_its_run_failed(tmp_path):
+    spec = write(tmp_path, 'scenarios = ["level.toml"]\n[sweep]\ninitial.h_m = [3000.0, 4000.0]\n', 300.0)
+    proc = _start_batch(spec, tmp_path / "out", "--jobs", "2", "--executor", "dask")
+    _wait_for(lambda: _flying(_dask_workers(proc.pid)))
+    os.kill(_flying(_dask_workers(proc.pid))[0], signal.SIGKILL)
+    _, err = proc.communicate(timeout=180)
+    assert proc.returncode == 1, err
+    rows = summary(tmp_path / "out")
+    assert sorted(r["status"] for r in rows) == ["completed", "failed"]
+    assert next(r for r in rows if r["status"] == "failed")["reason"].startswith("worker died")
