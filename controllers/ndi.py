@@ -119,6 +119,7 @@ PRESETS = {
     "constrained": NDIParams(k_alpha=5.0, k_beta=5.0, k_mu=5.0, aileron="constrained"),
 }
 
+_COMMANDED = ("stab_left", "stab_right", "aileron", "rudder", "tv_pitch", "tv_yaw", "tv_roll")
 # extras: saturation flag -> allocation effectors (EFFECTORS indices) it watches
 _SATURATION = {"sat_stab": [0, 1], "sat_aileron": [2], "sat_rudder": [3], "sat_tv_pitch": [4, 5],
                "sat_tv_yaw": [6]}
@@ -131,9 +132,10 @@ class NDIController:
     command and its time. The WLS rate box is centred on the previous command, not on the
     measured positions: the actuators lag their command (first order, 30-40 rad/s), and a box
     around the position would hold them to a fraction of their rate limit.
-    Saturation flags are 1.0 when an effector rests on a bound of the box the allocator used
-    (position limits; for WLS also the rate box); ``sat_tv_roll`` when roll vectoring is on and
-    a nozzle is on a bound.
+    Extras: commanded rates, required and achieved (model) moments, the reference, every
+    command in degrees (``<effector>_cmd_deg``) and saturation flags, 1.0 when an effector is
+    commanded to a position limit (``sat_tv_pitch``: either nozzle; ``sat_tv_roll``: either
+    nozzle with roll vectoring on).
     """
 
     def __init__(self, params: NDIParams, airframe, reference: Reference):
@@ -169,15 +171,18 @@ class NDIController:
         self._previous = (t_s, result.active, result.u)
 
         u = result.u
-        at_bound = bounds.at_bound(u)
+        at_bound = self._position_bounds.at_bound(u)
         extras = {f"{axis}_cmd_dps": math.degrees(w) for axis, w in zip("pqr", rates_cmd)}
         extras.update({f"{axis}_req_nm": float(m) for axis, m in zip("lmn", moment_req)})
         extras.update({f"{axis}_ach_nm": float(m) for axis, m in zip("lmn", result.moment_nm)})
         extras.update(alpha_ref_deg=math.degrees(alpha_c), beta_ref_deg=0.0, mu_ref_deg=math.degrees(mu_c))
         extras.update({name: float(at_bound[idx].any()) for name, idx in _SATURATION.items()})
         extras["sat_tv_roll"] = float(self.params.roll_vectoring and at_bound[4:6].any())
-        return EffectorCommands(
+        command = EffectorCommands(
             stab_left_rad=float(u[0]), stab_right_rad=float(u[1]), aileron_rad=float(u[2]),
             rudder_rad=float(u[3]), tv_pitch_rad=float(0.5 * (u[4] + u[5])),
             tv_yaw_rad=float(u[6]), tv_roll_rad=float(0.5 * (u[5] - u[4])), throttle=1.0,
             extras=extras)
+        extras.update({f"{name}_cmd_deg": math.degrees(getattr(command, f"{name}_rad"))
+                       for name in _COMMANDED})
+        return command

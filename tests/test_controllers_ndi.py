@@ -94,7 +94,9 @@ def test_extras_log_rates_moments_references_and_saturation(harv):
     extras = controller.step(0.0, state).extras
     expected = {"p_cmd_dps", "q_cmd_dps", "r_cmd_dps", "l_req_nm", "m_req_nm", "n_req_nm", "l_ach_nm",
                 "m_ach_nm", "n_ach_nm", "alpha_ref_deg", "beta_ref_deg", "mu_ref_deg", "sat_stab",
-                "sat_aileron", "sat_rudder", "sat_tv_pitch", "sat_tv_yaw", "sat_tv_roll"}
+                "sat_aileron", "sat_rudder", "sat_tv_pitch", "sat_tv_yaw", "sat_tv_roll", "stab_left_cmd_deg",
+                "stab_right_cmd_deg", "aileron_cmd_deg", "rudder_cmd_deg", "tv_pitch_cmd_deg", "tv_yaw_cmd_deg",
+                "tv_roll_cmd_deg"}
     assert set(extras) == expected
     assert extras["alpha_ref_deg"] == pytest.approx(20.0) and extras["beta_ref_deg"] == 0.0
     assert all(extras[k] in (0.0, 1.0) for k in expected if k.startswith("sat_"))
@@ -120,4 +122,22 @@ def test_wls_commands_move_at_most_one_rate_step_from_the_previous_command(harv)
     moves = [(b - a, k) for (a, k), (b, _) in zip(_effectors(first), _effectors(second))]
     assert all(abs(m) <= getattr(limits, k).rate_rps * dt + 1e-12 for m, k in moves)
     assert any(abs(m) == pytest.approx(getattr(limits, k).rate_rps * dt) for m, k in moves)  # a rate limit bites
-    assert second.extras["sat_tv_pitch"] + second.extras["sat_stab"] + second.extras["sat_rudder"] > 0.0
+
+
+@pytest.mark.parametrize("allocator", ["daisy-chain", "wls"])
+def test_saturation_flags_mark_commands_on_a_position_limit(harv, allocator):
+    reference = StepReference((math.radians(80.0), 0.0, 2.5), (math.radians(80.0), 0.0, 2.5))
+    controller = NDIController(NDIParams(allocator=allocator, aileron="constrained"), harv, reference)
+    state = make_state(v_mps=60.0, alpha_deg=20.0)
+    controller.reset(state)
+    cmd = controller.step(0.0, state)
+    limits = harv.limit_sets["paper"]
+    flags = 0.0
+    for flag, value, name in (("sat_aileron", cmd.aileron_rad, "aileron"), ("sat_rudder", cmd.rudder_rad, "rudder"),
+                              ("sat_tv_yaw", cmd.tv_yaw_rad, "tv_yaw"), ("sat_stab", cmd.stab_left_rad, "stab")):
+        lim = getattr(limits, name)
+        on_limit = min(abs(value - lim.min_rad), abs(value - lim.max_rad)) < 1e-9
+        if flag != "sat_stab":           # one stabilator half on its limit is enough for the flag
+            assert cmd.extras[flag] == float(on_limit), flag
+        flags += cmd.extras[flag]
+    assert flags > 0.0                    # the demand is far beyond what the effectors make
