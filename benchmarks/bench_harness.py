@@ -1,15 +1,22 @@
 """Harness speed against bare JSBSim, in one process: f18harv trimmed at 7620 m, Mach 0.4.
 
     .venv/bin/python benchmarks/bench_harness.py [--seconds 60] [--repeat 3]
+    .venv/bin/python benchmarks/bench_harness.py --batch 40 --memory 100 1000
 
 Prints steps per second of (1) bare ``FGFDMExec.run()``, (2) the harness loop with the open-loop
 controller and logging into the preallocated array, (3) the same plus writing ``log.csv``, and the
 ratios harness/bare (goal >= 0.5). Best of ``--repeat`` runs each.
+``--batch N``: throughput of ``harv batch`` (local executor, N runs of 2 s) on 1 and on 2 processes
+(goal >= 1.8x). ``--memory N...``: peak RSS of the batch process and of the largest run process
+after batches of N runs of 1 s (memory should not grow with N).
 """
 
 from __future__ import annotations
 
 import argparse
+import contextlib
+import io
+import resource
 import tempfile
 import time
 from pathlib import Path
@@ -55,11 +62,51 @@ def harness(seconds: float, write: bool) -> float:
     return log.jsbsim_steps / elapsed
 
 
+SCENARIO = """
+[initial]
+trim = true
+mach = 0.4
+h_m = 7620.0
+[simulation]
+duration_s = {duration_s}
+[controller]
+type = "open-loop"
+"""
+
+
+def batch(n_runs: int, jobs: int, duration_s: float) -> float:
+    """Runs per second of a local batch of ``n_runs`` identical runs (differing only in seed)."""
+    from harness.batch import run_batch
+    with tempfile.TemporaryDirectory() as tmp:
+        folder = Path(tmp)
+        (folder / "level.toml").write_text(SCENARIO.format(duration_s=duration_s))
+        (folder / "spec.toml").write_text(f'scenarios = ["level.toml"]\n[sweep]\n'
+                                          f'simulation.seed = {list(range(n_runs))}\n')
+        t0 = time.perf_counter()
+        with contextlib.redirect_stdout(io.StringIO()):
+            assert run_batch(folder / "spec.toml", folder / "out", jobs=jobs) == 0
+        return n_runs / (time.perf_counter() - t0)
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--seconds", type=float, default=60.0, help="simulated seconds per run")
     ap.add_argument("--repeat", type=int, default=3)
+    ap.add_argument("--batch", type=int, metavar="N", help="measure batch throughput with N runs instead")
+    ap.add_argument("--memory", type=int, nargs="+", metavar="N", help="peak RSS after batches of N runs")
     args = ap.parse_args()
+    if args.batch or args.memory:
+        if args.batch:
+            one, two = batch(args.batch, 1, 2.0), batch(args.batch, 2, 2.0)
+            print(f"harv batch, {args.batch} runs of 2 s: 1 process {one:.2f} runs/s, 2 processes {two:.2f} runs/s,"
+                  f" speed-up {two / one:.2f}x (goal >= 1.8x)")
+        for n in args.memory or ():
+            rate = batch(n, 2, 1.0)
+            parent = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+            child = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss / 1024
+            print(f"after a batch of {n:5d} runs ({rate:.1f} runs/s): peak RSS batch process {parent:.0f} MiB, "
+                  f"largest run process {child:.0f} MiB")
+        return
     n = int(args.seconds * RATE_HZ)
     b = max(bare(n) for _ in range(args.repeat))
     h = max(harness(args.seconds, False) for _ in range(args.repeat))

@@ -118,7 +118,7 @@ def fly(adapter: JSBSimAdapter, controller: Controller, reference: Reference | N
     rows = extras_keys = None
     status, reason, steps = "completed", "", 0
     ref_at = reference.at if reference is not None else (lambda t: NAN3)
-    cmd = None
+    cmd = written = None
     run = adapter.fdm.run
     for tick in range(n_ticks + 1):
         if tick:
@@ -136,7 +136,9 @@ def fly(adapter: JSBSimAdapter, controller: Controller, reference: Reference | N
         if rows is None:
             extras_keys = tuple(cmd.extras)
             rows = np.empty((n_ticks + 1, n_base + len(extras_keys)))
-        adapter.write(cmd)
+        if cmd is not written:          # a controller may return the same commands object again
+            adapter.write(cmd)
+            written = cmd
         rows[tick, :n_base] = _row(smp, ref, cmd)
         if extras_keys:
             rows[tick, n_base:] = [cmd.extras.get(key, math.nan) for key in extras_keys]
