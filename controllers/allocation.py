@@ -176,7 +176,7 @@ class Allocation:
 
     u: np.ndarray            # EFFECTORS order, rad
     active: np.ndarray       # WLS working set over the allocation variables (zeros for daisy-chain)
-    moment_nm: np.ndarray    # (l, m + m_T, n + n_T) the model predicts at u
+    moment_nm: np.ndarray    # (l, m + m_T, n + n_T) at u by the model linearised where last solved
 
 
 def allocate(model: OnboardModel, state: FlightState, moment_req_nm: np.ndarray, bounds: Bounds,
@@ -188,7 +188,9 @@ def allocate(model: OnboardModel, state: FlightState, moment_req_nm: np.ndarray,
 
     Moment errors are weighed as angular-acceleration errors (rows scaled by 1 / I_ii) by both
     allocators. ``refinements`` re-linearisations at the solution remove the nozzles'
-    small-angle error (second order in the nozzle move; the controller uses none).
+    linearisation error (second order in the nozzle move; the controller uses none, its rate
+    box keeps the move within 0.7 deg a step). The returned moment is the linearised model's,
+    exact in the surfaces.
     """
     w_v = 1.0 / np.diag(model.inertia_kgm2)
     w_u = weights.effector_weights()
@@ -198,13 +200,15 @@ def allocate(model: OnboardModel, state: FlightState, moment_req_nm: np.ndarray,
         w_u[4] *= math.sqrt(2.0)
         lower[4], upper[4] = max(bounds.lower[4], bounds.lower[5]), min(bounds.upper[4], bounds.upper[5])
     u, point = u_lin, point_lin
-    for _ in range(refinements + 1):
-        v = moment_req_nm - point.moment_nm + point.effectiveness @ u
+    for iteration in range(refinements + 1):
+        if iteration:
+            u_lin, point = u, evaluate(model, state, u)
+        v = moment_req_nm - point.moment_nm + point.effectiveness @ u_lin
         if method == "wls":
             B = point.effectiveness if roll_vectoring else point.effectiveness @ _GANG
-            z_start = u if roll_vectoring else u[_GANG_ROWS]
+            z_start = u_lin if roll_vectoring else u_lin[_GANG_ROWS]
             if not roll_vectoring:
-                z_start[4] = 0.5 * (u[4] + u[5])
+                z_start[4] = 0.5 * (u_lin[4] + u_lin[5])
             active = np.zeros(B.shape[1], dtype=int) if active is None else active
             z, active = wls_active_set(B, v, lower, upper, w_u, w_v, weights.gamma,
                                        np.zeros(B.shape[1]), z_start, active)
@@ -213,6 +217,5 @@ def allocate(model: OnboardModel, state: FlightState, moment_req_nm: np.ndarray,
             u = daisy_chain(w_v[:, None] * point.effectiveness, w_v * v, bounds, roll_vectoring)
         else:
             raise ValueError(f"allocator {method!r}: expected one of {ALLOCATORS}")
-        point = evaluate(model, state, u)
     return Allocation(u=u, active=np.zeros(0, dtype=int) if active is None else active,
-                      moment_nm=point.moment_nm)
+                      moment_nm=point.moment_nm + point.effectiveness @ (u - u_lin))

@@ -140,7 +140,7 @@ def test_desired_acceleration_is_reproduced_when_nothing_saturates(harv, method,
     bounds = position_bounds(harv.limit_sets["paper"])
     result = allocate(model, state, moment, bounds, method, roll_vectoring, u0, point, refinements=2)
     assert not bounds.at_bound(result.u).any()
-    achieved = paper_rate_dynamics(harv, omega, result.moment_nm)
+    achieved = paper_rate_dynamics(harv, omega, evaluate(model, state, result.u).moment_nm)
     # daisy chain solves exactly; WLS trades 1 rad of deflection for 1e-3 rad/s^2 (gamma = 1e6)
     tolerance = 1e-9 if method == "daisy-chain" else 1e-4
     np.testing.assert_allclose(achieved, gains * (omega_cmd - omega), rtol=0, atol=tolerance)
