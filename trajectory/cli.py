@@ -12,7 +12,7 @@ from pathlib import Path
 
 from aircraft.errors import InputError
 
-METHODS = ("collocation",)
+METHODS = ("collocation", "steepest-descent")
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -39,7 +39,10 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                         help="collocation intervals per stage (paper 20, min-time 40)")
     herbst.add_argument("--trim-constraint", choices=("on", "off"), default=None,
                         help="pitch-trim path constraint (default: on for min-time only)")
-    herbst.add_argument("--max-iter", type=int, default=3000, help="IPOPT iteration limit")
+    herbst.add_argument("--max-iter", type=int, default=3000,
+                        help="iteration limit: IPOPT's, or per stage for steepest descent")
+    herbst.add_argument("--sd-intervals", type=int, default=100,
+                        help="steepest descent: RK4 intervals per stage (default 100)")
     herbst.add_argument("--dt-s", type=float, default=0.05, help="output time step, s")
     herbst.set_defaults(func=_herbst)
 
@@ -72,6 +75,7 @@ def _config(args: argparse.Namespace):
 def _herbst(args: argparse.Namespace) -> int:
     from aircraft.model import load_airframe
     from trajectory.herbst_solve import SolverFailure, solve_collocation
+    from trajectory.steepest_descent import DescentSettings, solve_steepest_descent
     from trajectory.reference import write_reference
 
     if args.method not in METHODS:
@@ -85,8 +89,18 @@ def _herbst(args: argparse.Namespace) -> int:
     if not 0.0 < args.dt_s <= 1.0:
         raise InputError(f"harv optimise herbst: --dt-s {args.dt_s}: expected 0 < dt <= 1")
     cfg = _config(args)
+    if args.method == "steepest-descent" and cfg.problem != "paper":
+        raise InputError("harv optimise herbst: --method steepest-descent solves --problem paper "
+                         "only (the paper's three-stage terminal-cost problem)")
+    if not 4 <= args.sd_intervals <= 2000:
+        raise InputError(f"harv optimise herbst: --sd-intervals {args.sd_intervals}: expected 4..2000")
     try:
-        table, meta, _ = solve_collocation(cfg, load_airframe(), dt_s=args.dt_s)
+        if args.method == "collocation":
+            table, meta, _ = solve_collocation(cfg, load_airframe(), dt_s=args.dt_s)
+        else:
+            settings = DescentSettings(n_intervals=args.sd_intervals,
+                                       max_iterations=args.max_iter)
+            table, meta, _ = solve_steepest_descent(cfg, load_airframe(), args.dt_s, settings)
     except SolverFailure as err:
         print(f"harv: {err}", file=sys.stderr)
         return 1

@@ -105,13 +105,20 @@ class HerbstConfig:
                 bad(key, f"= {getattr(self, key)}: speed must be positive")
 
 
-def _bounds(cfg: HerbstConfig, model: PointMassModel, limits) -> dict:
+def state_bounds(cfg: HerbstConfig, limits) -> tuple[np.ndarray, np.ndarray]:
+    """Lower and upper bounds of ``STATES`` (vector limits of eq. 3 from ``limits``)."""
     tvp, tvy = limits.tv_pitch, limits.tv_yaw
     big = 1e6
-    state_lb = [10.0, -85 * DEG, -2 * np.pi, -big, -big, cfg.h0_m,
-                cfg.alpha_bounds_deg[0] * DEG, -np.pi, tvp.min_rad, tvy.min_rad]
-    state_ub = [250.0, 85 * DEG, np.pi, big, big, 20000.0,
-                cfg.alpha_bounds_deg[1] * DEG, np.pi, tvp.max_rad, tvy.max_rad]
+    lb = [10.0, -85 * DEG, -2 * np.pi, -big, -big, cfg.h0_m,
+          cfg.alpha_bounds_deg[0] * DEG, -np.pi, tvp.min_rad, tvy.min_rad]
+    ub = [250.0, 85 * DEG, np.pi, big, big, 20000.0,
+          cfg.alpha_bounds_deg[1] * DEG, np.pi, tvp.max_rad, tvy.max_rad]
+    return np.array(lb), np.array(ub)
+
+
+def _bounds(cfg: HerbstConfig, model: PointMassModel, limits) -> dict:
+    tvp, tvy = limits.tv_pitch, limits.tv_yaw
+    state_lb, state_ub = state_bounds(cfg, limits)
     rate_max = [cfg.alpha_rate_max_dps * DEG, cfg.mu_rate_max_dps * DEG, tvp.rate_rps, tvy.rate_rps]
     path_lb, path_ub = [cfg.nz_bounds_g[0]], [cfg.nz_bounds_g[1]]
     if cfg.use_trim_constraint:
@@ -188,6 +195,21 @@ def simulated_turn(cfg: HerbstConfig, model: PointMassModel, x0: np.ndarray,
     return guesses
 
 
+def guess_stages(cfg: HerbstConfig, x0: np.ndarray) -> list[_GuessStage]:
+    """The simulated turn of each stage: paper stage 1 pulls towards gamma = 60 deg with a slight
+    left bank until v falls to its target; stage 2 banks hard left at high alpha until
+    chi = -150 deg; stage 3 unloads and rolls towards wings level until chi = -180 deg. Min-time:
+    one hard left turn at alpha 45 deg."""
+    const = lambda deg: (lambda y: deg * DEG + 0 * y[0])
+    if cfg.problem == "paper":
+        (v1, g1), (_, c2) = cfg.stage1_target, cfg.stage2_target
+        pull = lambda y: x0[IX["alpha_rad"]] + 1.0 * (g1 * DEG - y[IX["gamma_rad"]])
+        return [_GuessStage(pull, -10.0, lambda y: y[:, IX["v_mps"]] - v1, 30.0),
+                _GuessStage(const(25.0), -80.0, lambda y: y[:, IX["chi_rad"]] - c2 * DEG, 30.0),
+                _GuessStage(const(8.0), -15.0, lambda y: y[:, IX["chi_rad"]] + np.pi, 30.0)]
+    return [_GuessStage(const(45.0), -70.0, lambda y: y[:, IX["chi_rad"]] + np.pi, 60.0)]
+
+
 STATE_SCALE = [100.0, 1.0, 1.0, 1000.0, 1000.0, 1000.0, 1.0, 1.0, 0.3, 0.3]
 
 
@@ -199,24 +221,9 @@ def build(cfg: HerbstConfig, model: PointMassModel, limits) -> col.Problem:
     control_scale = [abs(v) for v in b["control_ub"]]
     path = _path(cfg, model)
     rate_cost = lambda x, u: cfg.rate_weight * ca.sumsqr(u / ca.DM(control_scale))
-    if cfg.problem == "paper":
-        v1, g1 = cfg.stage1_target
-        v2, c2 = cfg.stage2_target
-        pull = lambda gamma_c: (lambda y: x0[IX["alpha_rad"]]
-                                + 1.0 * (gamma_c - y[IX["gamma_rad"]]))
-        guesses = simulated_turn(cfg, model, x0, [
-            _GuessStage(pull(g1 * DEG), -20.0, lambda y: y[:, IX["v_mps"]] - v1, 30.0),
-            _GuessStage(lambda y: 45.0 * DEG + 0 * y[0], -80.0,
-                        lambda y: y[:, IX["chi_rad"]] - c2 * DEG, 30.0),
-            _GuessStage(lambda y: 15.0 * DEG + 0 * y[0], -40.0,
-                        lambda y: y[:, IX["chi_rad"]] + np.pi, 30.0),
-        ])
-        names = ("stage1", "stage2", "stage3")
-    else:
-        guesses = simulated_turn(cfg, model, x0, [
-            _GuessStage(lambda y: 45.0 * DEG + 0 * y[0], -70.0,
-                        lambda y: y[:, IX["chi_rad"]] + np.pi, 60.0)])
-        names = ("reversal",)
+    (v1, g1), (v2, c2) = cfg.stage1_target, cfg.stage2_target
+    guesses = simulated_turn(cfg, model, x0, guess_stages(cfg, x0))
+    names = ("stage1", "stage2", "stage3") if cfg.problem == "paper" else ("reversal",)
     phases = [col.Phase(name=name, states=STATES, controls=CONTROLS, dynamics=model.dynamics,
                         n_intervals=cfg.n_intervals, state_scale=STATE_SCALE,
                         control_scale=control_scale, guess=guess, duration_bounds_s=(0.5, 120.0),
@@ -255,8 +262,18 @@ def build(cfg: HerbstConfig, model: PointMassModel, limits) -> col.Problem:
                        ipopt_options={"ipopt.max_iter": cfg.max_iterations})
 
 
+# Section 3.3: the initial states of stages 2 and 3 (= end states of stages 1 and 2), in the
+# paper's order (v m/s, chi rad, gamma rad, p, q, r rad/s, x, y, h m). For comparison only.
+PAPER_STAGE_ENDS = [
+    dict(zip(("v_mps", "chi_rad", "gamma_rad", "p_rps", "q_rps", "r_rps", "x_m", "y_m", "h_m"),
+             values))
+    for values in ((30.0, -1.025, 1.0471, 0.033, 0.7725, -0.6907, 553.4036, -80.0302, 1324.4),
+                   (32.0, -2.6178, -0.0593, 0.3539, 0.6829, -2.6992, 511.5101, -144.514, 1384.18))
+]
+
+
 def terminal_cost(cfg: HerbstConfig, stage_ends: list[np.ndarray]) -> float:
-    """Eq. 6 with K = diag(1 per (m/s)^2, 1 per rad^2) on each stage's two target states,
+    """Eq. 6 with K = diag(1 per (m/s)^2, 1 per deg^2) on each stage's two target states,
     summed over the stages (min-time: its end conditions)."""
     if cfg.problem == "paper":
         (v1, g1), (v2, c2) = cfg.stage1_target, cfg.stage2_target
@@ -265,5 +282,6 @@ def terminal_cost(cfg: HerbstConfig, stage_ends: list[np.ndarray]) -> float:
                    (IX["v_mps"], cfg.final_speed_mps, IX["chi_rad"], -np.pi)]
     else:
         targets = [(IX["gamma_rad"], 0.0, IX["chi_rad"], -np.pi)]
-    return float(sum((x[i] - a) ** 2 + (x[j] - b) ** 2
+    weight = lambda i: 1.0 if i == IX["v_mps"] else 1.0 / DEG**2
+    return float(sum(weight(i) * (x[i] - a) ** 2 + weight(j) * (x[j] - b) ** 2
                      for x, (i, a, j, b) in zip(stage_ends, targets)))

@@ -169,6 +169,7 @@ def solve_collocation(cfg: hp.HerbstConfig, af, dt_s: float = 0.05):
                  "eq6_terminal_cost": hp.terminal_cost(cfg, ends_x)},
         "stage_durations_s": [round(p.duration_s, 4) for p in sol.phases],
         "stage_end_states": stage_end_states(ends_x, ends_u, model),
+        "paper_stage_end_states": hp.PAPER_STAGE_ENDS if cfg.problem == "paper" else None,
         "constraint_violations": constraint_report(cfg, model, limits, traj),
         "resimulation_max_abs_error": dict(zip(STATES, np.max(resim, axis=0).tolist())),
         "wall_time_s": {"total": wall, "ipopt": sol.wall_time_s},
