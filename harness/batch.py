@@ -255,6 +255,11 @@ def run_batch(spec: str | Path, out_dir: Path, jobs: int | None = None, executor
             else:
                 _run_local(todo, out_dir, jobs, finished)
         except KeyboardInterrupt:
+            for run in todo:        # runs that finished while the interrupt arrived
+                meta = runlog.read_meta(out_dir / run["id"])
+                if run["id"] not in rows and meta is not None and meta.get("status") in FINISHED:
+                    rows[run["id"]] = summary_row(run, meta)
+            write_summary(out_dir, runs, rows)
             done = sum(1 for r in rows.values() if r["status"] in FINISHED)
             print(f"harv batch: interrupted; {done} of {len(runs)} runs finished in {out_dir}; "
                   f"complete them with --resume", file=sys.stderr)
