@@ -11,11 +11,13 @@ from __future__ import annotations
 import difflib
 import math
 from dataclasses import dataclass, fields, replace
+from pathlib import Path
 from typing import Mapping, Protocol
 
 import numpy as np
 
 from aircraft.errors import InputError
+from aircraft.model import read_aero
 from controllers import inner, outer
 from controllers.allocation import ALLOCATORS, allocate, position_bounds, rate_bounds
 from controllers.onboard import OnboardModel, evaluate, positions
@@ -39,7 +41,9 @@ class NDIParams:
     """Gains (1/s), desired-rate clips (deg/s), allocator and modes of the controller.
 
     ``aileron`` "unconstrained" or "constrained" (eq. 26) chooses the paper's gain set and, unless
-    ``limit_set`` is given, the limit set: "paper-free-aileron" or "paper".
+    ``limit_set`` is given, the limit set: "paper-free-aileron" or "paper". The field defaults are
+    the "unconstrained" preset. ``model_aero`` (a path, relative to the scenario file's folder in
+    a mapping) makes the on-board model read another aerodynamics file than the plant flies.
     """
 
     k_p: float = 30.0
@@ -54,6 +58,7 @@ class NDIParams:
     roll_vectoring: bool = False
     aileron: str = "unconstrained"
     limit_set: str | None = None
+    model_aero: str | None = None   # aero XML for the on-board model instead of the plant's (mismatch)
 
     @property
     def resolved_limit_set(self) -> str:
@@ -95,6 +100,13 @@ class NDIParams:
                 raise InputError(f"{where} roll_vectoring must be true or false, "
                                  f"got {type(mapping['roll_vectoring']).__name__} {mapping['roll_vectoring']!r}")
             values["roll_vectoring"] = mapping["roll_vectoring"]
+        if "model_aero" in mapping:
+            if not isinstance(mapping["model_aero"], str):
+                raise InputError(f"{where} model_aero must be a path (string), got {mapping['model_aero']!r}")
+            path = Path(source).parent / mapping["model_aero"]
+            if not path.is_file():
+                raise InputError(f"{where} model_aero: file not found: {path}")
+            values["model_aero"] = str(path.resolve())
         return replace(PRESETS[aileron], **values)
 
 
@@ -140,7 +152,8 @@ class NDIController:
 
     def __init__(self, params: NDIParams, airframe, reference: Reference):
         self.params = params
-        self.model = OnboardModel.from_airframe(airframe)
+        aero = read_aero(params.model_aero) if params.model_aero is not None else None
+        self.model = OnboardModel.from_airframe(airframe, aero)
         self.reference = reference
         self.limits = airframe.limit_sets[params.resolved_limit_set]
         self._position_bounds = position_bounds(self.limits)

@@ -79,8 +79,10 @@ class OnboardModel:
     nozzle_cross: np.ndarray        # (2, 3, 3) skew of each nozzle arm
 
     @classmethod
-    def from_airframe(cls, airframe) -> "OnboardModel":
-        selector, variable = _parse_names(tuple(airframe.aero.names))
+    def from_airframe(cls, airframe, aero=None) -> "OnboardModel":
+        """The model of ``airframe``; ``aero`` (an AeroModel) replaces its aerodynamics."""
+        aero = airframe.aero if aero is None else aero
+        selector, variable = _parse_names(tuple(aero.names))
         r_ref = np.asarray(airframe.aero_ref_from_cg_m, dtype=float)
         nozzles = np.array([airframe.nozzle_left_from_cg_m, airframe.nozzle_right_from_cg_m], dtype=float)
         return cls(
@@ -90,7 +92,7 @@ class OnboardModel:
             inertia_kgm2=np.asarray(airframe.inertia_kgm2, dtype=float),
             aero_ref_from_cg_m=r_ref,
             nozzles_from_cg_m=nozzles,
-            aero=airframe.aero,
+            aero=aero,
             selector=selector,
             variable_mask=_variable_mask(variable, VARIABLES),
             ref_cross=_skew(r_ref),

@@ -3,10 +3,12 @@
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
 
+import aircraft
 from aircraft.errors import InputError
 from aircraft.model import load_airframe
 from controllers.ndi import NDIController, NDIParams
@@ -55,6 +57,7 @@ def test_mapping_starts_from_the_aileron_modes_preset_and_overrides_gains():
     ({"aileron": "free"}, "aileron must be one of 'unconstrained', 'constrained', got 'free'"),
     ({"limit_set": "x31"}, "limit_set must be one of 'paper', 'aircraft', 'paper-free-aileron', got 'x31'"),
     ({"roll_vectoring": 1}, "roll_vectoring must be true or false, got int 1"),
+    ({"model_aero": "no/such/aero.xml"}, "model_aero: file not found: runs/no/such/aero.xml"),
 ])
 def test_bad_parameters_are_one_line_errors_naming_file_and_key(mapping, expected):
     with pytest.raises(InputError) as err:
@@ -141,3 +144,17 @@ def test_saturation_flags_mark_commands_on_a_position_limit(harv, allocator):
             assert cmd.extras[flag] == float(on_limit), flag
         flags += cmd.extras[flag]
     assert flags > 0.0                    # the demand is far beyond what the effectors make
+
+
+def test_onboard_model_can_read_another_aero_file_than_the_plant(harv):
+    aero_dir = Path(aircraft.aircraft_dir()) / "aero"
+    params = NDIParams.from_mapping({"model_aero": "harv_polynomial.xml"}, str(aero_dir / "scenario.toml"))
+    assert params.model_aero == str((aero_dir / "harv_polynomial.xml").resolve())
+    reference = StepReference((math.radians(20.0), 0.0, 0.0), (math.radians(20.0), 0.0, 0.0))
+    mismatched = NDIController(params, harv, reference)
+    matched = NDIController(NDIParams(), harv, reference)
+    assert mismatched.model.aero.kind == "polynomial" and matched.model.aero.kind == "table"
+    state = make_state(alpha_deg=37.0)
+    for controller in (mismatched, matched):
+        controller.reset(state)
+    assert mismatched.step(0.0, state).extras["m_req_nm"] != matched.step(0.0, state).extras["m_req_nm"]
