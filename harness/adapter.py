@@ -247,7 +247,7 @@ class JSBSimAdapter:
          thr_l, thr_r, mass_slug, dsl, dsr, da, dr, tvl, tvr, tvy, fz_aero, fz_prop, h_agl_ft,
          de, dsd, tvp, tvroll, wow) = [g() for g in self._getters]
         mu, gamma, chi = kin.wind_angles(phi, theta, psi, alpha, beta)
-        x_m = (lat - self._lat0_rad) * self._north_m_per_rad     # kin.local_position_m, scales cached
+        x_m = (lat - self._lat0_rad) * self._north_m_per_rad     # flat Earth, see kin.local_radii_m
         y_m = (lon - self._lon0_rad) * self._east_m_per_rad
         mass_kg = mass_slug * SLUG_KG
         state = _new_state((t, vt_fps * FT_M, alpha, beta, mu, gamma, chi, p, q, r, x_m, y_m, h_m,

@@ -92,19 +92,12 @@ def body_velocity(v_mps: float, alpha_rad: float, beta_rad: float) -> tuple[floa
 
 
 def local_radii_m(lat0_rad: float) -> tuple[float, float]:
-    """WGS84 (meridian, prime-vertical) radii of curvature at latitude lat0, m."""
+    """WGS84 (meridian, prime-vertical) radii of curvature at latitude lat0, m. Flat-Earth
+    x north = Δlat·(meridian + h0), y east = Δlon·(prime vertical + h0)·cos lat0, for a start at
+    altitude h0, grow at the ground speed flown there (the x, y of eq. set 1)."""
     s2 = math.sin(lat0_rad) ** 2
     return (WGS84_A_M * (1.0 - WGS84_E2) / (1.0 - WGS84_E2 * s2) ** 1.5,
             WGS84_A_M / math.sqrt(1.0 - WGS84_E2 * s2))
-
-
-def local_position_m(lat_rad: float, lon_rad: float, lat0_rad: float, lon0_rad: float,
-                     h0_m: float = 0.0) -> tuple[float, float]:
-    """Flat-Earth (x north, y east) m from a start point at altitude h0: the WGS84 radii of curvature
-    there, plus h0, so that x and y grow at the ground speed flown at that altitude (eq. set 1)."""
-    meridian_m, normal_m = local_radii_m(lat0_rad)
-    return ((lat_rad - lat0_rad) * (meridian_m + h0_m),
-            (lon_rad - lon0_rad) * (normal_m + h0_m) * math.cos(lat0_rad))
 
 
 def load_factor_nz(fz_aero_n: float, fz_thrust_n: float, mass_kg: float) -> float:

@@ -75,9 +75,6 @@ class FlightLog:
         """The valid rows in logged units (degrees for angles)."""
         return self.rows[: self.n_rows] * self.scales
 
-    def column(self, name: str) -> np.ndarray:
-        return self.table()[:, self.columns.index(name)]
-
 
 def departure_reason(sample: Sample, limits: DepartureLimits) -> str | None:
     """Why this state is a departure, or None. Checks NaN, the aero-table α range, |β|, speed, ground."""

@@ -79,6 +79,17 @@ def test_local_and_dask_executors_give_identical_logs(tmp_path):
     assert [r["status"] for r in summary(tmp_path / "dask")] == ["completed", "completed"]
 
 
+def test_an_existing_dask_scheduler_gives_the_same_logs(tmp_path):
+    from distributed import LocalCluster
+    spec = write(tmp_path, 'scenarios = ["level.toml"]\n[sweep]\ncontroller.rudder_deg = [2.0]\n')
+    assert main(["batch", str(spec), "--out", str(tmp_path / "local"), "--jobs", "1"]) == 0
+    with LocalCluster(n_workers=1, threads_per_worker=1, processes=True, dashboard_address=None) as cluster:
+        assert main(["batch", str(spec), "--out", str(tmp_path / "remote"), "--executor", "dask",
+                     "--scheduler", cluster.scheduler_address]) == 0
+    assert (tmp_path / "local" / "0001-level" / "log.csv").read_bytes() == \
+        (tmp_path / "remote" / "0001-level" / "log.csv").read_bytes()
+
+
 def _children(pid: int) -> list[int]:
     kids = []
     for tid in os.listdir(f"/proc/{pid}/task"):

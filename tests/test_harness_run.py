@@ -131,6 +131,30 @@ def test_sideslip_beyond_the_limit_departs(tmp_path):
     assert abs(table[-1, columns.index("beta_deg")]) > 2.0 > np.abs(table[:-1, columns.index("beta_deg")]).max()
 
 
+def test_airspeed_below_the_floor_departs(tmp_path):
+    path = scenario(tmp_path, FREE.replace("h_m = 3000.0", "h_m = 3000.0\ngamma_deg = 60.0"))
+    meta = fly(path, tmp_path / "out", "--set", "simulation.v_min_mps=140", "--set", "controller.throttle=0")
+    assert meta["status"] == "departed" and "airspeed" in meta["reason"] and "below the floor 140 m/s" in meta["reason"]
+    col = logged(tmp_path / "out")
+    assert col["v_mps"][-1] < 140.0 <= col["v_mps"][-2]
+
+
+def test_a_non_finite_state_is_a_departure():
+    from controllers.types import FlightState
+    from harness.adapter import Sample
+    from harness.loop import DepartureLimits, departure_reason
+    limits = DepartureLimits(math.radians(-14), math.radians(90), math.radians(30), 15.0)
+    values = dict(t_s=1.0, v_mps=100.0, alpha_rad=0.1, beta_rad=0.0, mu_rad=0.0, gamma_rad=0.0, chi_rad=0.0,
+                  p_rps=0.0, q_rps=0.0, r_rps=0.0, x_m=0.0, y_m=0.0, h_m=1000.0, phi_rad=0.0, theta_rad=0.1,
+                  psi_rad=0.0, qbar_pa=6000.0, mach=0.3, thrust_left_n=1e4, thrust_right_n=1e4, mass_kg=16000.0)
+    ok = Sample(FlightState(**values), 1.0, 1000.0, 0.0, 0.0, 0.0, 0.0, 4000.0, False)
+    assert departure_reason(ok, limits) is None
+    for key in ("v_mps", "q_rps", "h_m"):
+        for bad in (math.nan, math.inf):
+            sample = ok._replace(state=FlightState(**{**values, key: bad}))
+            assert departure_reason(sample, limits) == "state is not finite (NaN or inf)"
+
+
 def test_alpha_outside_the_aero_tables_departs_at_once(tmp_path):
     meta = fly(scenario(tmp_path, FREE.replace("alpha_deg = 6.0", "alpha_deg = -20.0")), tmp_path / "out")
     assert meta["status"] == "departed" and "outside the aero tables [-14, 90]" in meta["reason"]
