@@ -50,9 +50,14 @@ def position_bounds(limits) -> Bounds:
                   np.array([getattr(limits, k).max_rad for k in _LIMIT_OF]))
 
 
-def rate_bounds(position: Bounds, limits, u_now: np.ndarray, dt_s: float) -> Bounds:
+def rate_limits(limits) -> np.ndarray:
+    """Rate limits of a limit set per effector (rad/s), EFFECTORS order."""
+    return np.array([getattr(limits, k).rate_rps for k in _LIMIT_OF])
+
+
+def rate_bounds(position: Bounds, rates_rps: np.ndarray, u_now: np.ndarray, dt_s: float) -> Bounds:
     """Position box intersected with what the rate limits allow in ``dt_s`` from ``u_now``."""
-    reach = np.array([getattr(limits, k).rate_rps for k in _LIMIT_OF]) * dt_s
+    reach = rates_rps * dt_s
     lower = np.maximum(position.lower, np.minimum(u_now - reach, position.upper))
     upper = np.minimum(position.upper, np.maximum(u_now + reach, position.lower))
     return Bounds(lower, upper)

@@ -10,10 +10,15 @@ from __future__ import annotations
 import numpy as np
 
 
+def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """a x b for 3-vectors (np.cross costs ten times as much at this size)."""
+    return np.array([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]])
+
+
 def rate_dynamics(inertia_kgm2: np.ndarray, omega_rps: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """h(x) (rad/s^2) and c(x) (1/(kg m^2)) of eq. 21-22, so that omega_dot = h + c [l, m, n]."""
     c = np.linalg.inv(inertia_kgm2)
-    return -c @ np.cross(omega_rps, inertia_kgm2 @ omega_rps), c
+    return -c @ _cross(omega_rps, inertia_kgm2 @ omega_rps), c
 
 
 def required_moments(inertia_kgm2: np.ndarray, omega_rps: np.ndarray, omega_cmd_rps: np.ndarray,
@@ -24,4 +29,4 @@ def required_moments(inertia_kgm2: np.ndarray, omega_rps: np.ndarray, omega_cmd_
     I omega_dot_d + omega x I omega, where omega_dot_d = k (omega_c - omega).
     """
     omega_dot_desired = gains_per_s * (omega_cmd_rps - omega_rps)
-    return inertia_kgm2 @ omega_dot_desired + np.cross(omega_rps, inertia_kgm2 @ omega_rps)
+    return inertia_kgm2 @ omega_dot_desired + _cross(omega_rps, inertia_kgm2 @ omega_rps)

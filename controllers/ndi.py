@@ -19,7 +19,7 @@ import numpy as np
 from aircraft.errors import InputError
 from aircraft.model import read_aero
 from controllers import inner, outer
-from controllers.allocation import ALLOCATORS, allocate, position_bounds, rate_bounds
+from controllers.allocation import ALLOCATORS, allocate, position_bounds, rate_bounds, rate_limits
 from controllers.onboard import OnboardModel, evaluate, positions
 from controllers.types import EffectorCommands, FlightState
 
@@ -132,9 +132,9 @@ PRESETS = {
 }
 
 _COMMANDED = ("stab_left", "stab_right", "aileron", "rudder", "tv_pitch", "tv_yaw", "tv_roll")
-# extras: saturation flag -> allocation effectors (EFFECTORS indices) it watches
-_SATURATION = {"sat_stab": [0, 1], "sat_aileron": [2], "sat_rudder": [3], "sat_tv_pitch": [4, 5],
-               "sat_tv_yaw": [6]}
+_EXTRA_KEYS = (("p_cmd_dps", "q_cmd_dps", "r_cmd_dps", "l_req_nm", "m_req_nm", "n_req_nm",
+                "l_ach_nm", "m_ach_nm", "n_ach_nm", "alpha_ref_deg", "beta_ref_deg", "mu_ref_deg")
+               + tuple(f"{name}_cmd_deg" for name in _COMMANDED))
 
 
 class NDIController:
@@ -157,6 +157,7 @@ class NDIController:
         self.reference = reference
         self.limits = airframe.limit_sets[params.resolved_limit_set]
         self._position_bounds = position_bounds(self.limits)
+        self._rates = rate_limits(self.limits)
         self._outer_gains = np.array([params.k_alpha, params.k_beta, params.k_mu])
         self._inner_gains = np.array([params.k_p, params.k_q, params.k_r])
         self._max_wind_rates = np.radians([params.alpha_dot_max_dps, math.inf, params.mu_dot_max_dps])
@@ -178,24 +179,22 @@ class NDIController:
         if self._previous is not None:
             t_prev, active, u_prev = self._previous
             if self.params.allocator == "wls" and t_s > t_prev:
-                bounds = rate_bounds(bounds, self.limits, u_prev, t_s - t_prev)
+                bounds = rate_bounds(bounds, self._rates, u_prev, t_s - t_prev)
         result = allocate(self.model, state, moment_req, bounds, self.params.allocator,
                           self.params.roll_vectoring, u_now, point_now, active)
         self._previous = (t_s, result.active, result.u)
 
         u = result.u
-        at_bound = self._position_bounds.at_bound(u)
-        extras = {f"{axis}_cmd_dps": math.degrees(w) for axis, w in zip("pqr", rates_cmd)}
-        extras.update({f"{axis}_req_nm": float(m) for axis, m in zip("lmn", moment_req)})
-        extras.update({f"{axis}_ach_nm": float(m) for axis, m in zip("lmn", result.moment_nm)})
-        extras.update(alpha_ref_deg=math.degrees(alpha_c), beta_ref_deg=0.0, mu_ref_deg=math.degrees(mu_c))
-        extras.update({name: float(at_bound[idx].any()) for name, idx in _SATURATION.items()})
-        extras["sat_tv_roll"] = float(self.params.roll_vectoring and at_bound[4:6].any())
-        command = EffectorCommands(
+        pitch, roll = 0.5 * (u[4] + u[5]), 0.5 * (u[5] - u[4])
+        commanded = [u[0], u[1], u[2], u[3], pitch, u[6], roll]           # _COMMANDED order
+        sl, sr, ail, rud, nl, nr, yaw = self._position_bounds.at_bound(u).tolist()
+        extras = dict(zip(_EXTRA_KEYS, np.concatenate(
+            [np.degrees(rates_cmd), moment_req, result.moment_nm,
+             np.degrees([alpha_c, 0.0, mu_c]), np.degrees(commanded)]).tolist()))
+        extras.update(sat_stab=float(sl or sr), sat_aileron=float(ail), sat_rudder=float(rud),
+                      sat_tv_pitch=float(nl or nr), sat_tv_yaw=float(yaw),
+                      sat_tv_roll=float(self.params.roll_vectoring and (nl or nr)))
+        return EffectorCommands(
             stab_left_rad=float(u[0]), stab_right_rad=float(u[1]), aileron_rad=float(u[2]),
-            rudder_rad=float(u[3]), tv_pitch_rad=float(0.5 * (u[4] + u[5])),
-            tv_yaw_rad=float(u[6]), tv_roll_rad=float(0.5 * (u[5] - u[4])), throttle=1.0,
-            extras=extras)
-        extras.update({f"{name}_cmd_deg": math.degrees(getattr(command, f"{name}_rad"))
-                       for name in _COMMANDED})
-        return command
+            rudder_rad=float(u[3]), tv_pitch_rad=float(pitch), tv_yaw_rad=float(u[6]),
+            tv_roll_rad=float(roll), throttle=1.0, extras=extras)

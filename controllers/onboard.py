@@ -173,25 +173,26 @@ def evaluate(model: OnboardModel, state: FlightState, u: np.ndarray) -> ModelPoi
     t_left, t_right = state.thrust_left_n, state.thrust_right_n
     cy, sy = math.cos(u[6]), math.sin(u[6])
     cl, sl, cr, sr = math.cos(u[4]), math.sin(u[4]), math.cos(u[5]), math.sin(u[5])
-    cross_left, cross_right = model.nozzle_cross
-    force_left = t_left * np.array([cl * cy, cl * sy, sl])
-    force_right = t_right * np.array([cr * cy, cr * sy, sr])
-    d_moment_pitch_left = cross_left @ (t_left * np.array([-sl * cy, -sl * sy, cl]))
-    d_moment_pitch_right = cross_right @ (t_right * np.array([-sr * cy, -sr * sy, cr]))
-    d_moment_yaw = (cross_left @ (t_left * np.array([-cl * sy, cl * cy, 0.0]))
-                    + cross_right @ (t_right * np.array([-cr * sy, cr * cy, 0.0])))
+    # columns: force, d force / d pitch, d force / d yaw; left nozzle then right nozzle
+    nozzle = np.array([[cl * cy, -sl * cy, -cl * sy, cr * cy, -sr * cy, -cr * sy],
+                       [cl * sy, -sl * sy, cl * cy, cr * sy, -sr * sy, cr * cy],
+                       [sl, cl, 0.0, sr, cr, 0.0]])
+    nozzle[:, :3] *= t_left
+    nozzle[:, 3:] *= t_right
+    left = model.nozzle_cross[0] @ nozzle[:, :3]           # r x (.) of the three columns
+    right = model.nozzle_cross[1] @ nozzle[:, 3:]
 
     effectiveness = np.empty((3, 7))
     effectiveness[:, :4] = d_moment_surface
-    effectiveness[:, 4] = d_moment_pitch_left
-    effectiveness[:, 5] = d_moment_pitch_right
-    effectiveness[:, 6] = d_moment_yaw
+    effectiveness[:, 4] = left[:, 1]
+    effectiveness[:, 5] = right[:, 1]
+    effectiveness[:, 6] = left[:, 2] + right[:, 2]
     return ModelPoint(
         coefficients=coefficients,
         force_wind_n=force_wind,
         force_wind_rate=to_wind_force @ per_rate[:3],
         body_from_wind=c_bw,
-        thrust_body_n=force_left + force_right,
-        moment_nm=moment + cross_left @ force_left + cross_right @ force_right,
+        thrust_body_n=nozzle[:, 0] + nozzle[:, 3],
+        moment_nm=moment + left[:, 0] + right[:, 0],
         effectiveness=effectiveness,
     )

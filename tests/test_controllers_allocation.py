@@ -12,7 +12,7 @@ from scipy.optimize import lsq_linear
 from aircraft.model import load_airframe
 from controllers import inner
 from controllers.allocation import (WLSWeights, allocate, daisy_chain, position_bounds,
-                                    rate_bounds, wls_active_set)
+                                    rate_bounds, rate_limits, wls_active_set)
 from controllers.onboard import OnboardModel, evaluate, positions
 from test_controllers_support import SmallAirframe, make_state, paper_rate_dynamics
 
@@ -44,7 +44,7 @@ def test_wls_equals_bounded_least_squares_oracle_and_respects_bounds(harv, case)
     B = point.effectiveness
     bounds = position_bounds(harv.limit_sets[("paper", "aircraft", "paper-free-aileron")[case % 3]])
     if case % 2:
-        bounds = rate_bounds(bounds, harv.limit_sets["paper"], u0, 1.0 / 30.0)
+        bounds = rate_bounds(bounds, rate_limits(harv.limit_sets["paper"]), u0, 1.0 / 30.0)
     # demands from well inside the attainable set to far outside it
     v = B @ rng.uniform(bounds.lower, bounds.upper) * rng.uniform(0.2, 3.0)
     w_u, w_v, gamma = rng.uniform(0.5, 5.0, 7), 1.0 / np.diag(harv.inertia_kgm2), 1e6
@@ -161,7 +161,7 @@ def test_wls_allocation_stays_inside_the_rate_box(harv):
     bounds = position_bounds(limits)
     solution = allocate(model, state, moment, bounds, "wls", True, u0, point).u
     start = np.clip(solution + np.radians([-2.0, 2.0, -2.0, 2.0, 1.0, -1.0, 1.0]), bounds.lower, bounds.upper)
-    box = rate_bounds(bounds, limits, start, 1.0 / 120.0)
+    box = rate_bounds(bounds, rate_limits(limits), start, 1.0 / 120.0)
     result = allocate(model, state, moment, box, "wls", True, start, evaluate(model, state, start))
     assert np.all(result.u >= box.lower) and np.all(result.u <= box.upper)
     assert np.all(np.abs(result.u - start) <= np.array([40, 40, 100, 82, 80, 80, 80]) * math.pi / 180 / 120 + 1e-15)
