@@ -31,6 +31,7 @@ import sys
 import time
 import tomllib
 import traceback
+import uuid
 from pathlib import Path
 
 from aircraft.errors import InputError
@@ -193,7 +194,8 @@ def _run_dask(todo: list[dict], out_dir: Path, jobs: int, scheduler: str | None,
                                    dashboard_address=None, silence_logs=logging.ERROR)
         client = Client(cluster)
     try:
-        futures = {client.submit(execute, run, str(out_dir), key=f"harv-{run['id']}-{os.getpid()}",
+        batch_key = uuid.uuid4().hex[:12]
+        futures = {client.submit(execute, run, str(out_dir), key=f"harv-{run['id']}-{batch_key}",
                                  pure=False, retries=0): run for run in todo}
         for future in as_completed(futures):
             run = futures[future]
@@ -237,7 +239,9 @@ def run_batch(spec: str | Path, out_dir: Path, jobs: int | None = None, executor
                                                          fh, indent=2))
     write_summary(out_dir, runs, rows)
 
+    import tqdm as tqdm_module
     from tqdm import tqdm
+    tqdm_module.tqdm.monitor_interval = 0     # no monitor thread in a process that forks
     quiet = not sys.stderr.isatty() or bool(os.environ.get("CI"))
     failures = 0
     with tqdm(total=len(todo), disable=quiet, unit="run", desc="harv batch") as bar:

@@ -41,10 +41,10 @@ def _run(args: argparse.Namespace) -> int:
         overrides["aircraft.aero"] = args.aero
     scenario = load_scenario(args.scenario, overrides)
     meta = run_scenario(scenario, Path(args.out), plots=True if args.plots else None)
-    m = meta["metrics"]
+    beta = meta["metrics"]["max_abs_beta_deg"]
     print(f"{meta['status']}{': ' + meta['reason'] if meta['reason'] else ''}; {meta['log_rows']} rows, "
-          f"{meta['jsbsim_steps']} steps in {meta['wall_time_s']:.2f} s; max |beta| {m['max_abs_beta_deg']} deg; "
-          f"wrote {os.path.join(args.out, 'log.csv')}")
+          f"{meta['jsbsim_steps']} steps in {meta['wall_time_s']:.2f} s; max |beta| "
+          f"{'n/a' if beta is None else format(beta, '.3g')} deg; wrote {os.path.join(args.out, 'log.csv')}")
     return 0
 
 
