@@ -7,9 +7,9 @@ problem ``B u = v`` with ``B`` the effectiveness at a linearisation point ``u0``
 which removes the nozzles' small-angle error.
 
 * ``daisy_chain`` -- the paper's scheme (section 4.4): surfaces first with the nozzles at zero;
-  if a stabilator half saturates the pitch vector takes the rest, if the rudder saturates the yaw
-  vector takes the rest, and (``roll_vectoring``) if the aileron saturates the differential nozzle
-  pitch takes the rest of the roll. Saturated surfaces stay at their limits.
+  a saturated surface stays at its limit and its backup joins in: the pitch vector for a
+  stabilator half, the yaw vector for the rudder and (``roll_vectoring``) the differential
+  nozzle pitch for the aileron.
 * ``wls`` -- weighted least squares with box limits, min ||W_u (u - u_p)||^2 +
   gamma ||W_v (B u - v)||^2, solved by Härkegård's active-set method (2002), warm-started from
   the previous active set.

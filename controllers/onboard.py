@@ -27,7 +27,6 @@ EFFECTORS = (
     "stab_left", "stab_right", "aileron", "rudder",
     "nozzle_pitch_left", "nozzle_pitch_right", "tv_yaw",
 )
-N_SURFACES = 4
 
 # Coefficient names are "<axis>[_<variable>]" (CD0 is the static drag), as in the data README.
 AXES = ("CL", "CD", "CY", "Cl", "Cm", "Cn")
@@ -115,14 +114,6 @@ class ModelPoint:
     @property
     def lift_n(self) -> float:
         return -float(self.force_wind_n[2])
-
-    @property
-    def drag_n(self) -> float:
-        return -float(self.force_wind_n[0])
-
-    @property
-    def side_force_n(self) -> float:
-        return float(self.force_wind_n[1])
 
 
 def body_from_wind(alpha_rad: float, beta_rad: float) -> np.ndarray:
