@@ -40,8 +40,8 @@ def _reference(path, segments, end_s):
     write_reference(path, table, {"made_by": "tests/test_controllers_closed_loop.py"})
 
 
-def _fly(tmp_path, name, segments, end_s, allocator):
-    folder = tmp_path / f"{name}-{allocator}"
+def _fly(tmp_path, name, segments, end_s, allocator, roll_vectoring=False):
+    folder = tmp_path / f"{name}-{allocator}{'-roll' if roll_vectoring else ''}"
     folder.mkdir()
     _reference(folder / "reference.csv", segments, end_s)
     gains = "\n".join(f"{k} = {v}" for k, v in STEP_GAINS.items())
@@ -59,6 +59,7 @@ rate_hz = 120.0
 type = "ndi"
 allocator = "{allocator}"
 aileron = "constrained"
+roll_vectoring = {str(roll_vectoring).lower()}
 {gains}
 [reference]
 file = "reference.csv"
@@ -99,6 +100,7 @@ def flights(tmp_path_factory):
         runs["alpha", allocator] = _fly(tmp, "alpha", alpha_segments, ALPHA_END_S, allocator)
         runs["mu", allocator] = _fly(tmp, "mu", mu_segments, MU_END_S, allocator)
     _print_table(runs)
+    runs["mu", "daisy-chain", "roll"] = _fly(tmp, "mu", mu_segments, MU_END_S, "daisy-chain", True)
     return runs
 
 
@@ -152,7 +154,8 @@ def test_mu_step_at_30_deg_alpha_keeps_sideslip_within_one_degree(flights, alloc
     assert log.beta_deg.abs().max() < 1.0
 
 
-@pytest.mark.parametrize("run", [("alpha", "daisy-chain"), ("alpha", "wls"), ("mu", "daisy-chain"), ("mu", "wls")])
+@pytest.mark.parametrize("run", [("alpha", "daisy-chain"), ("alpha", "wls"), ("mu", "daisy-chain"), ("mu", "wls"),
+                                 ("mu", "daisy-chain", "roll")])
 def test_no_command_ever_leaves_its_limits(flights, run):
     _, log = flights[run]
     limits = load_airframe().limit_sets[LIMIT_SET]
@@ -164,3 +167,12 @@ def test_no_command_ever_leaves_its_limits(flights, run):
     lim = limits.tv_pitch
     for nozzle in (log.tv_pitch_cmd_deg - log.tv_roll_cmd_deg, log.tv_pitch_cmd_deg + log.tv_roll_cmd_deg):
         assert math.degrees(lim.min_rad) - margin_deg <= nozzle.min() <= nozzle.max() <= math.degrees(lim.max_rad) + margin_deg
+
+
+def test_roll_vectoring_in_flight_only_when_the_aileron_saturates(flights):
+    meta, log = flights["mu", "daisy-chain", "roll"]
+    assert meta["status"] == "completed", meta["reason"]
+    rolling = log.tv_roll_cmd_deg.abs() > 1e-9
+    assert log.tv_roll_cmd_deg.abs().max() > 5.0              # the nozzles do roll the aircraft
+    assert (log.sat_aileron[rolling] == 1.0).all()           # and only with the aileron on its limit
+    assert log.beta_deg.abs().max() < 1.0
