@@ -159,7 +159,7 @@ def test_mu_step_at_30_deg_alpha_keeps_sideslip_within_one_degree(flights, alloc
 def test_no_command_ever_leaves_its_limits(flights, run):
     _, log = flights[run]
     limits = load_airframe().limit_sets[LIMIT_SET]
-    margin_deg = 1e-9
+    margin_deg = 1e-6        # log.csv keeps 9 significant digits; a nozzle adds two logged columns
     for name, limit in COMMANDS.items():
         lim = getattr(limits, limit)
         assert log[f"{name}_cmd_deg"].min() >= math.degrees(lim.min_rad) - margin_deg, name
