@@ -5,10 +5,9 @@ import pytest
 
 from aircraft.errors import InputError
 from aircraft.model import load_airframe
-from trajectory import collocation as col
 from trajectory import herbst_problems as hp
 from trajectory.herbst_model import IX, PointMassModel
-from trajectory.herbst_solve import constraint_report, sample_collocation, solve_collocation
+from trajectory.herbst_solve import solve_collocation
 
 DEG = np.pi / 180.0
 

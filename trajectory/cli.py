@@ -53,21 +53,21 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 
 def _config(args: argparse.Namespace):
+    from dataclasses import replace
+
     from trajectory.herbst_problems import HerbstConfig
 
     overrides = {"h0_m": args.h0_m, "v0_mps": args.v0_mps, "max_iterations": args.max_iter}
-    if args.final_speed_mps is not None:
-        overrides["final_speed_mps"] = args.final_speed_mps
-    if args.min_end_speed_mps is not None:
-        overrides["min_end_speed_mps"] = args.min_end_speed_mps
-    if args.intervals is not None:
-        overrides["n_intervals"] = args.intervals
+    for key, value in (("final_speed_mps", args.final_speed_mps),
+                       ("min_end_speed_mps", args.min_end_speed_mps),
+                       ("n_intervals", args.intervals)):
+        if value is not None:
+            overrides[key] = value
     if args.trim_constraint is not None:
         overrides["trim_constraint"] = args.trim_constraint == "on"
     cfg = HerbstConfig.for_problem(args.problem, **overrides)
     if args.alpha_max_deg is not None:
-        cfg = HerbstConfig.for_problem(
-            args.problem, **overrides, alpha_bounds_deg=(cfg.alpha_bounds_deg[0], args.alpha_max_deg))
+        cfg = replace(cfg, alpha_bounds_deg=(cfg.alpha_bounds_deg[0], args.alpha_max_deg))
     cfg.validate("harv optimise herbst")
     return cfg
 

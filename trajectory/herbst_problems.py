@@ -5,8 +5,8 @@ stage 2 at (v, chi) = (32 m/s, -150 deg), stage 3 at (v, chi) = (``final_speed_m
 every target a hard constraint (the terminal cost of eq. 6 is then zero), states continuous across
 the stage joins. With the targets hard, the free stage durations are fixed by minimising the total
 time plus the integral of the squared control rates, each normalised by its bound (weight
-``rate_weight`` = 1 s per unit: without it the minimum-time stages pitch to alpha = 90 deg and
-dive; with it the rates stay smooth for the tracking controller). Added to the paper's targets:
+``rate_weight`` = 1 s per unit; at 0.001 the stages pitch to alpha = 90 deg and stage 3 ends in
+an 80 deg dive, at 1 the rates stay moderate for the tracking controller). Added to the paper's targets:
 stage 3 ends level (gamma = 0), so the tracking run ends in steady flight.
 Default final speed 60 m/s: the manoeuvre should end accelerating out of the turn (section 3.1);
 60 m/s is about twice the stage-2 speed, reached in a few seconds at full afterburner.

@@ -104,7 +104,8 @@ def constraint_report(cfg: hp.HerbstConfig, model: PointMassModel, limits,
                               IX["tv_yaw_rad"]]], traj.t_s, axis=0)
     stab = d["stab_trim_rad"]
     lo, hi = model.stab_limits_rad
-    untrimmable = (d["trim_margin_lo"] < -1e-6) | (d["trim_margin_hi"] < -1e-6)
+    # untrimmable: short of the balance by more than 0.1 % of m g c-bar (solver tolerance aside)
+    untrimmable = (d["trim_margin_lo"] < -1e-3) | (d["trim_margin_hi"] < -1e-3)
     return {
         "eq3_tv_pitch_rad": over(x[:, IX["tv_pitch_rad"]], tvp.min_rad, tvp.max_rad),
         "eq3_tv_yaw_rad": over(x[:, IX["tv_yaw_rad"]], tvy.min_rad, tvy.max_rad),

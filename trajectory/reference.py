@@ -87,10 +87,6 @@ class ReferenceTable:
         return tuple(math.radians(float(np.interp(t_s, t, self.data[name])))
                      for name in ("alpha_deg", "beta_deg", "mu_deg"))
 
-    def column_at(self, name: str, t_s: float) -> float:
-        """Any column at ``t_s`` (linear interpolation, held at the ends)."""
-        return float(np.interp(t_s, self.time_s, self.data[name]))
-
 
 def read_reference(path: str | os.PathLike) -> ReferenceTable:
     """Read and validate a reference CSV; InputError (naming the file) if it is unusable."""

@@ -27,7 +27,7 @@ import casadi as ca
 import numpy as np
 
 from trajectory import herbst_problems as hp
-from trajectory.herbst_model import CONTROLS, IX, STATES, PointMassModel
+from trajectory.herbst_model import IX, STATES, PointMassModel
 from trajectory.herbst_solve import Trajectory
 
 DEG = np.pi / 180.0
