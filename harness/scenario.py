@@ -282,6 +282,8 @@ def load_scenario(path: str | Path, overrides: Mapping[str, Any] | None = None,
             raise InputError(f"{path}: [aircraft] limit_set: {resolved['aircraft']['limit_set']!r} differs from "
                              f"the ndi controller's {wanted!r}; set [controller] limit_set or aileron to match")
         resolved["aircraft"]["limit_set"] = wanted
+    if getattr(params, "table_file", None) is not None:
+        resolved["controller"]["table"] = params.table_file
 
     def paths_as_str(section: dict) -> dict:
         return {k: (str(v) if isinstance(v, Path) else v) for k, v in section.items()}
