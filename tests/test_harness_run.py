@@ -164,14 +164,16 @@ def test_alpha_outside_the_aero_tables_departs_at_once(tmp_path):
 
 def test_swapped_aero_file_is_flown_and_hashed(tmp_path):
     path = scenario(tmp_path, FREE)
+    shipped = REPO / "aircraft" / "f18harv" / "f18harv.xml"
+    before = shipped.read_bytes()
     fly(path, tmp_path / "tables")
     meta = fly(path, tmp_path / "poly", "--aero", str(POLY_AERO))
+    assert shipped.read_bytes() == before                     # the shipped aircraft is not edited
     assert meta["aircraft"]["aero_file"] == str(POLY_AERO)
     assert meta["aircraft"]["files_sha256"][str(POLY_AERO)] == hashlib.sha256(POLY_AERO.read_bytes()).hexdigest()
     a, b = logged(tmp_path / "tables"), logged(tmp_path / "poly")
     # a polynomial fit of the same tables: close, but another model
     assert 0.0 < np.abs(a["alpha_deg"] - b["alpha_deg"]).max() < 2.0
-    assert not (REPO / "aircraft" / "f18harv" / "aero" / "harv_tables.xml").read_text().count("harv_polynomial")
 
 
 def test_plot_draws_the_paper_figures(tmp_path):
