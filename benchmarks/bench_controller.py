@@ -1,11 +1,12 @@
 """Dynamic-inversion controller speed against bare JSBSim, in one process: f18harv trimmed at
 7620 m, Mach 0.4, tracking an alpha step 11 -> 30 deg (so the allocators work saturated and not).
 
-    .venv/bin/python benchmarks/bench_controller.py [--seconds 20] [--repeat 3]
+    .venv/bin/python benchmarks/bench_controller.py [--seconds 20] [--repeat 3] [--every 1]
 
 Prints, best of ``--repeat`` runs: steps per second of bare ``FGFDMExec.run()``; of the harness
 loop with the DI controller and logging (daisy chain and WLS, with and without roll vectoring),
 the ratio closed loop / bare (goal >= 1/3 with WLS) and the controller's own cost per step (us).
+``--every K`` calls the controller every K-th JSBSim step (the harness's controller_every).
 """
 
 from __future__ import annotations
@@ -72,14 +73,14 @@ def bare(n_steps: int) -> float:
     return n_steps / (time.perf_counter() - t0)
 
 
-def closed_loop(params: NDIParams, reference, seconds: float, airframe) -> tuple[float, float]:
+def closed_loop(params: NDIParams, reference, seconds: float, airframe, every: int) -> tuple[float, float]:
     """(JSBSim steps per second of the whole loop, controller microseconds per step)."""
     adapter = _trimmed(params.resolved_limit_set)
     lo, hi = airframe.aero.alpha_range_deg
     limits = DepartureLimits(math.radians(lo), math.radians(hi), math.radians(30.0), 15.0)
     controller = TimedController(NDIController(params, airframe, reference))
     t0 = time.perf_counter()
-    log = fly(adapter, controller, reference, LoopConfig(seconds, 1, limits))
+    log = fly(adapter, controller, reference, LoopConfig(seconds, every, limits))
     elapsed = time.perf_counter() - t0
     assert log.status == "completed", log.reason
     return log.jsbsim_steps / elapsed, 1e6 * controller.seconds / controller.calls
@@ -89,18 +90,19 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--seconds", type=float, default=20.0, help="simulated seconds per run")
     ap.add_argument("--repeat", type=int, default=3)
+    ap.add_argument("--every", type=int, default=1, help="controller every K-th JSBSim step")
     args = ap.parse_args()
     airframe = load_airframe()
     n = int(args.seconds * RATE_HZ)
     b = max(bare(n) for _ in range(args.repeat))
-    print(f"{n} steps of f18harv at {RATE_HZ:g} Hz, best of {args.repeat}")
+    print(f"{n} steps of f18harv at {RATE_HZ:g} Hz, controller every {args.every}, best of {args.repeat}")
     print(f"bare JSBSim                                 {b:8.0f} steps/s")
     with tempfile.TemporaryDirectory() as tmp:
         reference = _reference(Path(tmp), args.seconds)
         for allocator in ("daisy-chain", "wls"):
             for roll in (False, True):
                 params = NDIParams(allocator=allocator, roll_vectoring=roll, aileron="constrained", **GAINS)
-                rate, cost = max(closed_loop(params, reference, args.seconds, airframe)
+                rate, cost = max(closed_loop(params, reference, args.seconds, airframe, args.every)
                                  for _ in range(args.repeat))
                 label = f"DI + {allocator}{' + roll vectoring' if roll else ''} + log"
                 print(f"{label:42s}  {rate:8.0f} steps/s   ratio {rate / b:.3f}   controller {cost:6.0f} us/step")
