@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import contextlib
 import math
+import operator
 import os
 import sys
 import dataclasses
@@ -245,7 +246,7 @@ class JSBSimAdapter:
         """The current state as the controller and the log see it."""
         (t, vt_fps, alpha, beta, p, q, r, lat, lon, h_m, phi, theta, psi, qbar_psf, mach,
          thr_l, thr_r, mass_slug, dsl, dsr, da, dr, tvl, tvr, tvy, fz_aero, fz_prop, h_agl_ft,
-         de, dsd, tvp, tvroll, wow) = [g() for g in self._getters]
+         de, dsd, tvp, tvroll, wow) = map(operator.call, self._getters)
         mu, gamma, chi = kin.wind_angles(phi, theta, psi, alpha, beta)
         x_m = (lat - self._lat0_rad) * self._north_m_per_rad     # flat Earth, see kin.local_radii_m
         y_m = (lon - self._lon0_rad) * self._east_m_per_rad
