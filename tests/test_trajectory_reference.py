@@ -92,3 +92,11 @@ def test_cli_writes_a_readable_reference_with_its_record(tmp_path):
     assert ref.duration_s == pytest.approx(meta["cost"]["final_time_s"])
     assert any(p.endswith("f18harv.xml") for p in meta["model_files"])
     assert [c for c in pd.read_csv(out).columns] == list(COLUMNS)
+
+
+def test_cli_steepest_descent_refuses_the_min_time_problem(tmp_path, capsys):
+    out = tmp_path / "ref.csv"
+    assert main(["optimise", "herbst", "--method", "steepest-descent", "--problem", "min-time",
+                 "--out", str(out)]) == 2
+    assert "paper only" in capsys.readouterr().err
+    assert not out.exists()
