@@ -2,13 +2,16 @@
 
     .venv/bin/python benchmarks/bench_harness.py [--seconds 60] [--repeat 3]
     .venv/bin/python benchmarks/bench_harness.py --batch 40 --memory 100 1000
+    .venv/bin/python benchmarks/bench_harness.py --dask-memory 100 1000
 
 Prints steps per second of (1) bare ``FGFDMExec.run()``, (2) the harness loop with the open-loop
 controller and logging into the preallocated array, (3) the same plus writing ``log.csv``, and the
-ratios harness/bare (goal >= 0.5). Best of ``--repeat`` runs each.
+ratios harness/bare (goal >= 0.5), and (4) the harness with the DI controller (``controllers.ndi``)
+tracking the paper's reference for 10 s. Best of ``--repeat`` runs each.
 ``--batch N``: throughput of ``harv batch`` (local executor, N runs of 2 s) on 1 and on 2 processes
 (goal >= 1.8x). ``--memory N...``: peak RSS of the batch process and of the largest run process
-after batches of N runs of 1 s (memory should not grow with N).
+after batches of N runs of 1 s (memory should not grow with N); ``--dask-memory N...`` the same
+for one long-lived Dask worker that flies run after run.
 """
 
 from __future__ import annotations
@@ -88,13 +91,62 @@ def batch(n_runs: int, jobs: int, duration_s: float) -> float:
         return n_runs / (time.perf_counter() - t0)
 
 
+def harness_ndi(seconds: float) -> float:
+    """The DI controller tracking the paper's collocation reference from its start (v 100 m/s)."""
+    from controllers.ndi import NDIController, NDIParams
+    from harness.adapter import InitialCondition
+    from trajectory.reference import read_reference
+    params = NDIParams.from_mapping({}, "benchmark")
+    adapter = JSBSimAdapter(aircraft.jsbsim_root(), "f18harv", RATE_HZ, params.resolved_limit_set)
+    reference = read_reference(Path(__file__).resolve().parent.parent / "runs" / "optimise" / "paper-collocation.csv")
+    alpha0, _, _ = reference.at(0.0)
+    adapter.set_initial(InitialCondition(v_mps=100.0, h_m=1000.0, alpha_rad=alpha0))
+    airframe = load_airframe()
+    lo, hi = airframe.aero.alpha_range_deg
+    limits = DepartureLimits(lo / 57.29577951308232, hi / 57.29577951308232, 0.5236, 15.0)
+    t0 = time.perf_counter()
+    log = fly(adapter, NDIController(params, airframe, reference), reference, LoopConfig(seconds, 1, limits))
+    return log.jsbsim_steps / (time.perf_counter() - t0)
+
+
+def _worker_peak_rss_mib() -> float:
+    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+
+
+def dask_memory(counts: list[int]) -> None:
+    """Peak RSS of one long-lived Dask worker after ``counts`` runs of 1 s (``harness.batch.execute``)."""
+    import logging
+
+    from distributed import Client, LocalCluster
+
+    from harness.batch import execute
+    with tempfile.TemporaryDirectory() as tmp, \
+            LocalCluster(n_workers=1, threads_per_worker=1, processes=True, dashboard_address=None,
+                         silence_logs=logging.ERROR) as cluster, Client(cluster) as client:
+        (Path(tmp) / "level.toml").write_text(SCENARIO.format(duration_s=1.0))
+        done = 0
+        for n in counts:
+            futures = [client.submit(execute, {"id": f"{i:05d}", "scenario": str(Path(tmp) / "level.toml"),
+                                               "overrides": {}, "override_base": tmp}, str(Path(tmp) / "out"),
+                                     pure=False) for i in range(done, n)]
+            client.gather(futures)
+            done = n
+            rss = list(client.run(_worker_peak_rss_mib).values())[0]
+            print(f"dask worker after {n:5d} runs: peak RSS {rss:.1f} MiB")
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--seconds", type=float, default=60.0, help="simulated seconds per run")
     ap.add_argument("--repeat", type=int, default=3)
     ap.add_argument("--batch", type=int, metavar="N", help="measure batch throughput with N runs instead")
     ap.add_argument("--memory", type=int, nargs="+", metavar="N", help="peak RSS after batches of N runs")
+    ap.add_argument("--dask-memory", type=int, nargs="+", metavar="N",
+                    help="peak RSS of one Dask worker after N runs (cumulative)")
     args = ap.parse_args()
+    if args.dask_memory:
+        dask_memory(args.dask_memory)
+        return
     if args.batch or args.memory:
         if args.batch:
             one, two = batch(args.batch, 1, 2.0), batch(args.batch, 2, 2.0)
@@ -115,6 +167,8 @@ def main() -> None:
     print(f"bare JSBSim                 {b:10.0f} steps/s")
     print(f"harness, open loop + log    {h:10.0f} steps/s   ratio {h / b:.2f}")
     print(f"  ... and writing log.csv   {hw:10.0f} steps/s   ratio {hw / b:.2f}   (goal >= 0.5)")
+    d = max(harness_ndi(min(args.seconds, 10.0)) for _ in range(args.repeat))
+    print(f"harness, DI controller + log{d:10.0f} steps/s   ratio {d / b:.2f}   (10 s of the Herbst reference)")
 
 
 if __name__ == "__main__":
