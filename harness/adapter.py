@@ -145,7 +145,8 @@ def _stdout_silenced():
 class JSBSimAdapter:
     """A loaded JSBSim aircraft stepped at a fixed rate, seen through typed state and commands."""
 
-    def __init__(self, root: str | os.PathLike, name: str, rate_hz: float, limit_set: str = "paper"):
+    def __init__(self, root: str | os.PathLike, name: str, rate_hz: float, limit_set: str = "paper",
+                 ground_h_m: float = 0.0):
         _silence_jsbsim()
         self.fdm = jsbsim.FGFDMExec(str(Path(root)), None)
         self.fdm.set_debug_level(0)
@@ -162,18 +163,20 @@ class JSBSimAdapter:
         self.fdm["fcs/limit-set"] = LIMIT_SET_INDEX[limit_set]
         self._lat0_rad = 0.0
         self._lon0_rad = 0.0
-        self._place(0.0)
+        self._ground_h_m = ground_h_m
+        self._place(max(0.0, ground_h_m))
 
     # --- initial conditions ---------------------------------------------------------------
 
     def _place(self, h_m: float) -> None:
-        """Start point (lat 0, lon 0, altitude h) and the flat-Earth scales of x and y there."""
+        """Start point (lat 0, lon 0, altitude h above sea level, the ground at ``ground_h_m``) and
+        the flat-Earth scales of x and y there."""
         meridian_m, normal_m = kin.local_radii_m(self._lat0_rad)
         self._north_m_per_rad = meridian_m + h_m
         self._east_m_per_rad = (normal_m + h_m) * math.cos(self._lat0_rad)
         self.fdm["ic/lat-geod-rad"] = self._lat0_rad
         self.fdm["ic/long-gc-rad"] = self._lon0_rad
-        self.fdm["ic/terrain-elevation-ft"] = 0.0
+        self.fdm["ic/terrain-elevation-ft"] = self._ground_h_m / FT_M
         self.fdm["ic/h-sl-ft"] = h_m / FT_M
 
     def speed_of_sound_mps(self, h_m: float) -> float:

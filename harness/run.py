@@ -75,7 +75,7 @@ def run_scenario(sc: Scenario, out_dir: str | Path, plots: bool | None = None) -
         if sc.aircraft.aero is not None:
             from aircraft.swap import aero_override_root
             jsb_root = aero_override_root(sc.aircraft.aero, Path(work), name=sc.aircraft.name, root=root)
-        adapter = JSBSimAdapter(jsb_root, sc.aircraft.name, sim.rate_hz, sc.aircraft.limit_set)
+        adapter = JSBSimAdapter(jsb_root, sc.aircraft.name, sim.rate_hz, sc.aircraft.limit_set, sim.ground_h_m)
         _initialise(adapter, sc)
         initial_throttle = adapter.throttle
         controller = make_controller(sc, airframe, reference, initial_throttle)

@@ -1,7 +1,8 @@
 """A scenario file (TOML) read into dataclasses, validated at the edge.
 
 Sections: ``[aircraft]`` (root, name, aero, limit_set), ``[initial]`` (flight condition or
-``trim = true``), ``[simulation]`` (duration_s, rate_hz, controller_every, seed, departure limits),
+``trim = true``), ``[simulation]`` (duration_s, rate_hz, controller_every, seed, departure limits
+and the ground's altitude),
 ``[controller]`` (``type`` and that controller's parameters), ``[reference]`` (file),
 ``[output]`` (plots). Every problem is one ``InputError`` line naming the file, the key and what
 was expected. Relative paths are relative to the scenario file (to the working folder for
@@ -75,6 +76,7 @@ SCHEMA: dict[str, dict[str, Key]] = {
         "seed": Key("int", 0, lo=0, hi=2**63 - 1),
         "v_min_mps": Key("float", 15.0, lo=0.0, hi=1000.0),
         "beta_max_deg": Key("float", 30.0, lo=0.0, hi=90.0),
+        "ground_h_m": Key("float", 0.0, lo=-5000.0, hi=20000.0),
     },
     "controller": {
         "type": Key("choice", "open-loop", choices=CONTROLLER_TYPES),
@@ -127,6 +129,7 @@ class SimulationConfig:
     seed: int
     v_min_mps: float
     beta_max_deg: float
+    ground_h_m: float       # altitude of the ground (JSBSim's terrain); the flight ends below it
 
 
 @dataclass(frozen=True)
@@ -267,6 +270,9 @@ def load_scenario(path: str | Path, overrides: Mapping[str, Any] | None = None,
     if (ini["v_mps"] is None) == (ini["mach"] is None):
         raise InputError(f"{path}: [initial] v_mps: expected exactly one of v_mps or mach")
     sim = resolved["simulation"]
+    if ini["h_m"] <= sim["ground_h_m"]:
+        raise InputError(f"{path}: [initial] h_m: expected above the ground, [simulation] ground_h_m = "
+                         f"{sim['ground_h_m']:g} m, got {ini['h_m']:g}")
     if sim["controller_every"] / sim["rate_hz"] > sim["duration_s"] and sim["duration_s"] > 0:
         raise InputError(f"{path}: [simulation] controller_every: expected a controller period "
                          f"no longer than duration_s")

@@ -122,6 +122,16 @@ def test_flight_into_the_ground_departs_and_keeps_the_partial_log(tmp_path):
     assert meta["log_rows"] == table.shape[0]
 
 
+def test_the_ground_can_be_put_below_a_sea_level_start(tmp_path):
+    path = scenario(tmp_path, FREE.replace("h_m = 3000.0", "h_m = 0.0\ngamma_deg = -5.0"))
+    meta = fly(path, tmp_path / "out", "--set", "simulation.ground_h_m=-200")
+    assert meta["status"] == "completed"
+    assert logged(tmp_path / "out")["h_m"][-1] < -20.0                    # below sea level, above the ground
+    meta = fly(path, tmp_path / "high", "--set", "simulation.ground_h_m=-20", "--set", "initial.h_m=0.0")
+    assert meta["status"] == "departed" and "ground contact" in meta["reason"]
+    assert logged(tmp_path / "high")["h_m"][-1] < -20.0 < logged(tmp_path / "high")["h_m"][-2]
+
+
 def test_sideslip_beyond_the_limit_departs(tmp_path):
     path = scenario(tmp_path, FREE)
     meta = fly(path, tmp_path / "out", "--set", "controller.rudder_deg=-25", "--set",
