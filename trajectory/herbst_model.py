@@ -52,7 +52,7 @@ import casadi as ca
 import numpy as np
 
 from trajectory.atmosphere import G0_MPS2, SmoothAtmosphere
-from trajectory.tables import linear_fit_error_1d, linear_fit_error_2d, spline_1d, spline_2d
+from trajectory.tables import linear_fit_error_2d, spline_1d, spline_2d
 
 STATES = ("v_mps", "gamma_rad", "chi_rad", "x_m", "y_m", "h_m",
           "alpha_rad", "mu_rad", "tv_pitch_rad", "tv_yaw_rad")
@@ -107,19 +107,14 @@ class PointMassModel:
             n_engines=int(eng.n_engines), atmosphere=SmoothAtmosphere(-2000.0, 20000.0, 250.0),
             files=dict(af.files),
         )
-        fine = np.linspace(alpha[0], alpha[-1], 1041)
-        true = np.asarray(aero.coefficients(fine))
-        fit = {
-            "CL_max_abs": float(np.max(np.abs(np.asarray(model.cl(fine[None])).ravel()
-                                              - true[:, col["CL"]]))),
-            "CD0_max_abs": float(np.max(np.abs(np.asarray(model.cd(fine[None])).ravel()
-                                               - true[:, col["CD0"]]))),
-            "Cm_max_abs": float(linear_fit_error_1d(model.cm, alpha, cm_y)[0])
-            if aero.kind == "table" else float("nan"),
-            "thrust_lbf_max_abs": linear_fit_error_2d(model.thrust_lbf, eng.alt_ft, eng.mach,
-                                                      eng.table_lbf),
-            **{f"atmosphere_{k}": v for k, v in model.atmosphere.fit_error().items()},
-        }
+        fine = np.linspace(alpha[0], alpha[-1], 1041)     # 0.1 deg
+        true = np.asarray(aero.coefficients(fine))          # what JSBSim interpolates
+        spline = lambda f: np.asarray(f(fine[None])).reshape(-1, fine.size)[0]
+        fit = {f"{name}_max_abs": float(np.max(np.abs(spline(f) - true[:, col[name]])))
+               for name, f in (("CL", model.cl), ("CD0", model.cd), ("Cm", model.cm))}
+        fit["thrust_lbf_max_abs"] = linear_fit_error_2d(model.thrust_lbf, eng.alt_ft, eng.mach,
+                                                        eng.table_lbf)
+        fit.update({f"atmosphere_{k}": v for k, v in model.atmosphere.fit_error().items()})
         object.__setattr__(model, "fit_error", fit)
         return model
 

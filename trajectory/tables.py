@@ -4,7 +4,7 @@ The aircraft tables are interpolated linearly by JSBSim; IPOPT needs continuous 
 optimiser uses cubic B-splines through the same breakpoints (CasADi ``interpolant('bspline')``,
 exact at the breakpoints). CasADi's B-spline returns 0 outside its grid, so each grid is padded by
 one linearly extrapolated breakpoint at both ends (the end slope is held for one more step).
-``linear_fit_error`` measures the spline against the linear interpolation of the table.
+``linear_fit_error_2d`` measures a 2-D spline against the bilinear interpolation of its table.
 """
 
 from __future__ import annotations
@@ -40,16 +40,6 @@ def spline_2d(name: str, x1, x2, z) -> ca.Function:
     x1p, zp = _pad(x1, z, 0)
     x2p, zp = _pad(x2, zp, 1)
     return ca.interpolant(name, "bspline", [x1p, x2p], zp.ravel(order="F"))
-
-
-def linear_fit_error_1d(spline: ca.Function, x, y, n_per_interval: int = 20) -> np.ndarray:
-    """Largest |spline - linear interpolation| per output column on the table's range."""
-    x = np.asarray(x, dtype=float)
-    y = np.asarray(y, dtype=float).reshape(len(x), -1)
-    xs = np.linspace(x[0], x[-1], (len(x) - 1) * n_per_interval + 1)
-    fit = np.asarray(spline(xs.reshape(1, -1))).reshape(y.shape[1], -1).T
-    lin = np.column_stack([np.interp(xs, x, y[:, j]) for j in range(y.shape[1])])
-    return np.max(np.abs(fit - lin), axis=0)
 
 
 def linear_fit_error_2d(spline: ca.Function, x1, x2, z, n_per_interval: int = 10) -> float:
