@@ -222,3 +222,14 @@ def test_ndi_controller_tracks_the_reference_table_and_logs_its_outputs(tmp_path
         math.sqrt(np.mean((col["alpha_deg"] - col["alpha_ref_deg"]) ** 2)), rel=1e-6)
     assert meta["metrics"]["rms_mu_error_deg"] is not None
     assert col["throttle_cmd"] == pytest.approx(1.0)                           # paper's assumption 4
+
+
+def test_aircraft_root_and_name_select_another_jsbsim_root(tmp_path):
+    import shutil
+    shutil.copytree(REPO / "aircraft" / "f18harv", tmp_path / "jsb" / "aircraft" / "f18harv")
+    text = f'[aircraft]\nroot = "{tmp_path / "jsb"}"\nname = "f18harv"\n' + FREE
+    meta = fly(scenario(tmp_path, text), tmp_path / "out")
+    assert meta["aircraft"]["root"] == str(tmp_path / "jsb")
+    assert all(path.startswith(str(tmp_path / "jsb")) for path in meta["aircraft"]["files_sha256"])
+    fly(scenario(tmp_path, FREE, "shipped.toml"), tmp_path / "shipped")
+    assert (tmp_path / "out" / "log.csv").read_bytes() == (tmp_path / "shipped" / "log.csv").read_bytes()
