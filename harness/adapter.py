@@ -115,6 +115,9 @@ _PILOT_ZERO = tuple((p, 0.0) for p in ("fcs/elevator-cmd-norm", "fcs/pitch-trim-
                                        "fcs/aileron-cmd-norm", "fcs/rudder-cmd-norm"))
 
 
+_DONT_RUN_IC = 2   # FGFDMExec::ResetToInitialConditions flag: reset the models, no run_ic yet
+
+
 class ICMismatchError(RuntimeError):
     """JSBSim's state after run_ic differs from the requested initial condition."""
 
@@ -160,7 +163,8 @@ class JSBSimAdapter:
             raise RuntimeError(f"aircraft {name!r} lacks JSBSim properties: {', '.join(missing)}")
         self._getters = tuple(pm.get_node(p, False).get_double_value for p in _STATE_PROPS)
         self._setters = tuple(pm.get_node(p, False).set_double_value for p in _COMMAND_PROPS)
-        self.fdm["fcs/limit-set"] = LIMIT_SET_INDEX[limit_set]
+        self._limit_set = LIMIT_SET_INDEX[limit_set]
+        self.fdm["fcs/limit-set"] = self._limit_set
         self._lat0_rad = 0.0
         self._lon0_rad = 0.0
         self._ground_h_m = ground_h_m
@@ -194,7 +198,7 @@ class JSBSimAdapter:
         for prop, value in (("ic/phi-rad", phi), ("ic/theta-rad", theta), ("ic/psi-true-rad", psi),
                             ("ic/u-fps", u / FT_M), ("ic/v-fps", v / FT_M), ("ic/w-fps", w / FT_M),
                             ("ic/p-rad_sec", ic.p_rps), ("ic/q-rad_sec", ic.q_rps),
-                            ("ic/r-rad_sec", ic.r_rps)) + _PILOT_ZERO:
+                            ("ic/r-rad_sec", ic.r_rps)):
             self.fdm[prop] = value
         self._start(ic.throttle)
         s = self.read().state
@@ -219,7 +223,7 @@ class JSBSimAdapter:
                 for prop, value in (("ic/vt-fps", v_mps / FT_M), ("ic/alpha-rad", math.radians(alpha0_deg)),
                                     ("ic/beta-rad", 0.0), ("ic/phi-rad", 0.0), ("ic/gamma-rad", gamma_rad),
                                     ("ic/psi-true-rad", chi_rad), ("ic/p-rad_sec", 0.0),
-                                    ("ic/q-rad_sec", 0.0), ("ic/r-rad_sec", 0.0)) + _PILOT_ZERO:
+                                    ("ic/q-rad_sec", 0.0), ("ic/r-rad_sec", 0.0)):
                     self.fdm[prop] = value
                 self._start(0.5)
                 with _stdout_silenced():
@@ -232,6 +236,12 @@ class JSBSimAdapter:
                         f"gamma={math.degrees(gamma_rad):.6g} deg")
 
     def _start(self, throttle: float) -> None:
+        """Reset every model (time 0, full tanks, filters and actuators at rest), then run_ic with
+        the engines running at steady state, so each start is independent of earlier flights."""
+        self.fdm.reset_to_initial_conditions(_DONT_RUN_IC)
+        self.fdm["fcs/limit-set"] = self._limit_set
+        for prop, value in _PILOT_ZERO:
+            self.fdm[prop] = value
         self.fdm["propulsion/set-running"] = -1
         self.write(EffectorCommands(throttle=throttle))
         if not self.fdm.run_ic():

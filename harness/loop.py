@@ -9,6 +9,7 @@ Log rows go into a preallocated numpy array in the units they are read in (rad, 
 from __future__ import annotations
 
 import math
+import struct
 from dataclasses import dataclass
 from typing import Protocol
 
@@ -133,12 +134,16 @@ def fly(adapter: JSBSimAdapter, controller: Controller, reference: Reference | N
         if rows is None:
             extras_keys = tuple(cmd.extras)
             rows = np.empty((n_ticks + 1, n_base + len(extras_keys)))
+            # rows are packed straight into the array's memory: a third of the cost of rows[i] = ...
+            row_bytes, buffer = rows.shape[1] * 8, memoryview(rows).cast("B")
+            pack_base = struct.Struct(f"={n_base}d").pack_into
+            pack_extras = struct.Struct(f"={len(extras_keys)}d").pack_into
         if cmd is not written:          # a controller may return the same commands object again
             adapter.write(cmd)
             written = cmd
-        rows[tick, :n_base] = _row(smp, ref, cmd)
+        pack_base(buffer, tick * row_bytes, *_row(smp, ref, cmd))
         if extras_keys:
-            rows[tick, n_base:] = [cmd.extras.get(key, math.nan) for key in extras_keys]
+            pack_extras(buffer, tick * row_bytes + n_base * 8, *[cmd.extras.get(key, math.nan) for key in extras_keys])
         if tick < n_ticks:
             if k == 1:
                 run()

@@ -77,3 +77,14 @@ def test_commands_reach_the_effectors_with_their_signs(adapter):
     assert [s.tv_pitch_left_rad, s.tv_pitch_right_rad] == pytest.approx([0.08, 0.12], abs=1e-4)
     assert smp.elevator_rad == pytest.approx(0.01, abs=1e-4) and smp.stab_diff_rad == pytest.approx(0.04, abs=1e-4)
     assert adapter.fdm["fcs/throttle-cmd-norm[1]"] == 0.7
+
+
+def test_each_start_is_independent_of_earlier_flights(adapter):
+    """Time restarts at 0, fuel is refilled, actuators and engines start at rest: same start, same state."""
+    adapter.trim(v_mps=124.0, h_m=7620.0)
+    first = adapter.read()
+    adapter.write(EffectorCommands(stab_left_rad=-0.2, rudder_rad=0.3, throttle=1.0))
+    adapter.step(600)
+    assert adapter.read().state.mass_kg < first.state.mass_kg        # fuel burnt
+    adapter.trim(v_mps=124.0, h_m=7620.0)
+    assert adapter.read() == first and first.state.t_s == 0.0
