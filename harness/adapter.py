@@ -201,13 +201,16 @@ class JSBSimAdapter:
                             ("ic/r-rad_sec", ic.r_rps)):
             self.fdm[prop] = value
         self._start(ic.throttle)
+        self._check({"v_mps": ic.v_mps, "alpha_rad": ic.alpha_rad, "beta_rad": ic.beta_rad, "mu_rad": ic.mu_rad,
+                     "gamma_rad": ic.gamma_rad, "chi_rad": ic.chi_rad, "p_rps": ic.p_rps, "q_rps": ic.q_rps,
+                     "r_rps": ic.r_rps, "h_m": ic.h_m})
+
+    def _check(self, wanted: dict[str, float], tol: float = 1e-6) -> None:
+        """Raise ICMismatchError unless the state's fields equal ``wanted`` (relative ``tol``)."""
         s = self.read().state
-        wanted = {"v_mps": ic.v_mps, "alpha_rad": ic.alpha_rad, "beta_rad": ic.beta_rad, "mu_rad": ic.mu_rad,
-                  "gamma_rad": ic.gamma_rad, "chi_rad": ic.chi_rad, "p_rps": ic.p_rps, "q_rps": ic.q_rps,
-                  "r_rps": ic.r_rps, "h_m": ic.h_m}
         wrong = [f"{k}={getattr(s, k):.9g} (wanted {x:.9g})" for k, x in wanted.items()
                  if abs(_wrap(getattr(s, k) - x) if k.endswith("_rad") else getattr(s, k) - x)
-                 > 1e-6 * max(1.0, abs(x))]
+                 > tol * max(1.0, abs(x))]
         if wrong:
             raise ICMismatchError("JSBSim initial state differs from the request: " + ", ".join(wrong))
 
@@ -229,9 +232,12 @@ class JSBSimAdapter:
                 with _stdout_silenced():
                     try:
                         self.fdm.do_trim(mode)
-                        return
                     except jsbsim.TrimFailureError:
-                        pass
+                        continue
+                # the trim moves alpha, controls and throttle, never the flight condition asked for
+                self._check({"v_mps": v_mps, "h_m": h_m, "gamma_rad": gamma_rad, "chi_rad": chi_rad,
+                             "beta_rad": 0.0, "mu_rad": 0.0}, tol=1e-4)
+                return
         raise TrimError(f"JSBSim could not trim at v={v_mps:.6g} m/s, h={h_m:.6g} m, "
                         f"gamma={math.degrees(gamma_rad):.6g} deg")
 
