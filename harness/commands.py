@@ -8,7 +8,11 @@ from pathlib import Path
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
-    run = subparsers.add_parser("run", help="fly one scenario and write DIR/log.csv and DIR/meta.json")
+    from harness.scenario import describe_schema
+    run = subparsers.add_parser("run", help="fly one scenario and write DIR/log.csv and DIR/meta.json",
+                                formatter_class=argparse.RawDescriptionHelpFormatter,
+                                epilog="scenario keys (TOML; relative paths from the scenario file):\n"
+                                       + describe_schema())
     run.add_argument("scenario", help="scenario file (TOML)")
     run.add_argument("--out", required=True, metavar="DIR", help="output folder")
     run.add_argument("--set", action="append", default=[], metavar="SECTION.KEY=VALUE", dest="overrides",

@@ -58,7 +58,7 @@ SCHEMA: dict[str, dict[str, Key]] = {
         "trim": Key("bool", False),
         "v_mps": Key("float", lo=1.0, hi=1500.0),
         "mach": Key("float", lo=0.01, hi=3.0),
-        "h_m": Key("float", 3000.0, lo=0.0, hi=25000.0),
+        "h_m": Key("float", 3000.0, lo=-5000.0, hi=25000.0),   # above [simulation] ground_h_m
         "alpha_deg": Key("float", 0.0, lo=-90.0, hi=90.0),
         "beta_deg": Key("float", 0.0, lo=-90.0, hi=90.0),
         "mu_deg": Key("float", 0.0, lo=-180.0, hi=180.0),
@@ -159,6 +159,19 @@ class Scenario:
     output: OutputConfig
     resolved: dict = field(repr=False, compare=False)   # every key with its value, paths absolute
     overrides: dict = field(default_factory=dict, compare=False)
+
+
+def describe_schema() -> str:
+    """Every section and key with its default and what it expects (for ``harv run --help``)."""
+    lines = []
+    for section, keys in SCHEMA.items():
+        lines.append(f"[{section}]")
+        for key, spec in keys.items():
+            default = "optional" if spec.default is None else f"default {spec.default!r}"
+            lines.append(f"  {key:18s} {spec.expected()}; {default}")
+        if section == "controller":
+            lines.append("  ...                the controller's own keys (open-loop: table, <effector>_deg, throttle)")
+    return "\n".join(lines)
 
 
 def parse_override(text: str) -> tuple[str, Any]:

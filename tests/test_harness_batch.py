@@ -156,8 +156,8 @@ def test_ctrl_c_keeps_finished_runs_and_resume_completes_the_rest(tmp_path):
      "spec.toml: [sweep] initial.h_m: expected a non-empty list of values, got 3000.0"),
     ('scenarios = ["level.toml"]\n[sweep]\ninitial.h_n = [1.0]',
      "level.toml: spec.toml run 0001-level unknown key [initial] h_n (did you mean 'h_m'?)"),
-    ('scenarios = ["level.toml"]\n[sweep]\ninitial.h_m = [1000.0, -5.0]',
-     "level.toml: spec.toml run 0002-level [initial] h_m: expected a number in [0, 25000], got -5.0"),
+    ('scenarios = ["level.toml"]\n[sweep]\ninitial.mach = [0.5, 5.0]',
+     "level.toml: spec.toml run 0002-level [initial] mach: expected a number in [0.01, 3], got 5.0"),
     ('scenarios = ["nope.toml"]', "nope.toml: scenario file not found"),
 ])
 def test_bad_spec_is_refused_and_nothing_is_written(tmp_path, capsys, spec, expected):

@@ -58,7 +58,7 @@ def run_bad(tmp_path: Path, capsys, text: str | None, *extra: str) -> str:
      "s.toml: [controller] throttle: expected a number in [0, 1], got 1.5"),
     ('type = "open-loop"', 'type = "open-loop"\ntable = "none.csv"', "none.csv: command table not found"),
     ('type = "open-loop"', 'type = "ndi"', "s.toml: [reference] file: the ndi controller needs a reference"),
-    ("h_m = 3000.0", "h_m = [3000.0]", "s.toml: [initial] h_m: expected a number in [0, 25000], got [3000.0]"),
+    ("h_m = 3000.0", "h_m = [3000.0]", "s.toml: [initial] h_m: expected a number in [-5000, 25000], got [3000.0]"),
     ("[aircraft]", "output = 3\n[aircraft]", "s.toml: output: expected a [output] section, got 3"),
     ("duration_s = 0.5", "duration_s = 0.5\nground_h_m = 3000.0",
      "s.toml: [initial] h_m: expected above the ground, [simulation] ground_h_m = 3000 m, got 3000"),
