@@ -21,7 +21,10 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     run.add_argument("--plots", action="store_true", help="also draw the figures into DIR")
     run.set_defaults(func=_run)
 
-    batch = subparsers.add_parser("batch", help="fly the runs of a batch spec, in parallel")
+    from harness import batch as batch_module
+    batch = subparsers.add_parser("batch", help="fly the runs of a batch spec, in parallel",
+                                  formatter_class=argparse.RawDescriptionHelpFormatter,
+                                  description=batch_module.__doc__)
     batch.add_argument("spec", help="batch spec (TOML)")
     batch.add_argument("--out", required=True, metavar="DIR", help="output folder (one sub-folder per run)")
     batch.add_argument("--jobs", type=int, default=None, metavar="N", help="parallel runs (default: CPU cores)")
