@@ -29,10 +29,12 @@ def test_costate_gradient_matches_finite_differences(setup):
     guess = hp.simulated_turn(cfg, model, x_full, hp.guess_stages(cfg, x_full)[:1])[0]
     s = np.linspace(0.0, 1.0, 21)
     u = np.column_stack([np.interp(s, guess.tau, guess.x[:, IX[k]]) for k in sd.CONTROL_STATES])
-    u[:, 0] += 0.8 * s * (1 - s)           # far from optimal, n_z penalty active somewhere
+    u[:, 0] += 0.8 * s * (1 - s)           # far from optimal
     tf = guess.duration_s
-    x0 = x_full[:6]
-    _, _, x = stage.cost(x0, u, tf)
+    x0 = x_full[:6].copy()
+    x0[IX["v_mps"]] = 200.0                 # fast enough for the pull to break n_z <= 4.3
+    j, terminal, x = stage.cost(x0, u, tf)
+    assert j - terminal > 1e-3               # the n_z penalty takes part in the check
     g_u, g_t = stage.gradient(x, u, tf)
     eps = 1e-6
     for k, i in [(0, 0), (7, 0), (12, 1), (20, 2), (15, 3)]:
@@ -77,9 +79,13 @@ def test_stages_join_continuously(short_run):
     assert np.all(np.abs(traj.x[joins + 1] - traj.x[joins]) <= jumps + 1e-12)
 
 
-def test_projection_keeps_the_vector_angles_within_eq3(setup, short_run):
+def test_iterates_stay_admissible_eq3_eq4_and_rate_bounds(setup, short_run):
     cfg, model, limits = setup
+    rate_max = np.array([cfg.alpha_rate_max_dps * DEG, cfg.mu_rate_max_dps * DEG,
+                         limits.tv_pitch.rate_rps, limits.tv_yaw.rate_rps])
     for r in short_run:
+        dt = r.t_f_s / (r.u.shape[0] - 1)
+        assert np.all(np.abs(np.diff(r.u, axis=0)) <= rate_max * dt * (1 + 1e-9))
         assert np.all(r.u[:, 2] >= limits.tv_pitch.min_rad - 1e-12)
         assert np.all(r.u[:, 2] <= limits.tv_pitch.max_rad + 1e-12)
         assert np.all(r.u[:, 3] >= limits.tv_yaw.min_rad - 1e-12)

@@ -4,9 +4,10 @@ Per stage: states X = (v, gamma, chi, x, y, h) of the point-mass model, controls
 u = (alpha, mu, d_pv, d_yv) (section 3.2; p, q, r are outputs here, computed from the kinematics),
 free final time t_f with the normalisation of eq. 14: t = t_f s, dX/ds = t_f f(X, u), 0 <= s <= 1.
 The cost is eq. 6, J = (X(1) - r)^T K (X(1) - r) on the stage's two target states (K: 1 per
-(m/s)^2 and 1 per deg^2), plus exterior quadratic penalties for the constraints the descent cannot
-project on (n_z of eq. 5, the vector rate limits of eq. 4 and the alpha/mu rate bounds); vector and
-alpha limits (eq. 3) are kept by projection.
+(m/s)^2 and 1 per deg^2), plus an exterior quadratic penalty on the n_z limits of eq. 5. The
+vector and alpha limits (eq. 3) are kept by clipping, the rate limits (eq. 4 and the alpha/mu rate
+bounds) by clipping each control node to the reach of the one before it, so every iterate stays
+admissible, as section 3.3 asks.
 
 Discretisation: u piecewise linear on N intervals of s, RK4 per interval. The costates are
 integrated backwards (eq. 9) in the discrete form exact for this scheme: lambda_N = dJ/dX(1)
@@ -51,7 +52,7 @@ class StageResult:
 class DescentSettings:
     n_intervals: int = 100
     max_iterations: int = 3000
-    tol: float = 1e-4                 # J of eq. 6 in (m/s)^2 + deg^2: 0.01 m/s, 0.01 deg
+    tol: float = 1e-6                 # J of eq. 6 in (m/s)^2 + deg^2: 0.001 m/s, 0.001 deg
     penalty: float = 1e3
     time_scale_s: float = 5.0
 
@@ -83,18 +84,14 @@ class StageProblem:
         nz = model.load_factor(full(X, U))
         rho = settings.penalty
         node_pen = rho * h * (ca.fmax(nz - hi, 0) ** 2 + ca.fmax(lo - nz, 0) ** 2)
-        rate_max = ca.DM([cfg.alpha_rate_max_dps * DEG, cfg.mu_rate_max_dps * DEG,
-                          limits.tv_pitch.rate_rps, limits.tv_yaw.rate_rps])
-        rates = (U1 - U) / (tf * h)
-        step_pen = rho * h * ca.sumsqr(ca.fmax(ca.fabs(rates) - rate_max, 0) / rate_max)
+        self.rate_max = np.array([cfg.alpha_rate_max_dps * DEG, cfg.mu_rate_max_dps * DEG,
+                                  limits.tv_pitch.rate_rps, limits.tv_yaw.rate_rps])
         self.node_penalty = ca.Function("P", [X, U], [node_pen]).map(n + 1)
-        self.step_penalty = ca.Function("R", [ca.vertcat(U, U1, tf)], [step_pen]).map(n)
         w = ca.vertcat(U, U1, tf)
         self.step_jac = ca.Function("J", [X, w], [ca.jacobian(x_next, X), ca.jacobian(x_next, w)]
                                     ).map(n)
         self.node_pen_grad = ca.Function("dP", [X, U], [ca.gradient(node_pen, X),
                                                         ca.gradient(node_pen, U)]).map(n + 1)
-        self.step_pen_grad = ca.Function("dR", [w], [ca.gradient(step_pen, w)]).map(n)
         (i1, r1), (i2, r2) = targets
         self.target_idx = np.array([i1, i2])
         self.target_val = np.array([r1, r2])
@@ -112,8 +109,7 @@ class StageProblem:
         x = self.trajectory(x0, u, tf)
         err = x[-1, self.target_idx] - self.target_val
         terminal = float(np.sum(self.k_weight * err**2))
-        pen = float(np.sum(np.asarray(self.node_penalty(x.T, u.T)))) \
-            + float(np.sum(np.asarray(self.step_penalty(self._w(u, tf)))))
+        pen = float(np.sum(np.asarray(self.node_penalty(x.T, u.T))))
         return terminal + pen, terminal, x
 
     def gradient(self, x, u, tf) -> tuple[np.ndarray, float]:
@@ -124,14 +120,13 @@ class StageProblem:
         a = a_all.reshape(N_X, n, N_X).transpose(1, 0, 2)        # (n, 6, 6)
         b = b_all.reshape(N_X, n, 9).transpose(1, 0, 2)          # (n, 6, 9)
         dpx, dpu = (np.asarray(m).T for m in self.node_pen_grad(x.T, u.T))
-        drw = np.asarray(self.step_pen_grad(w)).T                # (n, 9)
         lam = np.zeros(N_X)
         lam[self.target_idx] = 2.0 * self.k_weight * (x[-1, self.target_idx] - self.target_val)
         lam += dpx[-1]                                           # eq. 12 (+ penalty)
         g_u = dpu.copy()
         g_t = 0.0
         for k in range(n - 1, -1, -1):
-            gw = b[k].T @ lam + drw[k]                           # dH/dw of step k
+            gw = b[k].T @ lam                                    # dH/dw of step k
             g_u[k] += gw[:4]
             g_u[k + 1] += gw[4:8]
             g_t += gw[8]
@@ -139,8 +134,15 @@ class StageProblem:
         return g_u, g_t
 
 
-def _project(u, lb, ub):
-    return np.clip(u, lb, ub)
+def _project(u, lb, ub, max_step=None):
+    """Controls within their bounds (eq. 3, alpha) and, given ``max_step`` (the largest change per
+    interval of each control), within their rate limits: each node is clipped to the reach of
+    the previous one, from the fixed first node on."""
+    u = np.clip(u, lb, ub)
+    if max_step is not None:
+        for k in range(1, u.shape[0]):
+            u[k] = np.clip(u[k], u[k - 1] - max_step, u[k - 1] + max_step)
+    return u
 
 
 def descend(stage: StageProblem, x0, u, tf, lb, ub, settings: DescentSettings,
@@ -163,8 +165,8 @@ def descend(stage: StageProblem, x0, u, tf, lb, ub, settings: DescentSettings,
             break
         step *= 2.0
         while True:
-            u_new = _project(u - step * g_u, lb, ub)
             tf_new = float(np.clip(tf - step * scale_t * g_z, 0.5, 120.0))
+            u_new = _project(u - step * g_u, lb, ub, stage.rate_max * tf_new / stage.n)
             j_new, term_new, x_new = stage.cost(x0, u_new, tf_new)
             evals += 1
             decrease = np.sum(g_u * (u - u_new)) + g_t * (tf - tf_new)
