@@ -283,8 +283,8 @@ def load_scenario(path: str | Path, overrides: Mapping[str, Any] | None = None,
     if (ini["v_mps"] is None) == (ini["mach"] is None):
         raise InputError(f"{path}: [initial] v_mps: expected exactly one of v_mps or mach")
     sim = resolved["simulation"]
-    if ini["h_m"] <= sim["ground_h_m"]:
-        raise InputError(f"{path}: [initial] h_m: expected above the ground, [simulation] ground_h_m = "
+    if ini["h_m"] < sim["ground_h_m"]:
+        raise InputError(f"{path}: [initial] h_m: expected not below the ground, [simulation] ground_h_m = "
                          f"{sim['ground_h_m']:g} m, got {ini['h_m']:g}")
     if sim["controller_every"] / sim["rate_hz"] > sim["duration_s"] and sim["duration_s"] > 0:
         raise InputError(f"{path}: [simulation] controller_every: expected a controller period "

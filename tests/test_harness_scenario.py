@@ -60,8 +60,8 @@ def run_bad(tmp_path: Path, capsys, text: str | None, *extra: str) -> str:
     ('type = "open-loop"', 'type = "ndi"', "s.toml: [reference] file: the ndi controller needs a reference"),
     ("h_m = 3000.0", "h_m = [3000.0]", "s.toml: [initial] h_m: expected a number in [-5000, 25000], got [3000.0]"),
     ("[aircraft]", "output = 3\n[aircraft]", "s.toml: output: expected a [output] section, got 3"),
-    ("duration_s = 0.5", "duration_s = 0.5\nground_h_m = 3000.0",
-     "s.toml: [initial] h_m: expected above the ground, [simulation] ground_h_m = 3000 m, got 3000"),
+    ("duration_s = 0.5", "duration_s = 0.5\nground_h_m = 3000.5",
+     "s.toml: [initial] h_m: expected not below the ground, [simulation] ground_h_m = 3000.5 m, got 3000"),
 ])
 def test_bad_scenario_key(tmp_path, capsys, old, new, expected):
     assert old in GOOD
