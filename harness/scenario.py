@@ -6,7 +6,8 @@ and the ground's altitude),
 ``[controller]`` (``type`` and that controller's parameters), ``[reference]`` (file),
 ``[output]`` (plots). Every problem is one ``InputError`` line naming the file, the key and what
 was expected. Relative paths are relative to the scenario file (to the working folder for
-``--set`` overrides).
+``--set`` overrides of schema keys; a controller's own path keys, such as the open-loop ``table``,
+are always relative to the scenario file).
 """
 
 from __future__ import annotations
