@@ -237,9 +237,21 @@ class JSBSimAdapter:
                 # the trim moves alpha, controls and throttle, never the flight condition asked for
                 self._check({"v_mps": v_mps, "h_m": h_m, "gamma_rad": gamma_rad, "chi_rad": chi_rad,
                              "beta_rad": 0.0, "mu_rad": 0.0}, tol=1e-4)
+                self._fold_trim_into_commands()
                 return
         raise TrimError(f"JSBSim could not trim at v={v_mps:.6g} m/s, h={h_m:.6g} m, "
                         f"gamma={math.degrees(gamma_rad):.6g} deg")
+
+    def _fold_trim_into_commands(self) -> None:
+        """JSBSim's trim sets the pilot inputs (``fcs/pitch-trim-cmd-norm``, ...); move what they
+        hold into the effector commands and zero them, so that every command is an absolute
+        position, as a controller means it, and no trim offset eats into an effector's range."""
+        s = self.read().state
+        for prop, value in _PILOT_ZERO:
+            self.fdm[prop] = value
+        self.write(EffectorCommands(s.stab_left_rad, s.stab_right_rad, s.aileron_rad, s.rudder_rad,
+                                    0.5 * (s.tv_pitch_left_rad + s.tv_pitch_right_rad), s.tv_yaw_rad,
+                                    0.5 * (s.tv_pitch_right_rad - s.tv_pitch_left_rad), self.throttle))
 
     def _start(self, throttle: float) -> None:
         """Reset every model (time 0, full tanks, filters and actuators at rest), then run_ic with

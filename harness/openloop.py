@@ -3,7 +3,7 @@
 Command names are the ``EffectorCommands`` fields in degrees (``stab_left_deg``, ...,
 ``tv_roll_deg``) and ``throttle`` (0..1). A table has a ``time_s`` column (strictly increasing)
 and any of those columns; between rows it is linearly interpolated, outside it held. Anything not
-commanded is a constant (default 0 deg; throttle defaults to the initial throttle, e.g. the trim's).
+commanded is held where the flight starts (the trim's positions and throttle after a trim).
 """
 
 from __future__ import annotations
@@ -98,14 +98,13 @@ class OpenLoopController:
     """Replays commands; ``step`` is a table look-up, independent of the state."""
 
     def __init__(self, params: OpenLoopParams, initial_throttle: float = 1.0):
-        values = {name: 0.0 for name in COMMANDS_DEG}
-        values["throttle"] = initial_throttle
-        values.update(params.constants)
-        self._constant = values
+        self._given = dict(params.constants)
+        self._initial_throttle = initial_throttle
         self._columns = params.table_columns
         self._times = [row[0] for row in params.table_rows]
         self._values = [row[1:] for row in params.table_rows]
-        self._fixed = None if self._columns else self._commands(values)
+        self._constant: dict[str, float] = {}
+        self._fixed: EffectorCommands | None = None
 
     @staticmethod
     def _commands(values: Mapping[str, float]) -> EffectorCommands:
@@ -116,7 +115,16 @@ class OpenLoopController:
                                 values["tv_roll_deg"] * r, values["throttle"])
 
     def reset(self, initial_state: FlightState) -> None:
-        """Nothing to reset: the commands depend on time only."""
+        """Hold what is not commanded at the initial positions (deg) and throttle."""
+        s, d = initial_state, 180.0 / math.pi
+        start = {"stab_left_deg": s.stab_left_rad * d, "stab_right_deg": s.stab_right_rad * d,
+                 "aileron_deg": s.aileron_rad * d, "rudder_deg": s.rudder_rad * d,
+                 "tv_pitch_deg": 0.5 * (s.tv_pitch_left_rad + s.tv_pitch_right_rad) * d,
+                 "tv_yaw_deg": s.tv_yaw_rad * d,
+                 "tv_roll_deg": 0.5 * (s.tv_pitch_right_rad - s.tv_pitch_left_rad) * d,
+                 "throttle": self._initial_throttle}
+        self._constant = start | self._given
+        self._fixed = None if self._columns else self._commands(self._constant)
 
     def step(self, t_s: float, state: FlightState) -> EffectorCommands:
         """Commands at time t (s): table interpolated linearly, held beyond its ends."""
