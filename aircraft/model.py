@@ -16,7 +16,7 @@ import hashlib
 import math
 import os
 import xml.etree.ElementTree as ET
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 import numpy as np
@@ -413,6 +413,25 @@ def load_airframe(root: str | os.PathLike | None = None, name: str = DEFAULT_AIR
         limit_sets=_read_limits(system_files),
         files={str(p): _sha256(p) for p in files},
     )
+
+
+def with_property_overrides(af: Airframe, properties: dict[str, float]) -> Airframe:
+    """``af`` with the limit properties among ``properties`` (JSBSim names, as a scenario sets them
+    on the plant) applied to its limit sets: ``fcs/limits/<effector>-rate-dps`` (every set) and
+    ``fcs/limits/<set>/<effector>-min-deg`` / ``-max-deg``. Other properties leave it unchanged."""
+    def pick(name: str, current_rad: float) -> float:
+        return properties[name] * DEG if name in properties else current_rad
+
+    sets = {}
+    for set_name, limits in af.limit_sets.items():
+        changed = {}
+        for eff in EFFECTORS:
+            e, lim = eff.replace("_", "-"), getattr(limits, eff)
+            changed[eff] = EffectorLimits(pick(f"fcs/limits/{set_name}/{e}-min-deg", lim.min_rad),
+                                          pick(f"fcs/limits/{set_name}/{e}-max-deg", lim.max_rad),
+                                          pick(f"fcs/limits/{e}-rate-dps", lim.rate_rps))
+        sets[set_name] = replace(limits, **changed)
+    return replace(af, limit_sets=sets)
 
 
 def normalised_vector_to_angles(delta_y: float, delta_z: float) -> tuple[float, float]:

@@ -15,7 +15,7 @@ import sys
 import dataclasses
 from dataclasses import dataclass
 from pathlib import Path
-from typing import NamedTuple
+from typing import Mapping, NamedTuple
 
 import jsbsim
 
@@ -145,11 +145,15 @@ def _stdout_silenced():
         os.close(devnull)
 
 
+class UnknownPropertyError(KeyError):
+    """A property to set that the loaded aircraft does not have."""
+
+
 class JSBSimAdapter:
     """A loaded JSBSim aircraft stepped at a fixed rate, seen through typed state and commands."""
 
     def __init__(self, root: str | os.PathLike, name: str, rate_hz: float, limit_set: str = "paper",
-                 ground_h_m: float = 0.0):
+                 ground_h_m: float = 0.0, properties: Mapping[str, float] | None = None):
         _silence_jsbsim()
         self.fdm = jsbsim.FGFDMExec(str(Path(root)), None)
         self.fdm.set_debug_level(0)
@@ -165,6 +169,10 @@ class JSBSimAdapter:
         self._setters = tuple(pm.get_node(p, False).set_double_value for p in _COMMAND_PROPS)
         self._limit_set = LIMIT_SET_INDEX[limit_set]
         self.fdm["fcs/limit-set"] = self._limit_set
+        self._properties = dict(properties or {})
+        unknown = [p for p in self._properties if not pm.hasNode(p)]
+        if unknown:
+            raise UnknownPropertyError(unknown[0])
         self._lat0_rad = 0.0
         self._lon0_rad = 0.0
         self._ground_h_m = ground_h_m
@@ -258,7 +266,7 @@ class JSBSimAdapter:
         the engines running at steady state, so each start is independent of earlier flights."""
         self.fdm.reset_to_initial_conditions(_DONT_RUN_IC)
         self.fdm["fcs/limit-set"] = self._limit_set
-        for prop, value in _PILOT_ZERO:
+        for prop, value in (*self._properties.items(), *_PILOT_ZERO):
             self.fdm[prop] = value
         self.fdm["propulsion/set-running"] = -1
         self.write(EffectorCommands(throttle=throttle))

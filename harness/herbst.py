@@ -2,14 +2,17 @@
 
 1. The optimal references are computed again (``trajectory``, collocation) with the settings
    recorded in the sidecars of the references the study's scenarios name.
-2. The cases (``runs/herbst/scenarios/*.toml``, listed by ``runs/herbst/study.toml``) are flown
-   as one batch, the DI controller in the loop.
-3. Each run gets its figures (the paper's figs. 2-16); the study gets a side-by-side figure and
-   ``summary.csv`` / ``summary.md`` with one row per case and the paper's claims checked.
+2. The cases (``runs/herbst/scenarios/*.toml``) are flown, the DI controller in the loop, as one
+   batch per variant (``VARIANTS``): as the paper sets them (its gains on the HARV's actuator
+   rates, ``study.toml``), with ideal actuators, and with gains the actuators can follow.
+3. Each run gets its figures (the paper's figs. 2-16); each variant a side-by-side figure of its
+   cases; ``summary.csv`` / ``summary.md`` have one row per case and variant, and the paper's
+   claims checked for each variant.
 
-Layout of ``--out DIR``: ``spec/herbst/`` (the spec and scenarios, copied), ``spec/optimise/``
-(the references computed now; the scenarios name them as ``../../optimise/<file>``), ``runs/``
-(the batch: one folder per case), ``summary.csv``, ``summary.md``, ``cases.png``.
+Layout of ``--out DIR``: ``spec/herbst/`` (the specs and scenarios, copied), ``spec/optimise/``
+(the references computed now; the scenarios name them as ``../../optimise/<file>``),
+``runs/<variant>/`` (one batch: a folder per case), ``summary.csv``, ``summary.md``,
+``cases-<variant>.png``.
 """
 
 from __future__ import annotations
@@ -28,12 +31,18 @@ from aircraft.errors import InputError
 from harness import runlog
 
 STUDY_SPEC = "study.toml"
+# (variant, batch spec in the study folder, what it is)
+VARIANTS = (
+    ("paper", STUDY_SPEC, "the paper's gains on the HARV's actuator rates"),
+    ("ideal-actuators", "study-ideal-actuators.toml", "the paper's gains, actuators without rate limits or lag"),
+    ("tuned-gains", "study-tuned-gains.toml", "gains 10 / 3 1/s with rate clips, HARV actuators"),
+)
 BETA_CLAIM_DEG = 1.0           # the paper's conclusion: beta within one degree
 NZ_BOUNDS_G = (-2.0, 4.3)      # eq. 5
 
 # Summary columns, in order: (name, text for summary.md).
 COLUMNS = (
-    ("case", "case"), ("status", "status"), ("manoeuvre_time_s", "time (s)"),
+    ("variant", "variant"), ("case", "case"), ("status", "status"), ("manoeuvre_time_s", "time (s)"),
     ("max_abs_beta_deg", "max abs β (deg)"),
     ("rms_alpha_error_deg", "RMS α err (deg)"), ("max_alpha_error_deg", "max α err (deg)"),
     ("rms_mu_error_deg", "RMS μ err (deg)"), ("max_mu_error_deg", "max μ err (deg)"),
@@ -54,10 +63,10 @@ def _wrap_deg(x: np.ndarray) -> np.ndarray:
     return (x + 180.0) % 360.0 - 180.0
 
 
-def case_metrics(run_dir: Path) -> dict:
+def case_metrics(run_dir: Path, variant: str) -> dict:
     """The summary row of one flown case, from its log and meta."""
     meta = runlog.read_meta(run_dir) or {}
-    row = {"case": run_dir.name.split("-", 1)[-1], "status": meta.get("status", "missing"),
+    row = {"variant": variant, "case": run_dir.name.split("-", 1)[-1], "status": meta.get("status", "missing"),
            "reason": meta.get("reason") or ""}
     if not (run_dir / runlog.LOG_NAME).is_file():
         return row
@@ -77,46 +86,47 @@ def case_metrics(run_dir: Path) -> dict:
 
 
 def claims(rows: dict[str, dict]) -> list[str]:
-    """The paper's claims, each stated with what this study measured; a claim that does not hold
-    is said to fail, plainly."""
+    """The paper's claims for one variant's cases, each stated with what was measured. A claim
+    that does not hold is said so plainly; one that cannot be judged (its baseline departed) too."""
     out = []
 
-    def held(flag: bool) -> str:
+    def verdict(flag: bool) -> str:
         return "HOLDS" if flag else "DOES NOT HOLD"
 
-    def beta_and_nz(row: dict) -> tuple[bool, str]:
-        beta, lo, hi = row.get("max_abs_beta_deg"), row.get("nz_min_g"), row.get("nz_max_g")
-        if row.get("status") != "completed" or beta is None:
+    def tracked(row: dict) -> tuple[bool, str]:
+        """|beta| <= 1 deg and n_z within eq. 5 over a completed flight (the paper's criterion)."""
+        if row.get("status") != "completed":
             return False, f"the run {row.get('status')}: {row.get('reason', '')}"
+        beta, lo, hi = row["max_abs_beta_deg"], row["nz_min_g"], row["nz_max_g"]
         ok = beta <= BETA_CLAIM_DEG and NZ_BOUNDS_G[0] <= lo and hi <= NZ_BOUNDS_G[1]
-        return ok, f"max |β| {beta:.2f}°, n_z {lo:.2f}..{hi:.2f} g"
+        return ok, (f"max |β| {beta:.2f}°, RMS α/μ error {row['rms_alpha_error_deg']:.2f}°/"
+                    f"{row['rms_mu_error_deg']:.2f}°, n_z {lo:.2f}..{hi:.2f} g")
 
-    free = rows.get("paper-unconstrained")
+    free, tied = rows.get("paper-unconstrained"), rows.get("paper-constrained")
+    remedy, fast = rows.get("paper-roll-vectoring"), rows.get("min-time")
     if free:
-        ok, text = beta_and_nz(free)
-        out.append(f"Unconstrained aileron tracks α, β, μ with |β| ≤ 1° and n_z within eq. 5: {held(ok)} ({text}).")
-    tied = rows.get("paper-constrained")
+        ok, text = tracked(free)
+        out.append(f"Unconstrained aileron (gains as the case sets them, daisy chain): α, β, μ tracked with "
+                   f"|β| ≤ 1° and n_z within eq. 5: {verdict(ok)} ({text}).")
     if free and tied:
-        def worse(key):
-            a, b = free.get(key), tied.get(key)
-            return f"{key} {a:.2f} → {b:.2f}" if a is not None and b is not None else f"{key} n/a"
-        degraded = (tied.get("status") != "completed"
-                    or (tied.get("max_abs_beta_deg") or 0) > (free.get("max_abs_beta_deg") or 0))
-        out.append(f"Constraining the aileron (eq. 26) with the daisy chain degrades tracking: {held(degraded)} "
-                   f"({worse('max_abs_beta_deg')}, {worse('rms_alpha_error_deg')}, {worse('rms_mu_error_deg')};"
-                   f" status {tied.get('status')}).")
-    remedy = rows.get("paper-roll-vectoring")
+        tied_ok, text = tracked(tied)
+        if not tracked(free)[0]:
+            out.append(f"Constraining the aileron (eq. 26) takes tracking outside |β| ≤ 1°: CANNOT BE JUDGED, "
+                       f"the unconstrained case itself is not tracked (constrained: {text}).")
+        else:
+            out.append(f"Constraining the aileron (eq. 26) takes tracking outside |β| ≤ 1°: {verdict(not tied_ok)} "
+                       f"({text}; unconstrained max |β| {free['max_abs_beta_deg']:.2f}°).")
     if remedy:
-        ok, text = beta_and_nz(remedy)
-        gain = ""
-        if tied and tied.get("max_abs_beta_deg") and remedy.get("max_abs_beta_deg") is not None:
-            gain = f"; max |β| {tied['max_abs_beta_deg']:.2f}° → {remedy['max_abs_beta_deg']:.2f}°"
-        out.append(f"Roll vectoring with WLS removes the degradation (|β| ≤ 1° again): {held(ok)} ({text}{gain}).")
-    fast = rows.get("min-time")
+        ok, text = tracked(remedy)
+        degraded = tied is not None and not tracked(tied)[0]
+        note = "" if degraded else "; the constrained case was not degraded, so there was nothing to remove"
+        out.append(f"Roll vectoring with WLS allocation, constrained aileron: |β| ≤ 1° and n_z within eq. 5: "
+                   f"{verdict(ok)} ({text}{note}).")
     if fast:
-        ok, text = beta_and_nz(fast)
-        out.append(f"The minimum-time Herbst is flown with |β| ≤ 1° and n_z within eq. 5: {held(ok)} ({text}; "
-                   f"Δχ {fast.get('heading_change_deg', float('nan')):.0f}° in {fast.get('manoeuvre_time_s', float('nan')):.1f} s).")
+        ok, text = tracked(fast)
+        if fast.get("heading_change_deg") is not None:
+            text += f"; Δχ {fast['heading_change_deg']:.0f}° in {fast['manoeuvre_time_s']:.1f} s"
+        out.append(f"Minimum-time Herbst (WLS, roll vectoring): |β| ≤ 1° and n_z within eq. 5: {verdict(ok)} ({text}).")
     return out
 
 
@@ -126,8 +136,26 @@ def _fmt(value) -> str:
     return "" if value is None else str(value)
 
 
-def write_summary(out_dir: Path, rows: list[dict]) -> tuple[Path, Path]:
-    """``summary.csv`` (all columns) and ``summary.md`` (table and claims)."""
+def reference_lines(optimise_dir: Path) -> list[str]:
+    """One line per reference table: what the controller was asked to fly."""
+    import pandas as pd
+
+    lines = []
+    for table in sorted(optimise_dir.glob("*.csv")):
+        meta = json.loads(table.with_suffix(".json").read_text())
+        ref = pd.read_csv(table)
+        chi = np.degrees(np.unwrap(np.radians(ref["chi_deg"].to_numpy())))
+        trim = meta.get("constraint_violations", {}).get("pitch_trim", {})
+        lines.append(f"- `{table.name}` ({meta['problem']}, {meta['method']}, {meta['solver']['status']}): "
+                     f"{ref.time_s.iloc[-1]:.2f} s, Δχ {chi[-1] - chi[0]:.0f}°, v {ref.v_mps.iloc[0]:.0f} → "
+                     f"{ref.v_mps.iloc[-1]:.1f} m/s, α up to {ref.alpha_deg.max():.1f}°, h {ref.h_m.min():.0f}.."
+                     f"{ref.h_m.max():.0f} m; pitch not trimmable by stabilator + pitch vector for "
+                     f"{100 * trim.get('untrimmable_fraction', float('nan')):.0f} % of it")
+    return lines
+
+
+def write_summary(out_dir: Path, rows: list[dict], references: list[str]) -> tuple[Path, Path]:
+    """``summary.csv`` (all columns) and ``summary.md`` (table, references, claims)."""
     names = [c for c, _ in COLUMNS] + ["reason"]
 
     def write_csv(fh) -> None:
@@ -139,13 +167,18 @@ def write_summary(out_dir: Path, rows: list[dict]) -> tuple[Path, Path]:
     lines = ["# Herbst study", "", "| " + " | ".join(t for _, t in COLUMNS) + " |",
              "|" + "---|" * len(COLUMNS)]
     lines += ["| " + " | ".join(_fmt(row.get(c)) for c, _ in COLUMNS) + " |" for row in rows]
-    lines += ["", "## The paper's claims", ""] + [f"- {c}" for c in claims({r["case"]: r for r in rows})]
+    lines += ["", "## References flown", ""] + references
+    lines += ["", "## The paper's claims", ""]
+    for variant, _, text in VARIANTS:
+        cases = {r["case"]: r for r in rows if r["variant"] == variant}
+        if cases:
+            lines += [f"{variant} ({text}):", ""] + [f"- {c}" for c in claims(cases)] + [""]
     runlog.atomic_write(out_dir / "summary.csv", write_csv)
     runlog.atomic_write(out_dir / "summary.md", lambda fh: fh.write("\n".join(lines) + "\n"))
     return out_dir / "summary.csv", out_dir / "summary.md"
 
 
-def plot_cases(out_dir: Path, run_dirs: list[Path]) -> Path:
+def plot_cases(path: Path, run_dirs: list[Path], title: str) -> Path:
     """Side by side: α and μ against their references, β, and the ground track, every case."""
     import matplotlib
     matplotlib.use("Agg")
@@ -171,9 +204,9 @@ def plot_cases(out_dir: Path, run_dirs: list[Path]) -> Path:
     for bound in (-BETA_CLAIM_DEG, BETA_CLAIM_DEG):
         axes[1, 0].axhline(bound, color="grey", linestyle=":")
     axes[0, 0].legend()
+    fig.suptitle(title)
     fig.tight_layout()
-    path = out_dir / "cases.png"
-    tmp = path.with_name(".cases.png.tmp")
+    tmp = path.with_name(f".{path.name}.tmp")
     fig.savefig(tmp, format="png", dpi=100)
     plt.close(fig)
     tmp.replace(path)
@@ -199,6 +232,9 @@ def compute_reference(sidecar: Path, out_csv: Path) -> dict:
     from trajectory.reference import write_reference
 
     recorded = json.loads(sidecar.read_text())
+    if recorded.get("method") != "collocation":
+        raise InputError(f"{sidecar}: method {recorded.get('method')!r}: the study recomputes collocation "
+                         f"references only")
     config = {k: tuple(v) if isinstance(v, list) else v for k, v in recorded["config"].items()}
     cfg = HerbstConfig.for_problem(config.pop("problem"), **config)
     cfg.validate(str(sidecar))
@@ -214,11 +250,10 @@ def run_study(out_dir: Path, jobs: int | None = None, executor: str = "local",
     from harness.plots import plot_run
 
     study_dir = Path(study_dir or default_study_dir())
-    spec = study_dir / STUDY_SPEC
     out_dir = Path(out_dir)
     if (out_dir / "runs").exists():
         raise InputError(f"{out_dir}: already holds a study; give a new --out")
-    scenarios = [Path(r["scenario"]) for r in expand_spec(spec)]
+    scenarios = [Path(r["scenario"]) for _, spec, _ in VARIANTS for r in expand_spec(study_dir / spec)]
     references = _reference_files(scenarios)
     spec_copy = out_dir / "spec" / "herbst"
     shutil.copytree(study_dir, spec_copy, ignore=shutil.ignore_patterns("out"))
@@ -228,14 +263,17 @@ def run_study(out_dir: Path, jobs: int | None = None, executor: str = "local",
         meta = compute_reference(shipped.with_suffix(".json"), out_dir / "spec" / "optimise" / name)
         print(f"harv herbst: reference {name}: {meta['solver']['status']}, "
               f"{meta['cost']['final_time_s']:.2f} s manoeuvre, solved in {meta['wall_time_s']['total']:.1f} s")
-    run_batch(spec_copy / STUDY_SPEC, out_dir / "runs", jobs=jobs, executor=executor)
-    run_dirs = [out_dir / "runs" / r["id"] for r in expand_spec(spec_copy / STUDY_SPEC)]
-    for run_dir in run_dirs:
-        if (run_dir / runlog.LOG_NAME).is_file():
-            plot_run(run_dir)
-    rows = [case_metrics(d) for d in run_dirs]
-    write_summary(out_dir, rows)
-    plot_cases(out_dir, run_dirs)
+    rows = []
+    for variant, spec, text in VARIANTS:
+        runs_dir = out_dir / "runs" / variant
+        run_batch(spec_copy / spec, runs_dir, jobs=jobs, executor=executor)
+        run_dirs = [runs_dir / r["id"] for r in expand_spec(spec_copy / spec)]
+        for run_dir in run_dirs:
+            if (run_dir / runlog.LOG_NAME).is_file():
+                plot_run(run_dir)
+        rows += [case_metrics(d, variant) for d in run_dirs]
+        plot_cases(out_dir / f"cases-{variant}.png", run_dirs, f"{variant}: {text}")
+    write_summary(out_dir, rows, reference_lines(out_dir / "spec" / "optimise"))
     return rows
 
 
@@ -253,5 +291,5 @@ def _herbst(args) -> int:
     out = Path(args.out)
     rows = run_study(out, args.jobs, args.executor, Path(args.study) if args.study else None)
     print((out / "summary.md").read_text())
-    print(f"harv herbst: results in {out} (summary.md, summary.csv, cases.png, runs/<case>/)")
+    print(f"harv herbst: results in {out} (summary.md, summary.csv, cases-<variant>.png, runs/<variant>/<case>/)")
     return 0 if all(r["status"] != "failed" for r in rows) else 1

@@ -12,7 +12,7 @@ from pathlib import Path
 import aircraft
 from aircraft.errors import InputError
 from harness import runlog
-from harness.adapter import InitialCondition, JSBSimAdapter, TrimError
+from harness.adapter import InitialCondition, JSBSimAdapter, TrimError, UnknownPropertyError
 from harness.loop import DepartureLimits, LoopConfig, fly
 from harness.metrics import summarise
 from harness.openloop import OpenLoopController
@@ -20,13 +20,14 @@ from harness.scenario import Scenario
 
 
 def _load_airframe(sc: Scenario):
-    from aircraft.model import load_airframe
+    from aircraft.model import load_airframe, with_property_overrides
     try:
         root = aircraft.jsbsim_root(sc.aircraft.root)
         aircraft.aircraft_dir(sc.aircraft.name, root)
     except FileNotFoundError as err:
         raise InputError(f"{sc.source}: [aircraft] name: {err}") from None
-    return root, load_airframe(root=root, name=sc.aircraft.name, aero_file=sc.aircraft.aero)
+    airframe = load_airframe(root=root, name=sc.aircraft.name, aero_file=sc.aircraft.aero)
+    return root, with_property_overrides(airframe, sc.properties)  # what the plant flies, the controller knows
 
 
 def load_reference(sc: Scenario):
@@ -75,7 +76,12 @@ def run_scenario(sc: Scenario, out_dir: str | Path, plots: bool | None = None) -
         if sc.aircraft.aero is not None:
             from aircraft.swap import aero_override_root
             jsb_root = aero_override_root(sc.aircraft.aero, Path(work), name=sc.aircraft.name, root=root)
-        adapter = JSBSimAdapter(jsb_root, sc.aircraft.name, sim.rate_hz, sc.aircraft.limit_set, sim.ground_h_m)
+        try:
+            adapter = JSBSimAdapter(jsb_root, sc.aircraft.name, sim.rate_hz, sc.aircraft.limit_set, sim.ground_h_m,
+                                    sc.properties)
+        except UnknownPropertyError as err:
+            raise InputError(f"{sc.source}: [properties] {err.args[0]}: aircraft {sc.aircraft.name!r} has no "
+                             f"such JSBSim property") from None
         _initialise(adapter, sc)
         initial_throttle = adapter.throttle
         controller = make_controller(sc, airframe, reference, initial_throttle)

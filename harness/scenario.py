@@ -85,6 +85,9 @@ SCHEMA: dict[str, dict[str, Key]] = {
     "reference": {
         "file": Key("file"),
     },
+    # JSBSim properties (numbers) set on the aircraft before the start, e.g. actuator rate limits
+    # ("fcs/limits/stab-rate-dps") or bandwidths; any key that the loaded aircraft has.
+    "properties": {},
     "output": {
         "plots": Key("bool", False),
     },
@@ -158,6 +161,7 @@ class Scenario:
     controller: ControllerConfig
     reference: ReferenceConfig
     output: OutputConfig
+    properties: dict[str, float]
     resolved: dict = field(repr=False, compare=False)   # every key with its value, paths absolute
     overrides: dict = field(default_factory=dict, compare=False)
 
@@ -172,6 +176,8 @@ def describe_schema() -> str:
             lines.append(f"  {key:18s} {spec.expected()}; {default}")
         if section == "controller":
             lines.append("  ...                the controller's own keys (open-loop: table, <effector>_deg, throttle)")
+        if section == "properties":
+            lines.append('  "<jsbsim/property>" a number set on the aircraft before the start, e.g. "fcs/limits/stab-rate-dps"')
     return "\n".join(lines)
 
 
@@ -263,6 +269,11 @@ def load_scenario(path: str | Path, overrides: Mapping[str, Any] | None = None,
                 if section == "controller":
                     out[key] = value        # the controller's own parameter; checked by it
                     continue
+                if section == "properties":  # checked against the aircraft when it is loaded
+                    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+                        raise InputError(f"{path}: [properties] {key}: expected a number, got {value!r}")
+                    out[key] = float(value)
+                    continue
                 via = origin[(section, key)] + " " if (section, key) in origin else ""
                 raise InputError(f"{path}: {via}unknown key [{section}] {key}{nearest_hint(key, keys)}; "
                                  f"expected one of {', '.join(keys)}")
@@ -316,6 +327,7 @@ def load_scenario(path: str | Path, overrides: Mapping[str, Any] | None = None,
         controller=ControllerConfig(ctype, params),
         reference=ReferenceConfig(**resolved["reference"]),
         output=OutputConfig(**resolved["output"]),
+        properties=dict(resolved["properties"]),
         resolved={s: paths_as_str(v) for s, v in resolved.items()},
         overrides=overrides,
     )

@@ -1,0 +1,74 @@
+"""The Herbst study: regression of the shipped cases against golden logs, determinism on both
+executors, and ``harv herbst`` end to end."""
+
+from __future__ import annotations
+
+import filecmp
+import subprocess
+import sys
+from pathlib import Path
+
+import pandas as pd
+import pytest
+
+from harness.batch import expand_spec, run_batch
+from harness.compare import TOLERANCES, compare, write_golden
+from harness.herbst import VARIANTS, default_study_dir
+from harness.run import run_scenario
+from harness.scenario import load_scenario
+
+GOLDEN = Path(__file__).parent / "golden"
+GOLDEN_EVERY_S = 0.1   # golden logs keep one row in twelve of the 120 Hz log
+STUDY = default_study_dir()
+# "<variant>/<case>" -> the batch run of the shipped study (scenario file and overrides)
+RUNS = {f"{variant}/{Path(run['scenario']).stem}": run
+        for variant, spec, _ in VARIANTS for run in expand_spec(STUDY / spec)}
+
+
+@pytest.mark.parametrize("name", sorted(RUNS))
+def test_shipped_case_matches_its_golden_log(name, tmp_path, request):
+    run = RUNS[name]
+    run_dir = tmp_path / name
+    meta = run_scenario(load_scenario(run["scenario"], run["overrides"], override_base=STUDY), run_dir)
+    golden = GOLDEN / name
+    if request.config.getoption("--update-golden"):  # a case's own tolerance file, if it has one, is kept
+        tolerances = golden / TOLERANCES if (golden / TOLERANCES).is_file() else GOLDEN / TOLERANCES
+        write_golden(run_dir, golden, tolerances.read_text(), GOLDEN_EVERY_S)
+    result = compare(run_dir, golden)
+    print(f"{name}: {meta['status']} {meta['reason'] or ''}\n{result.report()}")
+    assert result.passed, result.report()
+
+
+def test_the_same_case_gives_identical_bytes_twice_and_on_both_executors(tmp_path):
+    case = RUNS["paper/paper-roll-vectoring"]["scenario"]
+    spec = tmp_path / "twice.toml"
+    spec.write_text(f'scenarios = ["{case}", "{case}"]\n[[overrides]]\nsimulation.duration_s = 6.0\n')
+    assert run_batch(spec, tmp_path / "local", jobs=2, executor="local") == 0
+    assert run_batch(spec, tmp_path / "dask", jobs=2, executor="dask") == 0
+    logs = [tmp_path / ex / run / "log.csv" for ex in ("local", "dask") for run in ("0001-paper-roll-vectoring",
+                                                                                    "0002-paper-roll-vectoring")]
+    assert len(pd.read_csv(logs[0])) > 600
+    for other in logs[1:]:
+        assert filecmp.cmp(logs[0], other, shallow=False), other
+
+
+def test_harv_herbst_runs_the_study_and_writes_the_summary(tmp_path):
+    out = tmp_path / "study"
+    result = subprocess.run([sys.executable, "-m", "harness.cli", "herbst", "--out", str(out), "--jobs", "2"],
+                            capture_output=True, text=True, timeout=600)
+    assert result.returncode in (0, 1), result.stderr
+    summary = pd.read_csv(out / "summary.csv")
+    assert sorted(summary["variant"] + "/" + summary["case"]) == sorted(RUNS)
+    assert set(summary["status"]) <= {"completed", "departed", "failed"}
+    text = (out / "summary.md").read_text()
+    verdicts = sum(text.count(v) for v in (": HOLDS", ": DOES NOT HOLD", ": CANNOT BE JUDGED"))
+    assert verdicts == 4 * len(VARIANTS)  # every claim stated for every variant, held or not
+    assert "| variant | case |" in text and "## The paper's claims" in text and "| variant | case |" in result.stdout
+    for name in ("paper-collocation", "min-time-collocation"):  # references computed afresh
+        assert (out / "spec" / "optimise" / f"{name}.csv").is_file() and (out / "spec" / "optimise" / f"{name}.json").is_file()
+    for name in RUNS:
+        variant, case = name.split("/")
+        run_dir = next((out / "runs" / variant).glob(f"*-{case}"))
+        assert len(list(run_dir.glob("fig*.png"))) == 15  # the paper's figures 2-16
+    for variant, _, _ in VARIANTS:
+        assert (out / f"cases-{variant}.png").stat().st_size > 10_000
