@@ -21,13 +21,13 @@ from __future__ import annotations
 import csv
 import hashlib
 import os
-import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
 from aircraft.errors import InputError
+from aircraft.files import atomic_write
 
 RAD2DEG = 57.29577951308232
 
@@ -283,19 +283,6 @@ def aero_xml(table: AeroTable, kind: str = "table", fit: PolynomialFit | None = 
     return "\n".join(header + body) + "\n"
 
 
-def write_atomic(path: str | os.PathLike, text: str) -> None:
-    """Write ``text`` to ``path`` through a temporary file in the same folder and a rename."""
-    path = Path(path)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.parent)
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8") as f:
-            f.write(text)
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
-
-
 def build(csv_path: str | os.PathLike, xml_path: str | os.PathLike, kind: str = "table") -> PolynomialFit | None:
     """Read ``csv_path``, write the aerodynamics file ``xml_path``; returns the fit for polynomials."""
     xml_path = Path(xml_path)
@@ -303,5 +290,5 @@ def build(csv_path: str | os.PathLike, xml_path: str | os.PathLike, kind: str = 
         raise InputError(f"{xml_path}: folder {xml_path.parent} does not exist")
     table = read_aero_csv(csv_path)
     fit = fit_polynomials(table) if kind == "polynomial" else None
-    write_atomic(xml_path, aero_xml(table, kind, fit))
+    atomic_write(xml_path, lambda fh: fh.write(aero_xml(table, kind, fit)))
     return fit

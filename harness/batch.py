@@ -35,6 +35,7 @@ import uuid
 from pathlib import Path
 
 from aircraft.errors import InputError
+from aircraft.files import atomic_write
 from harness import runlog
 from harness.metrics import METRIC_NAMES
 from harness.scenario import load_scenario, nearest_hint
@@ -143,7 +144,7 @@ def write_summary(out_dir: Path, runs: list[dict], rows: dict[str, dict]) -> Non
             if run["id"] in rows:
                 w.writerow({k: ("" if v is None else v) for k, v in rows[run["id"]].items()})
 
-    runlog.atomic_write(out_dir / SUMMARY_FILE, write)
+    atomic_write(out_dir / SUMMARY_FILE, write)
 
 
 def _child(run: dict, out_dir: str) -> None:
@@ -235,7 +236,7 @@ def run_batch(spec: str | Path, out_dir: Path, jobs: int | None = None, executor
             rows[run["id"]] = summary_row(run, meta)
         else:
             todo.append(run)
-    runlog.atomic_write(batch_file, lambda fh: json.dump({"spec": str(Path(spec).resolve()), "runs": runs},
+    atomic_write(batch_file, lambda fh: json.dump({"spec": str(Path(spec).resolve()), "runs": runs},
                                                          fh, indent=2))
     write_summary(out_dir, runs, rows)
 

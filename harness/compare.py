@@ -26,6 +26,7 @@ import numpy as np
 import pandas as pd
 
 from aircraft.errors import InputError
+from aircraft.files import atomic_write
 
 LOG = "log.csv"
 TOLERANCES = "tolerances.toml"
@@ -151,8 +152,6 @@ def compare(run_dir: str | Path, golden_dir: str | Path) -> Comparison:
 def write_golden(run_dir: str | Path, golden_dir: str | Path, tolerances_text: str, every_s: float) -> Path:
     """A golden folder from a run: its log decimated to one row every ``every_s`` seconds, only
     the channels ``tolerances_text`` (the TOML of ``tolerances.toml``) names."""
-    from harness.runlog import atomic_write
-
     run_dir, golden_dir = Path(run_dir), Path(golden_dir)
     log = _read_log(run_dir / LOG)
     golden_dir.mkdir(parents=True, exist_ok=True)

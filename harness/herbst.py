@@ -28,6 +28,7 @@ import numpy as np
 
 import aircraft
 from aircraft.errors import InputError
+from aircraft.files import atomic_write
 from harness import runlog
 
 STUDY_SPEC = "study.toml"
@@ -173,16 +174,14 @@ def write_summary(out_dir: Path, rows: list[dict], references: list[str]) -> tup
         cases = {r["case"]: r for r in rows if r["variant"] == variant}
         if cases:
             lines += [f"{variant} ({text}):", ""] + [f"- {c}" for c in claims(cases)] + [""]
-    runlog.atomic_write(out_dir / "summary.csv", write_csv)
-    runlog.atomic_write(out_dir / "summary.md", lambda fh: fh.write("\n".join(lines) + "\n"))
+    atomic_write(out_dir / "summary.csv", write_csv)
+    atomic_write(out_dir / "summary.md", lambda fh: fh.write("\n".join(lines) + "\n"))
     return out_dir / "summary.csv", out_dir / "summary.md"
 
 
 def plot_cases(path: Path, run_dirs: list[Path], title: str) -> Path:
     """Side by side: α and μ against their references, β, and the ground track, every case."""
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    from harness.plots import plt, save_png
 
     fig, axes = plt.subplots(2, 2, figsize=(12, 8))
     for run_dir in run_dirs:
@@ -206,11 +205,7 @@ def plot_cases(path: Path, run_dirs: list[Path], title: str) -> Path:
     axes[0, 0].legend()
     fig.suptitle(title)
     fig.tight_layout()
-    tmp = path.with_name(f".{path.name}.tmp")
-    fig.savefig(tmp, format="png", dpi=100)
-    plt.close(fig)
-    tmp.replace(path)
-    return path
+    return save_png(fig, path)
 
 
 def _reference_files(scenarios: list[Path]) -> list[str]:

@@ -7,7 +7,6 @@ fig16 n_z with the eq. 5 bounds. Each file is drawn to a temporary name and rena
 
 from __future__ import annotations
 
-import os
 from pathlib import Path
 
 import matplotlib
@@ -17,6 +16,7 @@ import matplotlib.pyplot as plt  # noqa: E402  (after choosing the Agg backend)
 import numpy as np  # noqa: E402
 
 from aircraft.errors import InputError  # noqa: E402
+from aircraft.files import atomic_write  # noqa: E402
 from harness import runlog  # noqa: E402
 
 # (file stem, y column, y label, logged reference column, reference-table column), against time.
@@ -38,15 +38,12 @@ WRAPPED = ("mu_deg", "mu_ref_deg", "chi_deg")   # drawn unwrapped, without ±180
 NZ_BOUNDS_G = (-2.0, 4.3)   # eq. 5
 
 
-def _save(fig, path: Path) -> Path:
-    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+def save_png(fig, path: Path) -> Path:
+    """Write ``fig`` to ``path`` as PNG (whole or not at all) and close it."""
     try:
-        fig.savefig(tmp, format="png", dpi=100)
-        os.replace(tmp, path)
+        return atomic_write(path, lambda fh: fig.savefig(fh, format="png", dpi=100), binary=True)
     finally:
         plt.close(fig)
-        tmp.unlink(missing_ok=True)
-    return path
 
 
 def plot_run(run_dir: Path, out_dir: Path | None = None) -> list[Path]:
@@ -85,7 +82,7 @@ def plot_run(run_dir: Path, out_dir: Path | None = None) -> list[Path]:
         ax.grid(True, alpha=0.3)
         if len(ax.get_lines()) > 1:
             ax.legend()
-        written.append(_save(fig, out_dir / f"{stem}.png"))
+        written.append(save_png(fig, out_dir / f"{stem}.png"))
     # the reference path is drawn from the flown start point (a scenario may start it elsewhere)
     path_ref = None if ref is None else {k: ref[k] - ref[k][0] + col[k][0] for k in ("x_m", "y_m", "h_m")}
     for stem, y, label in (("fig08_h_vs_x", "h_m", "h (m)"), ("fig09_y_vs_x", "y_m", "y (m)")):
@@ -96,7 +93,7 @@ def plot_run(run_dir: Path, out_dir: Path | None = None) -> list[Path]:
             ax.legend()
         ax.set(xlabel="x (m)", ylabel=label, title=title)
         ax.grid(True, alpha=0.3)
-        written.append(_save(fig, out_dir / f"{stem}.png"))
+        written.append(save_png(fig, out_dir / f"{stem}.png"))
     fig = plt.figure(figsize=(7, 6))
     ax = fig.add_subplot(projection="3d")
     ax.plot(col["x_m"], col["y_m"], col["h_m"], label="flown")
@@ -104,7 +101,7 @@ def plot_run(run_dir: Path, out_dir: Path | None = None) -> list[Path]:
         ax.plot(path_ref["x_m"], path_ref["y_m"], path_ref["h_m"], "--", label="reference (from the flown start)")
         ax.legend()
     ax.set(xlabel="x (m)", ylabel="y (m)", zlabel="h (m)", title=title)
-    written.append(_save(fig, out_dir / "fig10_path3d.png"))
+    written.append(save_png(fig, out_dir / "fig10_path3d.png"))
     return sorted(written)
 
 

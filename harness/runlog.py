@@ -4,36 +4,20 @@
 from __future__ import annotations
 
 import functools
-import io
 import json
 import math
-import os
 import platform
 import subprocess
-import uuid
 from importlib import metadata
 from pathlib import Path
-from typing import Callable
 
 import numpy as np
+
+from aircraft.files import atomic_write
 
 LOG_NAME = "log.csv"
 META_NAME = "meta.json"
 FLOAT_FORMAT = "%.9g"
-
-
-def atomic_write(path: Path, write: Callable[[io.TextIOBase], None]) -> None:
-    """Write a text file through ``write(fh)`` to a temporary file beside it, then rename it."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(f".{path.name}.{os.getpid()}.{uuid.uuid4().hex[:8]}.tmp")
-    try:
-        with open(tmp, "x", newline="") as fh:
-            write(fh)
-        os.replace(tmp, path)
-    except BaseException:
-        tmp.unlink(missing_ok=True)
-        raise
 
 
 def write_log(out_dir: Path, columns: tuple[str, ...], table: np.ndarray) -> Path:

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import csv
 import math
+import shutil
 import subprocess
 import sys
 import tomllib
@@ -435,8 +436,10 @@ def test_aircraft_is_found_by_explicit_root_env_and_package(monkeypatch, tmp_pat
 
 def test_installed_package_carries_the_aircraft_files(tmp_path):
     repo = Path(__file__).resolve().parents[1]
+    source = tmp_path / "src"  # a copy: pip builds in the source tree and would leave build/ in the checkout
+    shutil.copytree(repo, source, ignore=shutil.ignore_patterns(".venv", ".git", "build", "runs", "tests", "*.egg-info"))
     subprocess.run([sys.executable, "-m", "pip", "wheel", "--no-deps", "-q",
-                    "-w", str(tmp_path), str(repo)], check=True, capture_output=True)
+                    "-w", str(tmp_path), str(source)], check=True, capture_output=True)
     wheel = next(tmp_path.glob("harv-*.whl"))
     names = set(zipfile.ZipFile(wheel).namelist())
     shipped = {str(p.relative_to(repo)) for p in (repo / "aircraft" / "f18harv").rglob("*.xml")}

@@ -11,7 +11,6 @@ from __future__ import annotations
 import json
 import math
 import os
-import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -19,25 +18,10 @@ import numpy as np
 import pandas as pd
 
 from aircraft.errors import InputError
+from aircraft.files import atomic_write
 
 COLUMNS = ("time_s", "alpha_deg", "mu_deg", "beta_deg", "v_mps", "gamma_deg", "chi_deg", "x_m",
            "y_m", "h_m", "tv_pitch_deg", "tv_yaw_deg", "nz_g", "stage")
-
-
-def _atomic_write(path: Path, text: str) -> None:
-    """Write ``text`` to a temporary file next to ``path``, then move it into place."""
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "w") as fh:
-            fh.write(text)
-        umask = os.umask(0)
-        os.umask(umask)
-        os.chmod(tmp, 0o666 & ~umask)          # mkstemp creates 0600; use the usual mode
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
 
 
 def sidecar_path(csv_path: str | os.PathLike) -> Path:
@@ -51,8 +35,8 @@ def write_reference(path: str | os.PathLike, table: pd.DataFrame, meta: dict) ->
         raise ValueError(f"reference table columns {tuple(table.columns)} != {COLUMNS}")
     if not path.parent.is_dir():
         raise InputError(f"{path}: folder {path.parent} does not exist")
-    _atomic_write(sidecar_path(path), json.dumps(meta, indent=2, default=_json_default) + "\n")
-    _atomic_write(path, table.to_csv(index=False, float_format="%.9g"))
+    atomic_write(sidecar_path(path), lambda fh: fh.write(json.dumps(meta, indent=2, default=_json_default) + "\n"))
+    atomic_write(path, lambda fh: table.to_csv(fh, index=False, float_format="%.9g", lineterminator="\n"))
 
 
 def _json_default(obj):
