@@ -162,60 +162,43 @@ def _describe(name: str) -> str:
     return f"{name}: derivative of {family} per degree of {MULTIPLIERS[suffix][1]}"
 
 
+def _function(name: str, description: str, body: list[str], indent: str = "  ") -> list[str]:
+    """A JSBSim ``<function>`` element, its body lines indented one level inside it."""
+    return [f'{indent}<function name="{name}">', f"{indent}  <description>{description}</description>",
+            *(f"{indent}  {line}" for line in body), f"{indent}</function>"]
+
+
 def _table_function(name: str, alpha_deg: np.ndarray, values: np.ndarray) -> list[str]:
-    rows = "\n".join(f"          {_num(a):>8} {_num(v)}" for a, v in zip(alpha_deg, values))
-    return [
-        f'  <function name="{COEFFICIENT_PREFIX}{name}">',
-        f"    <description>{_describe(name)}; linear in alpha</description>",
-        "    <table>",
-        '      <independentVar lookup="row">aero/alpha-deg</independentVar>',
-        "      <tableData>",
-        rows,
-        "      </tableData>",
-        "    </table>",
-        "  </function>",
-    ]
+    rows = [f"      {_num(a):>8} {_num(v)}" for a, v in zip(alpha_deg, values)]
+    body = ["<table>", '  <independentVar lookup="row">aero/alpha-deg</independentVar>', "  <tableData>",
+            *rows, "  </tableData>", "</table>"]
+    return _function(COEFFICIENT_PREFIX + name, f"{_describe(name)}; linear in alpha", body)
 
 
 def _polynomial_function(name: str, poly: np.ndarray, max_err: float) -> list[str]:
-    terms = [f"      <value>{_num(poly[0])}</value>"]
+    terms = [f"  <value>{_num(poly[0])}</value>"]
     for k, c in enumerate(poly[1:], start=1):
         if k == 1:
             x = f"<property>{ALPHA_FIT_PROPERTY}</property>"
         else:
             x = f"<pow><property>{ALPHA_FIT_PROPERTY}</property><value>{k}</value></pow>"
-        terms.append(f"      <product><value>{_num(c)}</value>{x}</product>")
-    return [
-        f'  <function name="{COEFFICIENT_PREFIX}{name}">',
-        f"    <description>{_describe(name)}; polynomial of degree {len(poly) - 1} in alpha (rad),"
-        f" max error {max_err:.3g} on the table</description>",
-        "    <sum>",
-        *terms,
-        "    </sum>",
-        "  </function>",
-    ]
+        terms.append(f"  <product><value>{_num(c)}</value>{x}</product>")
+    description = (f"{_describe(name)}; polynomial of degree {len(poly) - 1} in alpha (rad),"
+                   f" max error {max_err:.3g} on the table")
+    return _function(COEFFICIENT_PREFIX + name, description, ["<sum>", *terms, "</sum>"])
 
 
 def _derived_inputs(alpha_min_deg: float, alpha_max_deg: float, polynomial: bool) -> list[str]:
     lines = []
     if polynomial:
-        lines += [
-            f'  <function name="{ALPHA_FIT_PROPERTY}">',
-            "    <description>alpha (rad) held within the fitted range, so the polynomials do not"
-            " run away outside it</description>",
-            f"    <max><value>{_num(np.radians(alpha_min_deg))}</value>"
-            f"<min><value>{_num(np.radians(alpha_max_deg))}</value>"
-            "<property>aero/alpha-rad</property></min></max>",
-            "  </function>",
-        ]
+        clamp = (f"<max><value>{_num(np.radians(alpha_min_deg))}</value>"
+                 f"<min><value>{_num(np.radians(alpha_max_deg))}</value>"
+                 "<property>aero/alpha-rad</property></min></max>")
+        lines += _function(ALPHA_FIT_PROPERTY, "alpha (rad) held within the fitted range, so the polynomials"
+                           " do not run away outside it", [clamp])
     for name, (props, factor, text) in DERIVED_INPUTS.items():
         inner = "".join(f"<property>{p}</property>" for p in props)
-        lines += [
-            f'  <function name="{name}">',
-            f"    <description>{text}</description>",
-            f"    <product>{inner}<value>{_num(factor)}</value></product>",
-            "  </function>",
-        ]
+        lines += _function(name, text, [f"<product>{inner}<value>{_num(factor)}</value></product>"])
     return lines
 
 
@@ -231,15 +214,10 @@ def _axes() -> list[str]:
             factors.append(COEFFICIENT_PREFIX + name)
             if suffix:
                 factors.append(MULTIPLIERS[suffix][0])
-            kind = "moment" if length else "force"
-            unit = "lbf ft" if length else "lbf"
+            kind, unit = ("moment", "lbf ft") if length else ("force", "lbf")
             inner = "".join(f"<property>{p}</property>" for p in factors)
-            lines += [
-                f'    <function name="aero/{kind}/{name}">',
-                f"      <description>{axis} {kind} from {name} ({unit})</description>",
-                f"      <product>{inner}</product>",
-                "    </function>",
-            ]
+            lines += _function(f"aero/{kind}/{name}", f"{axis} {kind} from {name} ({unit})",
+                               [f"<product>{inner}</product>"], indent="    ")
         lines.append("  </axis>")
     return lines
 

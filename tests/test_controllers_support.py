@@ -12,6 +12,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from aircraft.model import EffectorLimits as Limit, Limits
 from controllers.types import FlightState
 
 G_MPS2 = 9.80665
@@ -49,25 +50,10 @@ class LinearAero:
         return self._value + self._slope * alpha[..., None]
 
 
-@dataclass(frozen=True)
-class Limit:
-    min_rad: float
-    max_rad: float
-    rate_rps: float
-
-
-@dataclass(frozen=True)
-class Limits:
-    stab: Limit
-    aileron: Limit
-    rudder: Limit
-    tv_pitch: Limit
-    tv_yaw: Limit
-
 
 def _limits(aileron_deg: tuple[float, float]) -> Limits:
     r = math.radians
-    return Limits(stab=Limit(r(-24), r(10), r(40)), aileron=Limit(r(aileron_deg[0]), r(aileron_deg[1]), r(100)),
+    return Limits(index=0, stab=Limit(r(-24), r(10), r(40)), aileron=Limit(r(aileron_deg[0]), r(aileron_deg[1]), r(100)),
                   rudder=Limit(r(-30), r(30), r(82)), tv_pitch=Limit(r(-25), r(16), r(80)),
                   tv_yaw=Limit(r(-20), r(11), r(80)))
 
