@@ -14,7 +14,9 @@
     in Systems/propulsion.xml; the spool rates here are fast so that those lags dominate.
   Throttle: fcs/throttle-pos-norm runs 0..2 (augmethod 2): 0..1 dry, 1..2 afterburner; the FCS maps
   the pilot's 0..1 command onto it (0.5 = military, 1 = maximum afterburner).
-  tsfc/atsfc: typical F404 values (0.81 and 1.74 lbm/h/lbf); the harness freezes fuel by default.
+  tsfc/atsfc: typical F404 values (0.81 and 1.74 lbm/h/lbf): fuel burns (about 15 lb/s for both
+  engines in maximum afterburner, 0.7 % of the mass over a 16 s Herbst), from a tank at the CG,
+  so the CG and the inertia stay put; set propulsion/fuel_freeze to hold the mass constant.
 -->
 <turbine_engine name="F404-GE-400">
   <milthrust unit="LBS">   10700.0 </milthrust>
