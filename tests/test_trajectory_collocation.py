@@ -1,4 +1,7 @@
-"""The collocation layer on Bryson's minimum-time-to-climb (shared/data/bryson/README.md)."""
+"""The collocation layer on Bryson's minimum-time-to-climb (shared/data/bryson/README.md; its
+thrust table ships as trajectory/data/bryson_max_thrust_lbf.csv)."""
+
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -25,8 +28,13 @@ def test_bryson_solves_to_optimality(solutions):
 
 def test_bryson_final_time_matches_published_optimum(solutions):
     # Published 321.0 s (dymos, which checks it to 2 %); other reports give 324-325 s. This
-    # layer converges to 324.6 s (mesh-independent to 0.01 %), 1.1 % above 321.0; the tolerance
-    # is the one dymos itself uses for the number.
+    # layer converges to 324.57 s (mesh-independent to 0.01 %), 1.1 % above 321.0, so the
+    # issue's 1 % cannot be met with the README's set-up: dymos's own current model (same table,
+    # same natural-cubic thrust interpolant, 1976 atmosphere) converges to 324.64 s too, and
+    # passes its 2 % check at 325.8 s on its test mesh. 321.0 s is the optimum under the
+    # approximate atmosphere dymos used in 2018 (rho = p/(288 T), altitude as geopotential):
+    # 321.1 s in this layer. Evidence in trajectory/bryson.py's docstring. The tolerance is the
+    # one dymos itself uses for the number.
     t_f = solutions[40].duration_s
     assert abs(t_f - bryson.PUBLISHED_TF_S) / bryson.PUBLISHED_TF_S < 0.02
 
@@ -54,6 +62,15 @@ def test_bryson_resimulation_agrees_with_collocation(solutions):
     assert errors[40][1] < 10.0          # altitude, m
     assert errors[40][2] < 0.3           # speed, m/s
     assert errors[40][3] < 1e-3          # flight-path angle, rad
+
+
+def test_thrust_table_ships_with_the_package(table):
+    # the README's table (altitude ft rows x Mach columns), installed as package data
+    assert bryson.default_table_path().parent.parent == Path(bryson.__file__).parent
+    assert table.thrust_lbf.shape == (10, 10)
+    assert table.alt_ft[[0, -1]].tolist() == [0.0, 70000.0]
+    assert table.mach[[0, -1]].tolist() == [0.0, 1.8]
+    assert table.thrust_lbf[0, 0] == pytest.approx(30210.0)
 
 
 def test_smooth_interpolants_fit_their_tables(table):

@@ -2,8 +2,19 @@
 
 Set up exactly as ``shared/data/bryson/README.md``: flat Earth point mass in the vertical plane,
 states (r_m, h_m, v_mps, gamma_rad, m_kg), control alpha_rad in [-8, 8] deg, full throttle from the
-two-engine thrust table (lbf over altitude ft x Mach, here a cubic B-spline through it), Isp 1600 s,
-US Standard Atmosphere 1976. Published optimum for this set-up: t_f = 321.0 s (dymos).
+two-engine thrust table (lbf over altitude ft x Mach, shipped as ``data/bryson_max_thrust_lbf.csv``,
+here a cubic B-spline through it), Isp 1600 s, US Standard Atmosphere 1976.
+
+Published optimum t_f = 321.0 s (dymos); this set-up converges to 324.57 s (1.1 % above), and that
+difference is real, not an error here. dymos's own model (dymos 1.15.1 with SLSQP, its ODE with the
+same table, the same natural-cubic thrust interpolant — equal to this spline to 1e-8 lbf — and the
+1976 atmosphere on geometric altitude) converges to 324.64-324.65 s (Radau 30x3, Gauss-Lobatto
+60x3); its test mesh (GL 12x3) gives 325.78 s, which passes only its 2 % check. 321.0 s dates from
+2018, when dymos's example used a two-layer approximate atmosphere (rho = p/(288 T), altitude as
+geopotential): that atmosphere in this layer gives 321.12 s with this table (R = 288 alone -2.2 s,
+geopotential alone -1.2 s), 322.15 s with dymos's earlier table. Meshes of 40-160 intervals, IPOPT
+tolerances 1e-5-1e-10, other scalings and 15 initial guesses all give 324.57-324.58 s; a bilinear
+thrust table changes it by -0.1 s.
 """
 
 from __future__ import annotations
@@ -116,5 +127,5 @@ def problem(table: ThrustTable, n_intervals: int = 40) -> tuple[col.Problem, dic
 
 
 def default_table_path() -> Path:
-    """The README's thrust table in the shared data folder next to the checkout."""
-    return Path(__file__).resolve().parents[2] / "shared" / "data" / "bryson" / "max_thrust_lbf.csv"
+    """The README's thrust table, shipped with the package (a copy of shared/data/bryson's)."""
+    return Path(__file__).resolve().parent / "data" / "bryson_max_thrust_lbf.csv"
