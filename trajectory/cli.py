@@ -48,7 +48,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
     bryson = sub.add_parser("bryson", help="Bryson's minimum-time-to-climb (collocation check)")
     bryson.add_argument("--intervals", type=int, default=40, help="collocation intervals")
-    bryson.add_argument("--table", default=None, help="thrust table CSV (default shared data)")
+    bryson.add_argument("--table", default=None, help="thrust table CSV (default: the one shipped in trajectory/data)")
     bryson.set_defaults(func=_bryson)
 
 
