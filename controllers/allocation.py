@@ -24,7 +24,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from scipy.linalg.lapack import dgels
+
 from controllers.onboard import EFFECTORS, ModelPoint, OnboardModel, evaluate
+from controllers.smallmat import dot, floats, solve
 from controllers.types import FlightState
 
 ALLOCATORS = ("daisy-chain", "wls")
@@ -34,32 +37,33 @@ _AT_BOUND_RAD = 1e-9
 
 @dataclass(frozen=True)
 class Bounds:
-    """Box on the physical effector vector (rad), EFFECTORS order."""
+    """Box on the physical effector vector (rad), EFFECTORS order, as tuples of floats."""
 
-    lower: np.ndarray
-    upper: np.ndarray
+    lower: tuple[float, ...]
+    upper: tuple[float, ...]
 
-    def at_bound(self, u: np.ndarray) -> np.ndarray:
+    def at_bound(self, u) -> np.ndarray:
         """True where ``u`` rests on its lower or upper bound."""
-        return (u <= self.lower + _AT_BOUND_RAD) | (u >= self.upper - _AT_BOUND_RAD)
+        return np.array([x <= lo + _AT_BOUND_RAD or x >= hi - _AT_BOUND_RAD
+                         for x, lo, hi in zip(u, self.lower, self.upper)])
 
 
 def position_bounds(limits) -> Bounds:
     """Position limits of a limit set (``af.limit_sets[name]``) as a box."""
-    return Bounds(np.array([getattr(limits, k).min_rad for k in _LIMIT_OF]),
-                  np.array([getattr(limits, k).max_rad for k in _LIMIT_OF]))
+    return Bounds(tuple(float(getattr(limits, k).min_rad) for k in _LIMIT_OF),
+                  tuple(float(getattr(limits, k).max_rad) for k in _LIMIT_OF))
 
 
-def rate_limits(limits) -> np.ndarray:
+def rate_limits(limits) -> tuple[float, ...]:
     """Rate limits of a limit set per effector (rad/s), EFFECTORS order."""
-    return np.array([getattr(limits, k).rate_rps for k in _LIMIT_OF])
+    return tuple(float(getattr(limits, k).rate_rps) for k in _LIMIT_OF)
 
 
-def rate_bounds(position: Bounds, rates_rps: np.ndarray, u_now: np.ndarray, dt_s: float) -> Bounds:
+def rate_bounds(position: Bounds, rates_rps, u_now, dt_s: float) -> Bounds:
     """Position box intersected with what the rate limits allow in ``dt_s`` from ``u_now``."""
-    reach = rates_rps * dt_s
-    lower = np.maximum(position.lower, np.minimum(u_now - reach, position.upper))
-    upper = np.minimum(position.upper, np.maximum(u_now + reach, position.lower))
+    reach = [rate * dt_s for rate in rates_rps]
+    lower = tuple(max(lo, min(u - r, hi)) for lo, hi, u, r in zip(position.lower, position.upper, u_now, reach))
+    upper = tuple(min(hi, max(u + r, lo)) for lo, hi, u, r in zip(position.lower, position.upper, u_now, reach))
     return Bounds(lower, upper)
 
 
@@ -82,59 +86,68 @@ class WLSWeights:
         return np.array([self.surface] * 4 + [self.nozzle] * 3)
 
 
-def wls_active_set(B: np.ndarray, v: np.ndarray, lower: np.ndarray, upper: np.ndarray,
-                   w_u: np.ndarray, w_v: np.ndarray, gamma: float, u_pref: np.ndarray,
-                   u_start: np.ndarray, active_start: np.ndarray,
-                   max_iterations: int = 100) -> tuple[np.ndarray, np.ndarray]:
+def wls_active_set(B: np.ndarray, v, lower, upper, w_u: np.ndarray, w_v: np.ndarray, gamma: float,
+                   u_pref: np.ndarray, u_start, active_start, max_iterations: int = 100) -> tuple[np.ndarray, np.ndarray]:
     """Box-constrained WLS allocation by the active-set method (Härkegård 2002, ``wls_alloc``).
 
     Minimises ||W_u (u - u_pref)||^2 + gamma ||W_v (B u - v)||^2 over lower <= u <= upper.
     ``active_start`` (-1 lower, +1 upper, 0 free) is the working set to start from, e.g. the
-    previous step's; returns the solution and its active set.
+    previous step's; returns the solution and its active set. ``B``, ``w_u``, ``w_v`` and
+    ``u_pref`` are arrays; the matrix products stay in numpy, the per-effector logic is scalar.
     """
-    sqrt_gamma = np.sqrt(gamma)
+    n = B.shape[1]
+    sqrt_gamma = math.sqrt(gamma)
     A = np.vstack([sqrt_gamma * w_v[:, None] * B, np.diag(w_u)])
-    b = np.concatenate([sqrt_gamma * w_v * v, w_u * u_pref])
-    active = np.array(active_start, dtype=int)
-    u = np.clip(u_start, lower, upper)
-    u = np.where(active < 0, lower, np.where(active > 0, upper, u))
+    b = np.concatenate([sqrt_gamma * w_v * np.asarray(v, dtype=float), w_u * u_pref])
+    lower, upper = floats(lower), floats(upper)
+    active = [int(a) for a in active_start]
+    u = [lo if a < 0 else hi if a > 0 else min(max(x, lo), hi)
+         for x, lo, hi, a in zip(floats(u_start), lower, upper, active)]
     for _ in range(max_iterations):
-        free = active == 0
-        step = np.zeros_like(u)
-        if free.any():
-            step[free] = np.linalg.lstsq(A[:, free], b - A @ u, rcond=None)[0]
-        trial = u + step
-        blocked = free & ((trial < lower) | (trial > upper))
-        if not blocked.any():
+        free = [i for i in range(n) if active[i] == 0]
+        step = [0.0] * n
+        if free:
+            for i, s in zip(free, _least_squares(A[:, free], b - A @ np.array(u))):
+                step[i] = s
+        trial = [x + s for x, s in zip(u, step)]
+        blocked = [i for i in free if not lower[i] <= trial[i] <= upper[i]]
+        if not blocked:
             u = trial
-            gradient = A.T @ (A @ u - b)
-            multiplier = np.where(free, 0.0, -active * gradient)    # >= 0 at the optimum
-            worst = int(np.argmin(multiplier))
-            if multiplier[worst] >= -1e-12 * max(1.0, float(np.abs(gradient).max())):
-                return u, active
+            gradient = (A.T @ (A @ np.array(u) - b)).tolist()
+            multiplier = [-a * g for a, g in zip(active, gradient)]          # >= 0 at the optimum
+            worst = min(range(n), key=multiplier.__getitem__)
+            if multiplier[worst] >= -1e-12 * max(1.0, max(map(abs, gradient))):
+                return np.array(u), np.array(active)
             active[worst] = 0
             continue
-        bound = np.where(step < 0, lower, upper)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            fraction = np.where(blocked, (bound - u) / step, np.inf)
-        hit = int(np.argmin(fraction))
-        u = u + fraction[hit] * step
-        u[hit] = bound[hit]
+        fraction, hit = min((((lower[i] if step[i] < 0 else upper[i]) - u[i]) / step[i], i) for i in blocked)
+        u = [x + fraction * s for x, s in zip(u, step)]
+        u[hit] = lower[hit] if step[hit] < 0 else upper[hit]
         active[hit] = -1 if step[hit] < 0 else 1
     raise RuntimeError(f"WLS active-set allocation did not converge in {max_iterations} iterations")
 
 
-def _least_norm(A: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """Minimum-norm least-squares solution of A z = b for a short, wide or tall A (3 x k)."""
+def _least_squares(A: np.ndarray, b: np.ndarray) -> list[float]:
+    """argmin ||A z - b|| by LAPACK's QR solver (``dgels``); an SVD if A is rank-deficient."""
+    _, x, info = dgels(A, b)
+    if info > 0:
+        return np.linalg.lstsq(A, b, rcond=None)[0].tolist()
+    return x[:A.shape[1]].tolist()
+
+
+def _least_norm(columns: list, b) -> list[float]:
+    """Minimum-norm least-squares solution of A z = b, A (3 x k) given by its columns."""
     try:
-        if A.shape[1] >= A.shape[0]:
-            return A.T @ np.linalg.solve(A @ A.T, b)
-        return np.linalg.solve(A.T @ A, A.T @ b)
+        if len(columns) >= 3:
+            rows = list(zip(*columns))
+            w = solve([[dot(r, s) for s in rows] for r in rows], b)          # A^T (A A^T)^-1 b
+            return [dot(c, w) for c in columns]
+        return list(solve([[dot(c, d) for d in columns] for c in columns], [dot(c, b) for c in columns]))
     except np.linalg.LinAlgError:          # rank-deficient: fall back to the SVD
-        return np.linalg.lstsq(A, b, rcond=None)[0]
+        return np.linalg.lstsq(np.array(columns).T, b, rcond=None)[0].tolist()
 
 
-def daisy_chain(B: np.ndarray, v: np.ndarray, bounds: Bounds, roll_vectoring: bool) -> np.ndarray:
+def daisy_chain(B, v, bounds: Bounds, roll_vectoring: bool) -> np.ndarray:
     """The paper's daisy chain (section 4.4) on the linearised problem B u = v.
 
     Minimum-norm solution over the free controls, which are at first the four surfaces with the
@@ -142,22 +155,28 @@ def daisy_chain(B: np.ndarray, v: np.ndarray, bounds: Bounds, roll_vectoring: bo
     held there and, if it has one, its backup joins the free set: the pitch vector (both
     nozzles) for a stabilator half, the yaw vector for the rudder, the roll vector (differential
     nozzle pitch, if ``roll_vectoring``) for the aileron. Repeats until nothing overruns; least
-    squares (in the row scaling of B and v) once too few are free.
+    squares (in the row scaling of B and v) once too few are free. ``B`` as rows (3 x 7).
     """
     lo, hi = bounds.lower, bounds.upper
+    b = list(zip(*B))               # columns
     # controls: four surfaces, pitch vector, yaw vector, roll vector (left = pitch - roll, right = pitch + roll)
-    controls = np.column_stack([B[:, :4], B[:, 4] + B[:, 5], B[:, 6], B[:, 5] - B[:, 4]])
-    lower = np.concatenate([lo[:4], [max(lo[4], lo[5]), lo[6], 0.0]])
-    upper = np.concatenate([hi[:4], [min(hi[4], hi[5]), hi[6], 0.0]])
+    controls = [*b[:4], [x + y for x, y in zip(b[4], b[5])], b[6], [y - x for x, y in zip(b[4], b[5])]]
+    lower = [*lo[:4], max(lo[4], lo[5]), lo[6], 0.0]
+    upper = [*hi[:4], min(hi[4], hi[5]), hi[6], 0.0]
     backup = {0: 4, 1: 4, 3: 5, **({2: 6} if roll_vectoring else {})}
-    z = np.zeros(7)
-    free = np.array([True] * 4 + [False] * 3)
-    held = np.zeros(7, dtype=bool)
-    while free.any():
-        z[free] = _least_norm(controls[:, free], v - controls[:, ~free] @ z[~free])
+    z = [0.0] * 7
+    free = [True] * 4 + [False] * 3
+    held = [False] * 7
+    while any(free):
+        fixed = [(controls[j], z[j]) for j in range(7) if not free[j]]
+        rhs = [v_i - sum(c[i] * zj for c, zj in fixed) for i, v_i in enumerate(v)]
+        chosen = [j for j in range(7) if free[j]]
+        for j, zj in zip(chosen, _least_norm([controls[j] for j in chosen], rhs)):
+            z[j] = zj
         lower[6], upper[6] = max(lo[5] - z[4], z[4] - hi[4]), min(hi[5] - z[4], z[4] - lo[4])
-        overrun = np.where(free, np.maximum(lower - z, z - upper) / (upper - lower + 1e-12), 0.0)
-        i = int(np.argmax(overrun))
+        overrun = [max(lower[j] - z[j], z[j] - upper[j]) / (upper[j] - lower[j] + 1e-12) if free[j] else 0.0
+                   for j in range(7)]
+        i = max(range(7), key=overrun.__getitem__)
         if overrun[i] <= 0.0:
             break
         z[i] = min(max(z[i], lower[i]), upper[i])
@@ -181,7 +200,7 @@ class Allocation:
 
     u: np.ndarray            # EFFECTORS order, rad
     active: np.ndarray       # WLS working set over the allocation variables (zeros for daisy-chain)
-    moment_nm: np.ndarray    # (l, m + m_T, n + n_T) at u by the model linearised where last solved
+    moment_nm: tuple         # (l, m + m_T, n + n_T) at u by the model linearised where last solved
 
 
 def allocate(model: OnboardModel, state: FlightState, moment_req_nm: np.ndarray, bounds: Bounds,
@@ -197,30 +216,33 @@ def allocate(model: OnboardModel, state: FlightState, moment_req_nm: np.ndarray,
     box keeps the move within 0.7 deg a step). The returned moment is the linearised model's,
     exact in the surfaces.
     """
-    w_v = 1.0 / np.diag(model.inertia_kgm2)
+    w_v = [1.0 / model.inertia_rows[i][i] for i in range(3)]
     w_u = weights.effector_weights()
     lower, upper = bounds.lower, bounds.upper
     if not roll_vectoring:      # a tied variable must satisfy both nozzles' boxes
-        w_u, lower, upper = w_u[_GANG_ROWS], lower[_GANG_ROWS], upper[_GANG_ROWS]
+        w_u, lower, upper = w_u[_GANG_ROWS], [lower[i] for i in _GANG_ROWS], [upper[i] for i in _GANG_ROWS]
         w_u[4] *= math.sqrt(2.0)
         lower[4], upper[4] = max(bounds.lower[4], bounds.lower[5]), min(bounds.upper[4], bounds.upper[5])
     u, point = u_lin, point_lin
     for iteration in range(refinements + 1):
         if iteration:
             u_lin, point = u, evaluate(model, state, u)
-        v = moment_req_nm - point.moment_nm + point.effectiveness @ u_lin
+        u_lin = floats(u_lin)
+        effectiveness = point.effectiveness.tolist()
+        v = [m_req - m + dot(row, u_lin)
+             for m_req, m, row in zip(moment_req_nm, point.moment_nm.tolist(), effectiveness)]
         if method == "wls":
             B = point.effectiveness if roll_vectoring else point.effectiveness @ _GANG
-            z_start = u_lin if roll_vectoring else u_lin[_GANG_ROWS]
-            if not roll_vectoring:
-                z_start[4] = 0.5 * (u_lin[4] + u_lin[5])
+            z_start = u_lin if roll_vectoring else [*u_lin[:4], 0.5 * (u_lin[4] + u_lin[5]), u_lin[6]]
             active = np.zeros(B.shape[1], dtype=int) if active is None else active
-            z, active = wls_active_set(B, v, lower, upper, w_u, w_v, weights.gamma,
+            z, active = wls_active_set(B, v, lower, upper, w_u, np.array(w_v), weights.gamma,
                                        np.zeros(B.shape[1]), z_start, active)
             u = z if roll_vectoring else _GANG @ z
         elif method == "daisy-chain":
-            u = daisy_chain(w_v[:, None] * point.effectiveness, w_v * v, bounds, roll_vectoring)
+            u = daisy_chain([[w * e for e in row] for w, row in zip(w_v, effectiveness)],
+                            [w * x for w, x in zip(w_v, v)], bounds, roll_vectoring)
         else:
             raise ValueError(f"allocator {method!r}: expected one of {ALLOCATORS}")
+    du = [a - b for a, b in zip(u.tolist(), u_lin)]
     return Allocation(u=u, active=np.zeros(0, dtype=int) if active is None else active,
-                      moment_nm=point.moment_nm + point.effectiveness @ (u - u_lin))
+                      moment_nm=tuple(m + dot(row, du) for m, row in zip(point.moment_nm.tolist(), effectiveness)))

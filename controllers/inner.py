@@ -9,24 +9,22 @@ from __future__ import annotations
 
 import numpy as np
 
-
-def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """a x b for 3-vectors (np.cross costs ten times as much at this size)."""
-    return np.array([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]])
+from controllers.smallmat import cross, dot
 
 
 def rate_dynamics(inertia_kgm2: np.ndarray, omega_rps: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """h(x) (rad/s^2) and c(x) (1/(kg m^2)) of eq. 21-22, so that omega_dot = h + c [l, m, n]."""
     c = np.linalg.inv(inertia_kgm2)
-    return -c @ _cross(omega_rps, inertia_kgm2 @ omega_rps), c
+    return -c @ np.array(cross(omega_rps, inertia_kgm2 @ omega_rps)), c
 
 
-def required_moments(inertia_kgm2: np.ndarray, omega_rps: np.ndarray, omega_cmd_rps: np.ndarray,
-                     gains_per_s: np.ndarray) -> np.ndarray:
-    """Required [l, m + m_T, n + n_T] (N·m) for the desired rate dynamics of eq. 20.
+def required_moments(inertia_kgm2, omega_rps, omega_cmd_rps, gains_per_s) -> tuple[float, float, float]:
+    """Required (l, m + m_T, n + n_T) (N·m) for the desired rate dynamics of eq. 20.
 
     Eq. 24, c^-1 (omega_dot_d - h), evaluated without forming c^-1:
-    I omega_dot_d + omega x I omega, where omega_dot_d = k (omega_c - omega).
+    I omega_dot_d + omega x I omega, where omega_dot_d = k (omega_c - omega). ``inertia_kgm2``
+    is the 3x3 tensor as rows (``OnboardModel.inertia_rows`` is quickest).
     """
-    omega_dot_desired = gains_per_s * (omega_cmd_rps - omega_rps)
-    return inertia_kgm2 @ omega_dot_desired + _cross(omega_rps, inertia_kgm2 @ omega_rps)
+    omega_dot_desired = [k * (c - w) for k, c, w in zip(gains_per_s, omega_cmd_rps, omega_rps)]
+    gyroscopic = cross(omega_rps, [dot(row, omega_rps) for row in inertia_kgm2])
+    return tuple(dot(row, omega_dot_desired) + g for row, g in zip(inertia_kgm2, gyroscopic))

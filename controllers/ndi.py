@@ -158,22 +158,22 @@ class NDIController:
         self.limits = airframe.limit_sets[params.resolved_limit_set]
         self._position_bounds = position_bounds(self.limits)
         self._rates = rate_limits(self.limits)
-        self._outer_gains = np.array([params.k_alpha, params.k_beta, params.k_mu])
-        self._inner_gains = np.array([params.k_p, params.k_q, params.k_r])
-        self._max_wind_rates = np.radians([params.alpha_dot_max_dps, math.inf, params.mu_dot_max_dps])
-        self._previous: tuple[float, np.ndarray, np.ndarray] | None = None   # time, active set, command
+        self._outer_gains = (params.k_alpha, params.k_beta, params.k_mu)
+        self._inner_gains = (params.k_p, params.k_q, params.k_r)
+        self._max_wind_rates = tuple(map(math.radians, (params.alpha_dot_max_dps, math.inf, params.mu_dot_max_dps)))
+        self._previous: tuple[float, np.ndarray, list[float]] | None = None   # time, active set, command
 
     def reset(self, initial_state: FlightState) -> None:
         self._previous = None
 
     def step(self, t_s: float, state: FlightState) -> EffectorCommands:
         alpha_c, _, mu_c = self.reference.at(t_s)
-        command = np.array([alpha_c, 0.0, mu_c])                    # beta_c = 0 (Herbst manoeuvre)
+        command = (alpha_c, 0.0, mu_c)                              # beta_c = 0 (Herbst manoeuvre)
         u_now = positions(state)
         point_now = evaluate(self.model, state, u_now)
         rates_cmd = outer.commanded_rates(state, point_now, command, self._outer_gains, self._max_wind_rates)
-        omega = np.array([state.p_rps, state.q_rps, state.r_rps])
-        moment_req = inner.required_moments(self.model.inertia_kgm2, omega, rates_cmd, self._inner_gains)
+        omega = (state.p_rps, state.q_rps, state.r_rps)
+        moment_req = inner.required_moments(self.model.inertia_rows, omega, rates_cmd, self._inner_gains)
 
         bounds, active = self._position_bounds, None
         if self._previous is not None:
@@ -182,19 +182,17 @@ class NDIController:
                 bounds = rate_bounds(bounds, self._rates, u_prev, t_s - t_prev)
         result = allocate(self.model, state, moment_req, bounds, self.params.allocator,
                           self.params.roll_vectoring, u_now, point_now, active)
-        self._previous = (t_s, result.active, result.u)
+        u = result.u.tolist()
+        self._previous = (t_s, result.active, u)
 
-        u = result.u
         pitch, roll = 0.5 * (u[4] + u[5]), 0.5 * (u[5] - u[4])
-        commanded = [u[0], u[1], u[2], u[3], pitch, u[6], roll]           # _COMMANDED order
+        commanded = (u[0], u[1], u[2], u[3], pitch, u[6], roll)           # _COMMANDED order
         sl, sr, ail, rud, nl, nr, yaw = self._position_bounds.at_bound(u).tolist()
-        extras = dict(zip(_EXTRA_KEYS, np.concatenate(
-            [np.degrees(rates_cmd), moment_req, result.moment_nm,
-             np.degrees([alpha_c, 0.0, mu_c]), np.degrees(commanded)]).tolist()))
+        extras = dict(zip(_EXTRA_KEYS, (*map(math.degrees, rates_cmd), *moment_req, *result.moment_nm,
+                                        *map(math.degrees, command), *map(math.degrees, commanded))))
         extras.update(sat_stab=float(sl or sr), sat_aileron=float(ail), sat_rudder=float(rud),
                       sat_tv_pitch=float(nl or nr), sat_tv_yaw=float(yaw),
                       sat_tv_roll=float(self.params.roll_vectoring and (nl or nr)))
         return EffectorCommands(
-            stab_left_rad=float(u[0]), stab_right_rad=float(u[1]), aileron_rad=float(u[2]),
-            rudder_rad=float(u[3]), tv_pitch_rad=float(pitch), tv_yaw_rad=float(u[6]),
-            tv_roll_rad=float(roll), throttle=1.0, extras=extras)
+            stab_left_rad=u[0], stab_right_rad=u[1], aileron_rad=u[2], rudder_rad=u[3],
+            tv_pitch_rad=pitch, tv_yaw_rad=u[6], tv_roll_rad=roll, throttle=1.0, extras=extras)

@@ -17,10 +17,12 @@ T_y = T dy, T_z = T dz, is the small-angle view) acting at the nozzle exit, so t
 from __future__ import annotations
 
 import math
+import operator
 from dataclasses import dataclass
 
 import numpy as np
 
+from controllers.smallmat import cross, dot, floats
 from controllers.types import FlightState
 
 EFFECTORS = (
@@ -51,14 +53,11 @@ def _parse_names(names: tuple[str, ...]) -> tuple[np.ndarray, np.ndarray]:
     return selector, variable
 
 
-def _variable_mask(variable: np.ndarray, wanted: tuple[str, ...]) -> np.ndarray:
-    """(n x len(wanted)) 0/1 matrix picking the coefficients that multiply each wanted variable."""
-    return (variable[:, None] == np.array([VARIABLES.index(w) for w in wanted])[None, :]).astype(float)
-
-
-def _skew(r: np.ndarray) -> np.ndarray:
-    """Matrix of r x (.): skew(r) @ f == np.cross(r, f)."""
-    return np.array([[0.0, -r[2], r[1]], [r[2], 0.0, -r[0]], [-r[1], r[0], 0.0]])
+def _term_map(names: tuple[str, ...]) -> np.ndarray:
+    """(n x 54) 0/1 matrix: ``table @ it`` is the (axis, variable) grid of AXES x VARIABLES, flat."""
+    selector, variable = _parse_names(names)
+    mask = (variable[:, None] == np.arange(len(VARIABLES))[None, :]).astype(float)
+    return (selector.T[:, :, None] * mask[:, None, :]).reshape(len(names), -1)
 
 
 @dataclass(frozen=True, eq=False)
@@ -72,30 +71,30 @@ class OnboardModel:
     aero_ref_from_cg_m: np.ndarray  # (3,)
     nozzles_from_cg_m: np.ndarray   # (2, 3): left, right nozzle exit
     aero: object                    # AeroModel: .names, .coefficients(alpha_deg)
-    selector: np.ndarray            # (6, 33) axis of each coefficient
-    variable_mask: np.ndarray       # (33, 9) which of VARIABLES each coefficient multiplies
-    ref_cross: np.ndarray           # (3, 3) skew(aero_ref_from_cg_m)
-    nozzle_cross: np.ndarray        # (2, 3, 3) skew of each nozzle arm
+    term_map: np.ndarray            # (33, 54) coefficients -> (axis, variable) grid, see _term_map
+    inertia_rows: tuple             # inertia_kgm2 as rows of floats
+    ref_arm: tuple                  # aero_ref_from_cg_m as floats
+    nozzle_arms: tuple              # nozzles_from_cg_m as two triples of floats
 
     @classmethod
     def from_airframe(cls, airframe, aero=None) -> "OnboardModel":
         """The model of ``airframe``; ``aero`` (an AeroModel) replaces its aerodynamics."""
         aero = airframe.aero if aero is None else aero
-        selector, variable = _parse_names(tuple(aero.names))
         r_ref = np.asarray(airframe.aero_ref_from_cg_m, dtype=float)
         nozzles = np.array([airframe.nozzle_left_from_cg_m, airframe.nozzle_right_from_cg_m], dtype=float)
+        inertia = np.asarray(airframe.inertia_kgm2, dtype=float)
         return cls(
             wing_area_m2=float(airframe.wing_area_m2),
             span_m=float(airframe.span_m),
             chord_m=float(airframe.chord_m),
-            inertia_kgm2=np.asarray(airframe.inertia_kgm2, dtype=float),
+            inertia_kgm2=inertia,
             aero_ref_from_cg_m=r_ref,
             nozzles_from_cg_m=nozzles,
             aero=aero,
-            selector=selector,
-            variable_mask=_variable_mask(variable, VARIABLES),
-            ref_cross=_skew(r_ref),
-            nozzle_cross=np.array([_skew(r) for r in nozzles]),
+            term_map=_term_map(tuple(aero.names)),
+            inertia_rows=tuple(map(tuple, inertia.tolist())),
+            ref_arm=tuple(r_ref.tolist()),
+            nozzle_arms=tuple(map(tuple, nozzles.tolist())),
         )
 
 
@@ -116,12 +115,12 @@ class ModelPoint:
         return -float(self.force_wind_n[2])
 
 
-def body_from_wind(alpha_rad: float, beta_rad: float) -> np.ndarray:
-    """Rotation taking wind-axis components to body-axis components (columns: wind axes in body)."""
+def body_from_wind(alpha_rad: float, beta_rad: float) -> tuple[tuple[float, float, float], ...]:
+    """Rotation (rows) taking wind-axis components to body-axis components (columns: wind axes in body)."""
     ca, sa, cb, sb = math.cos(alpha_rad), math.sin(alpha_rad), math.cos(beta_rad), math.sin(beta_rad)
-    return np.array([[ca * cb, -ca * sb, -sa],
-                     [sb, cb, 0.0],
-                     [sa * cb, -sa * sb, ca]])
+    return ((ca * cb, -ca * sb, -sa),
+            (sb, cb, 0.0),
+            (sa * cb, -sa * sb, ca))
 
 
 def positions(state: FlightState) -> np.ndarray:
@@ -131,59 +130,64 @@ def positions(state: FlightState) -> np.ndarray:
                      state.tv_yaw_rad])
 
 
-def evaluate(model: OnboardModel, state: FlightState, u: np.ndarray) -> ModelPoint:
+def _nozzle(thrust_n: float, pitch_rad: float, cos_yaw: float, sin_yaw: float, arm_m):
+    """One nozzle's thrust ``T [cos dp cos dy, cos dp sin dy, sin dp]`` (body axes, N) and the
+    moments r x F, r x dF/d(pitch), r x dF/d(yaw) about the CG of its exit at ``arm_m``."""
+    cp, sp = math.cos(pitch_rad), math.sin(pitch_rad)
+    force = (cp * cos_yaw * thrust_n, cp * sin_yaw * thrust_n, sp * thrust_n)
+    d_pitch = (-sp * cos_yaw * thrust_n, -sp * sin_yaw * thrust_n, cp * thrust_n)
+    d_yaw = (-cp * sin_yaw * thrust_n, cp * cos_yaw * thrust_n, 0.0)
+    return force, cross(arm_m, force), cross(arm_m, d_pitch), cross(arm_m, d_yaw)
+
+
+def evaluate(model: OnboardModel, state: FlightState, u) -> ModelPoint:
     """Forces, moments and effectiveness at ``state`` with effectors at ``u`` (EFFECTORS order).
 
     Aerodynamics as in eq. 25 generalised to every tabulated term: all 33 coefficients at alpha
     in one table look-up, derivatives per degree of beta, of the non-dimensional rates
     (p b/2V, q c/2V, r b/2V) and of each surface. Moments are transferred from the reference point
-    to the CG by M_cg = M_ref + r x F_body.
+    to the CG by M_cg = M_ref + r x F_body. Scalar arithmetic: at 3x7 numpy costs more than the sums.
     """
+    u0, u1, u2, u3, u4, u5, u6 = floats(u)
     v = state.v_mps
     half_span_s, half_chord_s = model.span_m / (2.0 * v), model.chord_m / (2.0 * v)
     table = model.aero.coefficients(math.degrees(state.alpha_rad))
-    x = np.array([1.0, state.beta_rad, state.p_rps * half_span_s, state.q_rps * half_chord_s,
-                  state.r_rps * half_span_s, u[0], u[1], u[2], u[3]])
-    x[1:] *= _DEG
-    per_variable = (model.selector * table) @ model.variable_mask   # (6, 9): axis x variable
-    coefficients = per_variable @ x                                 # (6,)
-    per_surface = per_variable[:, 5:] * _DEG                        # (6, 4) per rad
-    per_rate = per_variable[:, 2:5] * (_DEG * np.array([half_span_s, half_chord_s, half_span_s]))
+    grid = (table @ model.term_map).tolist()                     # AXES x VARIABLES, flat
+    n_var = len(VARIABLES)
+    per_variable = [grid[i:i + n_var] for i in range(0, len(grid), n_var)]
+    x = (1.0, state.beta_rad * _DEG, state.p_rps * half_span_s * _DEG, state.q_rps * half_chord_s * _DEG,
+         state.r_rps * half_span_s * _DEG, u0 * _DEG, u1 * _DEG, u2 * _DEG, u3 * _DEG)
+    coefficients = [dot(row, x) for row in per_variable]
+    per_surface = [[c * _DEG for c in row[5:]] for row in per_variable]          # per rad
+    rate_scale = (_DEG * half_span_s, _DEG * half_chord_s, _DEG * half_span_s)
+    per_rate = [list(map(operator.mul, row[2:5], rate_scale)) for row in per_variable[:3]]
 
     qs = state.qbar_pa * model.wing_area_m2
-    to_wind_force = np.array([[0.0, -qs, 0.0], [0.0, 0.0, qs], [-qs, 0.0, 0.0]])  # (CL,CD,CY)->F_w
-    to_moment = qs * np.array([[model.span_m], [model.chord_m], [model.span_m]])
+    to_moment = (qs * model.span_m, qs * model.chord_m, qs * model.span_m)
+
+    def wind_force(c_lift, c_drag, c_side):            # (CL, CD, CY) -> (-D, Y, -L)
+        return (-qs * c_drag, qs * c_side, -qs * c_lift)
+
     c_bw = body_from_wind(state.alpha_rad, state.beta_rad)
-    ref_cross_c_bw = model.ref_cross @ c_bw
+    ref_cross_c_bw = tuple(zip(*[cross(model.ref_arm, column) for column in zip(*c_bw)]))  # r x (C_bw .)
 
-    force_wind = to_wind_force @ coefficients[:3]
-    d_force_wind = to_wind_force @ per_surface[:3]                                   # (3, 4)
-    moment = to_moment[:, 0] * coefficients[3:] + ref_cross_c_bw @ force_wind
-    d_moment_surface = to_moment * per_surface[3:] + ref_cross_c_bw @ d_force_wind
+    force_wind = wind_force(*coefficients[:3])
+    moment = [k * c + dot(row, force_wind) for k, c, row in zip(to_moment, coefficients[3:], ref_cross_c_bw)]
+    d_force_wind = [wind_force(*column) for column in zip(*per_surface[:3])]        # per surface
+    d_moment_surface = [[k * d + dot(row, df) for df, d in zip(d_force_wind, per_axis)]
+                        for k, per_axis, row in zip(to_moment, per_surface[3:], ref_cross_c_bw)]
 
-    t_left, t_right = state.thrust_left_n, state.thrust_right_n
-    cy, sy = math.cos(u[6]), math.sin(u[6])
-    cl, sl, cr, sr = math.cos(u[4]), math.sin(u[4]), math.cos(u[5]), math.sin(u[5])
-    # columns: force, d force / d pitch, d force / d yaw; left nozzle then right nozzle
-    nozzle = np.array([[cl * cy, -sl * cy, -cl * sy, cr * cy, -sr * cy, -cr * sy],
-                       [cl * sy, -sl * sy, cl * cy, cr * sy, -sr * sy, cr * cy],
-                       [sl, cl, 0.0, sr, cr, 0.0]])
-    nozzle[:, :3] *= t_left
-    nozzle[:, 3:] *= t_right
-    left = model.nozzle_cross[0] @ nozzle[:, :3]           # r x (.) of the three columns
-    right = model.nozzle_cross[1] @ nozzle[:, 3:]
-
-    effectiveness = np.empty((3, 7))
-    effectiveness[:, :4] = d_moment_surface
-    effectiveness[:, 4] = left[:, 1]
-    effectiveness[:, 5] = right[:, 1]
-    effectiveness[:, 6] = left[:, 2] + right[:, 2]
+    cos_yaw, sin_yaw = math.cos(u6), math.sin(u6)
+    arm_left, arm_right = model.nozzle_arms
+    f_left, m_left, dp_left, dy_left = _nozzle(state.thrust_left_n, u4, cos_yaw, sin_yaw, arm_left)
+    f_right, m_right, dp_right, dy_right = _nozzle(state.thrust_right_n, u5, cos_yaw, sin_yaw, arm_right)
     return ModelPoint(
-        coefficients=coefficients,
-        force_wind_n=force_wind,
-        force_wind_rate=to_wind_force @ per_rate[:3],
-        body_from_wind=c_bw,
-        thrust_body_n=nozzle[:, 0] + nozzle[:, 3],
-        moment_nm=moment + left[:, 0] + right[:, 0],
-        effectiveness=effectiveness,
+        coefficients=np.array(coefficients),
+        force_wind_n=np.array(force_wind),
+        force_wind_rate=np.array([wind_force(*column) for column in zip(*per_rate)]).T,
+        body_from_wind=np.array(c_bw),
+        thrust_body_n=np.array([a + b for a, b in zip(f_left, f_right)]),
+        moment_nm=np.array([a + b + c for a, b, c in zip(moment, m_left, m_right)]),
+        effectiveness=np.array([row + [a, b, c + d] for row, a, b, c, d
+                                in zip(d_moment_surface, dp_left, dp_right, dy_left, dy_right)]),
     )
