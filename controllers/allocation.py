@@ -19,6 +19,7 @@ Without roll vectoring the two nozzles move together (one pitch-vector variable)
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
@@ -61,10 +62,12 @@ def rate_limits(limits) -> tuple[float, ...]:
 
 def rate_bounds(position: Bounds, rates_rps, u_now, dt_s: float) -> Bounds:
     """Position box intersected with what the rate limits allow in ``dt_s`` from ``u_now``."""
-    reach = [rate * dt_s for rate in rates_rps]
-    lower = tuple(max(lo, min(u - r, hi)) for lo, hi, u, r in zip(position.lower, position.upper, u_now, reach))
-    upper = tuple(min(hi, max(u + r, lo)) for lo, hi, u, r in zip(position.lower, position.upper, u_now, reach))
-    return Bounds(lower, upper)
+    lower, upper = [], []
+    for lo, hi, u, rate in zip(position.lower, position.upper, u_now, rates_rps):
+        reach = rate * dt_s
+        lower.append(max(lo, min(u - reach, hi)))
+        upper.append(min(hi, max(u + reach, lo)))
+    return Bounds(tuple(lower), tuple(upper))
 
 
 @dataclass(frozen=True)
@@ -139,12 +142,17 @@ def _least_norm(columns: list, b) -> list[float]:
     """Minimum-norm least-squares solution of A z = b, A (3 x k) given by its columns."""
     try:
         if len(columns) >= 3:
-            rows = list(zip(*columns))
-            w = solve([[dot(r, s) for s in rows] for r in rows], b)          # A^T (A A^T)^-1 b
-            return [dot(c, w) for c in columns]
+            r0, r1, r2 = zip(*columns)
+            g01, g02, g12 = dot(r0, r1), dot(r0, r2), dot(r1, r2)
+            w0, w1, w2 = solve(((dot(r0, r0), g01, g02), (g01, dot(r1, r1), g12), (g02, g12, dot(r2, r2))), b)
+            return [c0 * w0 + c1 * w1 + c2 * w2 for c0, c1, c2 in columns]      # A^T (A A^T)^-1 b
         return list(solve([[dot(c, d) for d in columns] for c in columns], [dot(c, b) for c in columns]))
     except np.linalg.LinAlgError:          # rank-deficient: fall back to the SVD
         return np.linalg.lstsq(np.array(columns).T, b, rcond=None)[0].tolist()
+
+
+_BACKUP = {0: 4, 1: 4, 3: 5}                 # daisy chain: stabilator halves -> pitch, rudder -> yaw
+_BACKUP_ROLL = {**_BACKUP, 2: 6}             # and aileron -> roll vector
 
 
 def daisy_chain(B, v, bounds: Bounds, roll_vectoring: bool) -> np.ndarray:
@@ -158,26 +166,30 @@ def daisy_chain(B, v, bounds: Bounds, roll_vectoring: bool) -> np.ndarray:
     squares (in the row scaling of B and v) once too few are free. ``B`` as rows (3 x 7).
     """
     lo, hi = bounds.lower, bounds.upper
-    b = list(zip(*B))               # columns
+    b0, b1, b2, b3, left, right, yaw = zip(*B)         # columns
     # controls: four surfaces, pitch vector, yaw vector, roll vector (left = pitch - roll, right = pitch + roll)
-    controls = [*b[:4], [x + y for x, y in zip(b[4], b[5])], b[6], [y - x for x, y in zip(b[4], b[5])]]
+    controls = [b0, b1, b2, b3, [x + y for x, y in zip(left, right)], yaw, [y - x for x, y in zip(left, right)]]
     lower = [*lo[:4], max(lo[4], lo[5]), lo[6], 0.0]
     upper = [*hi[:4], min(hi[4], hi[5]), hi[6], 0.0]
-    backup = {0: 4, 1: 4, 3: 5, **({2: 6} if roll_vectoring else {})}
+    backup = _BACKUP_ROLL if roll_vectoring else _BACKUP
     z = [0.0] * 7
     free = [True] * 4 + [False] * 3
     held = [False] * 7
     while any(free):
-        fixed = [(controls[j], z[j]) for j in range(7) if not free[j]]
-        rhs = [v_i - sum(c[i] * zj for c, zj in fixed) for i, v_i in enumerate(v)]
+        rhs = list(v)
+        for j in range(7):
+            if not free[j]:
+                rhs = [x - c * z[j] for x, c in zip(rhs, controls[j])]
         chosen = [j for j in range(7) if free[j]]
         for j, zj in zip(chosen, _least_norm([controls[j] for j in chosen], rhs)):
             z[j] = zj
         lower[6], upper[6] = max(lo[5] - z[4], z[4] - hi[4]), min(hi[5] - z[4], z[4] - lo[4])
-        overrun = [max(lower[j] - z[j], z[j] - upper[j]) / (upper[j] - lower[j] + 1e-12) if free[j] else 0.0
-                   for j in range(7)]
-        i = max(range(7), key=overrun.__getitem__)
-        if overrun[i] <= 0.0:
+        i, worst = 0, 0.0
+        for j in chosen:
+            overrun = max(lower[j] - z[j], z[j] - upper[j]) / (upper[j] - lower[j] + 1e-12)
+            if overrun > worst:
+                i, worst = j, overrun
+        if worst <= 0.0:
             break
         z[i] = min(max(z[i], lower[i]), upper[i])
         free[i], held[i] = False, True
@@ -216,28 +228,18 @@ def allocate(model: OnboardModel, state: FlightState, moment_req_nm: np.ndarray,
     box keeps the move within 0.7 deg a step). The returned moment is the linearised model's,
     exact in the surfaces.
     """
-    w_v = [1.0 / model.inertia_rows[i][i] for i in range(3)]
-    w_u = weights.effector_weights()
-    lower, upper = bounds.lower, bounds.upper
-    if not roll_vectoring:      # a tied variable must satisfy both nozzles' boxes
-        w_u, lower, upper = w_u[_GANG_ROWS], [lower[i] for i in _GANG_ROWS], [upper[i] for i in _GANG_ROWS]
-        w_u[4] *= math.sqrt(2.0)
-        lower[4], upper[4] = max(bounds.lower[4], bounds.lower[5]), min(bounds.upper[4], bounds.upper[5])
+    inertia = model.inertia_rows
+    w_v = (1.0 / inertia[0][0], 1.0 / inertia[1][1], 1.0 / inertia[2][2])
     u, point = u_lin, point_lin
     for iteration in range(refinements + 1):
         if iteration:
             u_lin, point = u, evaluate(model, state, u)
         u_lin = floats(u_lin)
         effectiveness = point.effectiveness.tolist()
-        v = [m_req - m + dot(row, u_lin)
-             for m_req, m, row in zip(moment_req_nm, point.moment_nm.tolist(), effectiveness)]
+        moment = point.moment_nm.tolist()
+        v = [m_req - m + dot(row, u_lin) for m_req, m, row in zip(moment_req_nm, moment, effectiveness)]
         if method == "wls":
-            B = point.effectiveness if roll_vectoring else point.effectiveness @ _GANG
-            z_start = u_lin if roll_vectoring else [*u_lin[:4], 0.5 * (u_lin[4] + u_lin[5]), u_lin[6]]
-            active = np.zeros(B.shape[1], dtype=int) if active is None else active
-            z, active = wls_active_set(B, v, lower, upper, w_u, np.array(w_v), weights.gamma,
-                                       np.zeros(B.shape[1]), z_start, active)
-            u = z if roll_vectoring else _GANG @ z
+            u, active = _wls(point.effectiveness, v, bounds, roll_vectoring, u_lin, active, w_v, weights)
         elif method == "daisy-chain":
             u = daisy_chain([[w * e for e in row] for w, row in zip(w_v, effectiveness)],
                             [w * x for w, x in zip(w_v, v)], bounds, roll_vectoring)
@@ -245,4 +247,30 @@ def allocate(model: OnboardModel, state: FlightState, moment_req_nm: np.ndarray,
             raise ValueError(f"allocator {method!r}: expected one of {ALLOCATORS}")
     du = [a - b for a, b in zip(u.tolist(), u_lin)]
     return Allocation(u=u, active=np.zeros(0, dtype=int) if active is None else active,
-                      moment_nm=tuple(m + dot(row, du) for m, row in zip(point.moment_nm.tolist(), effectiveness)))
+                      moment_nm=tuple(m + dot(row, du) for m, row in zip(moment, effectiveness)))
+
+
+def _wls(effectiveness: np.ndarray, v, bounds: Bounds, roll_vectoring: bool, u_lin: list, active,
+         w_v, weights: WLSWeights) -> tuple[np.ndarray, np.ndarray]:
+    """``wls_active_set`` over the allocation variables (without roll vectoring the nozzles are
+    one variable, whose box is both nozzles' boxes); the solution in EFFECTORS order."""
+    B, z_start, lower, upper = effectiveness, u_lin, bounds.lower, bounds.upper
+    if not roll_vectoring:
+        B = effectiveness @ _GANG
+        z_start = [*u_lin[:4], 0.5 * (u_lin[4] + u_lin[5]), u_lin[6]]
+        lower = [*lower[:4], max(lower[4], lower[5]), lower[6]]
+        upper = [*upper[:4], min(upper[4], upper[5]), upper[6]]
+    n = B.shape[1]
+    z, active = wls_active_set(B, v, lower, upper, _variable_weights(weights, roll_vectoring), np.array(w_v),
+                               weights.gamma, np.zeros(n), z_start, np.zeros(n, dtype=int) if active is None else active)
+    return (z if roll_vectoring else _GANG @ z), active
+
+
+@functools.lru_cache(maxsize=None)
+def _variable_weights(weights: WLSWeights, roll_vectoring: bool) -> np.ndarray:
+    """W_u over the allocation variables: a tied nozzle variable moves both nozzles (sqrt 2)."""
+    w_u = weights.effector_weights()
+    if not roll_vectoring:
+        w_u = w_u[_GANG_ROWS]
+        w_u[4] *= math.sqrt(2.0)
+    return w_u

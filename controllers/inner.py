@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from controllers.smallmat import cross, dot
+from controllers.smallmat import cross
 
 
 def rate_dynamics(inertia_kgm2: np.ndarray, omega_rps: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -25,6 +25,12 @@ def required_moments(inertia_kgm2, omega_rps, omega_cmd_rps, gains_per_s) -> tup
     I omega_dot_d + omega x I omega, where omega_dot_d = k (omega_c - omega). ``inertia_kgm2``
     is the 3x3 tensor as rows (``OnboardModel.inertia_rows`` is quickest).
     """
-    omega_dot_desired = [k * (c - w) for k, c, w in zip(gains_per_s, omega_cmd_rps, omega_rps)]
-    gyroscopic = cross(omega_rps, [dot(row, omega_rps) for row in inertia_kgm2])
-    return tuple(dot(row, omega_dot_desired) + g for row, g in zip(inertia_kgm2, gyroscopic))
+    (i00, i01, i02), (i10, i11, i12), (i20, i21, i22) = inertia_kgm2
+    p, q, r = omega_rps
+    k_p, k_q, k_r = gains_per_s
+    p_c, q_c, r_c = omega_cmd_rps
+    dp, dq, dr = k_p * (p_c - p), k_q * (q_c - q), k_r * (r_c - r)
+    hp, hq, hr = i00 * p + i01 * q + i02 * r, i10 * p + i11 * q + i12 * r, i20 * p + i21 * q + i22 * r
+    return (i00 * dp + i01 * dq + i02 * dr + (q * hr - r * hq),
+            i10 * dp + i11 * dq + i12 * dr + (r * hp - p * hr),
+            i20 * dp + i21 * dq + i22 * dr + (p * hq - q * hp))

@@ -17,12 +17,12 @@ T_y = T dy, T_z = T dz, is the small-angle view) acting at the nozzle exit, so t
 from __future__ import annotations
 
 import math
-import operator
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 
-from controllers.smallmat import cross, dot, floats
+from controllers.smallmat import cross, floats
 from controllers.types import FlightState
 
 EFFECTORS = (
@@ -60,6 +60,15 @@ def _term_map(names: tuple[str, ...]) -> np.ndarray:
     return (selector.T[:, :, None] * mask[:, None, :]).reshape(len(names), -1)
 
 
+def _derivative_map() -> np.ndarray:
+    """(9 x 8) map from VARIABLES to the columns of ``evaluate``'s grid: column 0 the value (set
+    per state), 1-4 d/d surface (per rad, constant), 5-7 d/d (p, q, r) (per rad/s, set per state)."""
+    m = np.zeros((len(VARIABLES), 8))
+    for k in range(4):
+        m[5 + k, 1 + k] = _DEG
+    return m
+
+
 @dataclass(frozen=True, eq=False)
 class OnboardModel:
     """Geometry, inertia and aerodynamic tables of the airframe, arranged for fast evaluation."""
@@ -72,6 +81,7 @@ class OnboardModel:
     nozzles_from_cg_m: np.ndarray   # (2, 3): left, right nozzle exit
     aero: object                    # AeroModel: .names, .coefficients(alpha_deg)
     term_map: np.ndarray            # (33, 54) coefficients -> (axis, variable) grid, see _term_map
+    derivative_map: np.ndarray      # (9, 8) variables -> (value, 4 surfaces, 3 rates), see evaluate
     inertia_rows: tuple             # inertia_kgm2 as rows of floats
     ref_arm: tuple                  # aero_ref_from_cg_m as floats
     nozzle_arms: tuple              # nozzles_from_cg_m as two triples of floats
@@ -92,14 +102,14 @@ class OnboardModel:
             nozzles_from_cg_m=nozzles,
             aero=aero,
             term_map=_term_map(tuple(aero.names)),
+            derivative_map=_derivative_map(),
             inertia_rows=tuple(map(tuple, inertia.tolist())),
             ref_arm=tuple(r_ref.tolist()),
             nozzle_arms=tuple(map(tuple, nozzles.tolist())),
         )
 
 
-@dataclass(frozen=True)
-class ModelPoint:
+class ModelPoint(NamedTuple):
     """The model evaluated at one state and effector vector (SI, body axes unless named wind)."""
 
     coefficients: np.ndarray       # (6,) CL, CD, CY, Cl, Cm, Cn (moments about the reference point)
@@ -146,48 +156,51 @@ def evaluate(model: OnboardModel, state: FlightState, u) -> ModelPoint:
     Aerodynamics as in eq. 25 generalised to every tabulated term: all 33 coefficients at alpha
     in one table look-up, derivatives per degree of beta, of the non-dimensional rates
     (p b/2V, q c/2V, r b/2V) and of each surface. Moments are transferred from the reference point
-    to the CG by M_cg = M_ref + r x F_body. Scalar arithmetic: at 3x7 numpy costs more than the sums.
+    to the CG by M_cg = M_ref + r x F_body.
+
+    Two matrix products do the aerodynamics: the (axis x variable) table times the variables and
+    their derivative scales gives every coefficient with its surface and rate derivatives (6 x 8),
+    and one linear map (6 x 6) turns those into wind-axis forces and CG moments. The nozzles are
+    scalar arithmetic.
     """
     u0, u1, u2, u3, u4, u5, u6 = floats(u)
     v = state.v_mps
     half_span_s, half_chord_s = model.span_m / (2.0 * v), model.chord_m / (2.0 * v)
     table = model.aero.coefficients(math.degrees(state.alpha_rad))
-    grid = (table @ model.term_map).tolist()                     # AXES x VARIABLES, flat
-    n_var = len(VARIABLES)
-    per_variable = [grid[i:i + n_var] for i in range(0, len(grid), n_var)]
-    x = (1.0, state.beta_rad * _DEG, state.p_rps * half_span_s * _DEG, state.q_rps * half_chord_s * _DEG,
-         state.r_rps * half_span_s * _DEG, u0 * _DEG, u1 * _DEG, u2 * _DEG, u3 * _DEG)
-    coefficients = [dot(row, x) for row in per_variable]
-    per_surface = [[c * _DEG for c in row[5:]] for row in per_variable]          # per rad
-    rate_scale = (_DEG * half_span_s, _DEG * half_chord_s, _DEG * half_span_s)
-    per_rate = [list(map(operator.mul, row[2:5], rate_scale)) for row in per_variable[:3]]
+    per_variable = (table @ model.term_map).reshape(len(AXES), len(VARIABLES))
+    scales = model.derivative_map.copy()
+    scales[:, 0] = (1.0, state.beta_rad * _DEG, state.p_rps * half_span_s * _DEG,
+                    state.q_rps * half_chord_s * _DEG, state.r_rps * half_span_s * _DEG,
+                    u0 * _DEG, u1 * _DEG, u2 * _DEG, u3 * _DEG)
+    scales[2, 5], scales[3, 6], scales[4, 7] = _DEG * half_span_s, _DEG * half_chord_s, _DEG * half_span_s
+    grid = per_variable @ scales        # rows AXES; columns value, d/d surfaces (rad), d/d p, q, r
 
     qs = state.qbar_pa * model.wing_area_m2
-    to_moment = (qs * model.span_m, qs * model.chord_m, qs * model.span_m)
-
-    def wind_force(c_lift, c_drag, c_side):            # (CL, CD, CY) -> (-D, Y, -L)
-        return (-qs * c_drag, qs * c_side, -qs * c_lift)
-
     c_bw = body_from_wind(state.alpha_rad, state.beta_rad)
-    ref_cross_c_bw = tuple(zip(*[cross(model.ref_arm, column) for column in zip(*c_bw)]))  # r x (C_bw .)
-
-    force_wind = wind_force(*coefficients[:3])
-    moment = [k * c + dot(row, force_wind) for k, c, row in zip(to_moment, coefficients[3:], ref_cross_c_bw)]
-    d_force_wind = [wind_force(*column) for column in zip(*per_surface[:3])]        # per surface
-    d_moment_surface = [[k * d + dot(row, df) for df, d in zip(d_force_wind, per_axis)]
-                        for k, per_axis, row in zip(to_moment, per_surface[3:], ref_cross_c_bw)]
+    r_x, r_y, r_z = (cross(model.ref_arm, axis) for axis in zip(*c_bw))   # r x (wind axes in body)
+    qsb, qsc = qs * model.span_m, qs * model.chord_m
+    # (CL, CD, CY, Cl, Cm, Cn) -> ((-D, Y, -L) wind axes, (l, m, n) about the CG)
+    to_loads = np.array([[0.0, -qs, 0.0, 0.0, 0.0, 0.0],
+                         [0.0, 0.0, qs, 0.0, 0.0, 0.0],
+                         [-qs, 0.0, 0.0, 0.0, 0.0, 0.0],
+                         [-qs * r_z[0], -qs * r_x[0], qs * r_y[0], qsb, 0.0, 0.0],
+                         [-qs * r_z[1], -qs * r_x[1], qs * r_y[1], 0.0, qsc, 0.0],
+                         [-qs * r_z[2], -qs * r_x[2], qs * r_y[2], 0.0, 0.0, qsb]])
+    loads = to_loads @ grid
 
     cos_yaw, sin_yaw = math.cos(u6), math.sin(u6)
     arm_left, arm_right = model.nozzle_arms
     f_left, m_left, dp_left, dy_left = _nozzle(state.thrust_left_n, u4, cos_yaw, sin_yaw, arm_left)
     f_right, m_right, dp_right, dy_right = _nozzle(state.thrust_right_n, u5, cos_yaw, sin_yaw, arm_right)
+    effectiveness = np.empty((3, 7))
+    effectiveness[:, :4] = loads[3:, 1:5]
+    effectiveness[:, 4:] = np.array([dp_left, dp_right, [a + b for a, b in zip(dy_left, dy_right)]]).T
     return ModelPoint(
-        coefficients=np.array(coefficients),
-        force_wind_n=np.array(force_wind),
-        force_wind_rate=np.array([wind_force(*column) for column in zip(*per_rate)]).T,
+        coefficients=grid[:, 0],
+        force_wind_n=loads[:3, 0],
+        force_wind_rate=loads[:3, 5:],
         body_from_wind=np.array(c_bw),
         thrust_body_n=np.array([a + b for a, b in zip(f_left, f_right)]),
-        moment_nm=np.array([a + b + c for a, b, c in zip(moment, m_left, m_right)]),
-        effectiveness=np.array([row + [a, b, c + d] for row, a, b, c, d
-                                in zip(d_moment_surface, dp_left, dp_right, dy_left, dy_right)]),
+        moment_nm=loads[3:, 0] + [a + b for a, b in zip(m_left, m_right)],
+        effectiveness=effectiveness,
     )

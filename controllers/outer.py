@@ -24,7 +24,7 @@ import math
 import numpy as np
 
 from controllers.onboard import ModelPoint
-from controllers.smallmat import dot, solve
+from controllers.smallmat import solve
 from controllers.types import FlightState
 
 G_MPS2 = 9.80665
@@ -37,24 +37,23 @@ def _wind_angle_terms(state: FlightState, point: ModelPoint):
     cg, tg = math.cos(state.gamma_rad), math.tan(state.gamma_rad)
     cm, sm = math.cos(state.mu_rad), math.sin(state.mu_rad)
     v, m = state.v_mps, state.mass_kg
-    kinematic = ((-tb * ca, 1.0, -tb * sa),
-                 (sa, 0.0, -ca),
-                 (ca / cb, 0.0, sa / cb))
-    # rows: alpha, beta, mu; columns: a_wy, a_wz (a_wx does not enter)
-    force_map = ((0.0, 1.0 / (v * cb)),
-                 (1.0 / v, 0.0),
-                 (tg * cm / v, -(tb + tg * sm) / v))
-    _, fy, fz = point.force_wind_n.tolist()
-    _, c_y, c_z = zip(*point.body_from_wind.tolist())          # wind y, z axes in body axes
-    thrust = point.thrust_body_n.tolist()
+    p, q, r = state.p_rps, state.q_rps, state.r_rps
+    # force map, rows alpha, beta, mu; columns a_wy, a_wz (a_wx does not enter)
+    alpha_z, beta_y = 1.0 / (v * cb), 1.0 / v
+    mu_y, mu_z = tg * cm / v, -(tb + tg * sm) / v
+    _, f_y, f_z = point.force_wind_n.tolist()
+    (_, c01, c02), (_, c11, c12), (_, c21, c22) = point.body_from_wind.tolist()   # wind y, z axes
+    t_x, t_y, t_z = point.thrust_body_n.tolist()
     _, rate_y, rate_z = point.force_wind_rate.tolist()
-    rate_part = ([d / m for d in rate_y], [d / m for d in rate_z])     # d a_w(y,z) / d omega
-    omega = (state.p_rps, state.q_rps, state.r_rps)
-    accel = ((fy + dot(c_y, thrust)) / m + G_MPS2 * (cg * sm) - dot(rate_part[0], omega),
-             (fz + dot(c_z, thrust)) / m + G_MPS2 * (cg * cm) - dot(rate_part[1], omega))
-    h = tuple(dot(row, accel) for row in force_map)
-    c = tuple(tuple(k + row[0] * dy + row[1] * dz for k, dy, dz in zip(kin_row, *rate_part))
-              for kin_row, row in zip(kinematic, force_map))
+    y_p, y_q, y_r = (d / m for d in rate_y)                        # d a_wy / d omega
+    z_p, z_q, z_r = (d / m for d in rate_z)                        # d a_wz / d omega
+    # specific force (aerodynamic, thrust, gravity) at zero rates, wind y and z
+    a_y = (f_y + (c01 * t_x + c11 * t_y + c21 * t_z)) / m + G_MPS2 * (cg * sm) - (y_p * p + y_q * q + y_r * r)
+    a_z = (f_z + (c02 * t_x + c12 * t_y + c22 * t_z)) / m + G_MPS2 * (cg * cm) - (z_p * p + z_q * q + z_r * r)
+    h = (alpha_z * a_z, beta_y * a_y, mu_y * a_y + mu_z * a_z)
+    c = ((-tb * ca + alpha_z * z_p, 1.0 + alpha_z * z_q, -tb * sa + alpha_z * z_r),
+         (sa + beta_y * y_p, beta_y * y_q, -ca + beta_y * y_r),
+         (ca / cb + (mu_y * y_p + mu_z * z_p), mu_y * y_q + mu_z * z_q, sa / cb + (mu_y * y_r + mu_z * z_r)))
     return h, c
 
 
@@ -78,9 +77,10 @@ def commanded_rates(state: FlightState, point: ModelPoint, command_rad, gains_pe
     paper: it keeps a large step from asking for rates the effectors cannot stop in time).
     """
     alpha_c, beta_c, mu_c = command_rad
-    error = (alpha_c - state.alpha_rad, beta_c - state.beta_rad, wrap_angle_rad(mu_c - state.mu_rad))
-    desired = [k * e for k, e in zip(gains_per_s, error)]
+    k_alpha, k_beta, k_mu = gains_per_s
+    desired = (k_alpha * (alpha_c - state.alpha_rad), k_beta * (beta_c - state.beta_rad),
+               k_mu * wrap_angle_rad(mu_c - state.mu_rad))
     if max_rate_rps is not None:
         desired = [min(max(d, -limit), limit) for d, limit in zip(desired, max_rate_rps)]
-    h, c = _wind_angle_terms(state, point)
-    return solve(c, [d - hi for d, hi in zip(desired, h)])
+    (h0, h1, h2), c = _wind_angle_terms(state, point)
+    return solve(c, (desired[0] - h0, desired[1] - h1, desired[2] - h2))

@@ -33,24 +33,25 @@ def cross(a: Vec, b: Vec) -> tuple[float, float, float]:
 
 
 def solve(a: Sequence[Vec], b: Vec) -> tuple[float, ...]:
-    """x with a x = b for a square ``a`` (rows); np.linalg.LinAlgError if it is singular."""
+    """x with a x = b for a square ``a`` (rows) of size 1, 2 or 3, by Cramer's rule (its cofactors
+    are the cheapest exact inverse at this size); np.linalg.LinAlgError if ``a`` is singular."""
     n = len(b)
-    rows = [[*row, rhs] for row, rhs in zip(a, b)]
-    for k in range(n):
-        pivot = k
-        for i in range(k + 1, n):
-            if abs(rows[i][k]) > abs(rows[pivot][k]):
-                pivot = i
-        rows[k], rows[pivot] = rows[pivot], rows[k]
-        top = rows[k]
-        if top[k] == 0.0:
+    if n == 3:
+        (a00, a01, a02), (a10, a11, a12), (a20, a21, a22) = a
+        b0, b1, b2 = b
+        c00, c01, c02 = a11 * a22 - a12 * a21, a12 * a20 - a10 * a22, a10 * a21 - a11 * a20
+        det = a00 * c00 + a01 * c01 + a02 * c02
+        if det == 0.0:
             raise np.linalg.LinAlgError("Singular matrix")
-        for row in rows[k + 1:]:
-            f = row[k] / top[k]
-            for j in range(k + 1, n + 1):
-                row[j] -= f * top[j]
-    x = [0.0] * n
-    for k in range(n - 1, -1, -1):
-        row = rows[k]
-        x[k] = (row[n] - dot(row[k + 1:n], x[k + 1:])) / row[k]
-    return tuple(x)
+        return ((b0 * c00 + b1 * (a02 * a21 - a01 * a22) + b2 * (a01 * a12 - a02 * a11)) / det,
+                (b0 * c01 + b1 * (a00 * a22 - a02 * a20) + b2 * (a02 * a10 - a00 * a12)) / det,
+                (b0 * c02 + b1 * (a01 * a20 - a00 * a21) + b2 * (a00 * a11 - a01 * a10)) / det)
+    if n == 2:
+        (a00, a01), (a10, a11) = a
+        det = a00 * a11 - a01 * a10
+        if det == 0.0:
+            raise np.linalg.LinAlgError("Singular matrix")
+        return ((a11 * b[0] - a01 * b[1]) / det, (a00 * b[1] - a10 * b[0]) / det)
+    if n == 1 and a[0][0] != 0.0:
+        return (b[0] / a[0][0],)
+    raise np.linalg.LinAlgError("Singular matrix" if n == 1 else f"solve: size {n}, expected 1, 2 or 3")
