@@ -103,7 +103,10 @@ def read_aero_csv(path: str | os.PathLike) -> AeroTable:
     if not path.is_file():
         raise InputError(f"{path}: file not found")
     raw = path.read_bytes()
-    rows = list(csv.reader(raw.decode("utf-8").splitlines()))
+    try:
+        rows = list(csv.reader(raw.decode("utf-8-sig").splitlines()))
+    except UnicodeDecodeError as err:
+        raise InputError(f"{path}: not UTF-8 text ({err.reason} at byte {err.start})") from None
     if not rows:
         raise InputError(f"{path}: empty file")
     header = [h.strip() for h in rows[0]]
@@ -122,9 +125,13 @@ def read_aero_csv(path: str | os.PathLike) -> AeroTable:
         if len(row) != len(header):
             raise InputError(f"{path}: line {lineno}: {len(row)} fields, expected {len(header)}")
         try:
-            data.append([float(x) for x in row])
+            values = [float(x) for x in row]
         except ValueError as err:
             raise InputError(f"{path}: line {lineno}: {err}") from None
+        bad = [header[i] for i, x in enumerate(values) if not np.isfinite(x)]
+        if bad:
+            raise InputError(f"{path}: line {lineno}, column {bad[0]}: not a finite number")
+        data.append(values)
     table = np.array(data)
     if len(table) < 2 or not np.all(np.diff(table[:, 0]) > 0):
         raise InputError(f"{path}: alpha_deg must have two or more strictly increasing values")

@@ -129,6 +129,8 @@ def _table_1d(el: ET.Element, path: Path, name: str) -> tuple[np.ndarray, np.nda
         raise InputError(f"{path}: {name}: tableData must be pairs of alpha_deg and value") from None
     if len(data) < 2 or np.any(np.diff(data[:, 0]) <= 0):
         raise InputError(f"{path}: {name}: alpha breakpoints must be two or more, increasing")
+    if not np.all(np.isfinite(data)):
+        raise InputError(f"{path}: {name}: tableData holds a value that is not a finite number")
     return data[:, 0], data[:, 1]
 
 
@@ -156,6 +158,8 @@ def _polynomial(el: ET.Element, path: Path, name: str) -> dict[int, float]:
             coef = float(term[0].text)
         else:
             raise bad()
+        if not math.isfinite(coef):
+            raise InputError(f"{path}: {name}: polynomial coefficient of power {power} is not a finite number")
         terms[power] = terms.get(power, 0.0) + coef
     return terms
 
@@ -397,7 +401,8 @@ def load_airframe(root: str | os.PathLike | None = None, name: str = DEFAULT_AIR
     engine_file = engine_files.pop()
     system_files = [_xml_path(folder / "Systems", s.get("file")) for s in doc.findall("system")]
     aero_file = Path(aero_file) if aero_file is not None else aero_path(main)
-    files = [main, aero_file, engine_file, *system_files]
+    thruster_files = {_xml_path(folder / "Engines", e.find("thruster").get("file")) for e in engines}
+    files = [main, aero_file, engine_file, *sorted(thruster_files), *system_files]
     return Airframe(
         name=name,
         wing_area_m2=_value(metrics.find("wingarea"), main, "wingarea", "FT2"),

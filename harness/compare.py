@@ -93,9 +93,16 @@ def _read_log(path: Path) -> pd.DataFrame:
 def read_tolerances(path: Path) -> dict[str, Tolerance]:
     """The per-channel tolerances of a golden folder."""
     try:
-        doc = tomllib.loads(path.read_text())
+        text = path.read_text()
     except FileNotFoundError:
         raise InputError(f"{path}: tolerance file not found") from None
+    return parse_tolerances(text, path)
+
+
+def parse_tolerances(text: str, path: Path) -> dict[str, Tolerance]:
+    """Tolerances from the TOML ``text`` of a tolerance file (``path`` names it in errors)."""
+    try:
+        doc = tomllib.loads(text)
     except tomllib.TOMLDecodeError as err:
         raise InputError(f"{path}: not valid TOML: {err}") from None
     channels = doc.get("channels")
@@ -154,12 +161,11 @@ def write_golden(run_dir: str | Path, golden_dir: str | Path, tolerances_text: s
     the channels ``tolerances_text`` (the TOML of ``tolerances.toml``) names."""
     run_dir, golden_dir = Path(run_dir), Path(golden_dir)
     log = _read_log(run_dir / LOG)
-    golden_dir.mkdir(parents=True, exist_ok=True)
-    atomic_write(golden_dir / TOLERANCES, lambda fh: fh.write(tolerances_text))
-    channels = list(read_tolerances(golden_dir / TOLERANCES))
+    channels = list(parse_tolerances(tolerances_text, golden_dir / TOLERANCES))
     missing = [c for c in channels if c not in log.columns]
     if missing:
         raise InputError(f"{run_dir / LOG}: missing columns {', '.join(missing)}")
+    atomic_write(golden_dir / TOLERANCES, lambda fh: fh.write(tolerances_text))
     t = log["time_s"].to_numpy(float)
     keep = np.unique(np.searchsorted(t, np.arange(0.0, t[-1] + 1e-9, every_s) - 1e-9))
     table = log.iloc[keep][["time_s", *channels]]

@@ -21,6 +21,7 @@ import csv
 import json
 import math
 import shutil
+import sys
 import tomllib
 from pathlib import Path
 
@@ -39,6 +40,7 @@ VARIANTS = (
     ("tuned-gains", "study-tuned-gains.toml", "gains 10 / 3 1/s with rate clips, HARV actuators"),
 )
 BETA_CLAIM_DEG = 1.0           # the paper's conclusion: beta within one degree
+HEADING_TOLERANCE_DEG = 10.0   # a Herbst reverses the heading; within this of the reference's
 NZ_BOUNDS_G = (-2.0, 4.3)      # eq. 5
 
 # Summary columns, in order: (name, text for summary.md).
@@ -48,10 +50,24 @@ COLUMNS = (
     ("rms_alpha_error_deg", "RMS α err (deg)"), ("max_alpha_error_deg", "max α err (deg)"),
     ("rms_mu_error_deg", "RMS μ err (deg)"), ("max_mu_error_deg", "max μ err (deg)"),
     ("nz_min_g", "n_z min"), ("nz_max_g", "n_z max"),
-    ("heading_change_deg", "Δχ (deg)"), ("final_speed_mps", "final v (m/s)"), ("altitude_change_m", "Δh (m)"),
+    ("heading_change_deg", "Δχ (deg)"), ("heading_change_ref_deg", "Δχ ref (deg)"), ("final_speed_mps", "final v (m/s)"), ("altitude_change_m", "Δh (m)"),
     ("saturated_stab_s", "sat. stab (s)"), ("saturated_aileron_s", "sat. aileron (s)"),
     ("saturated_rudder_s", "sat. rudder (s)"), ("saturated_tv_pitch_s", "sat. δz (s)"),
     ("saturated_tv_yaw_s", "sat. δy (s)"),
+)
+
+
+NOTES = (
+    "- The eq. 26 aileron limit (±24°) binds the aileron surface. The differential stabilator (eq. 16's da, "
+    "the stronger roll effector at high α) is limited only by the stabilator halves' travel, in every case; "
+    "the paper's δa is the total equivalent aileron, so its constrained case has less roll authority than "
+    "this one.",
+    "- The DI controller tracks α, β and μ; speed and path follow from the forces. The references use the "
+    "pitch vector as a force (down to −25°), which the flown aircraft needs for pitching moment, so the path "
+    "and the heading reached differ from the reference's.",
+    "- 'ideal-actuators' removes the rate limits and the lag of every effector (the paper's model has no "
+    "actuator dynamics); the allocation then switches between limits from step to step (bang-bang), "
+    "visible in the effector figures.",
 )
 
 
@@ -74,6 +90,11 @@ def case_metrics(run_dir: Path, variant: str) -> dict:
     columns, table = runlog.read_log(run_dir)
     col = {name: table[:, i] for i, name in enumerate(columns)}
     chi = np.degrees(np.unwrap(np.radians(col["chi_deg"])))
+    reference = meta.get("scenario", {}).get("reference", {}).get("file")
+    if reference:
+        from trajectory.reference import read_reference
+        ref_chi = np.degrees(np.unwrap(np.radians(read_reference(reference).data["chi_deg"])))
+        row["heading_change_ref_deg"] = float(ref_chi[-1] - ref_chi[0])
     row.update({
         "manoeuvre_time_s": float(col["time_s"][-1]),
         "max_alpha_error_deg": float(np.nanmax(np.abs(col["alpha_deg"] - col["alpha_ref_deg"]))),
@@ -103,12 +124,17 @@ def claims(rows: dict[str, dict]) -> list[str]:
         return ok, (f"max |β| {beta:.2f}°, RMS α/μ error {row['rms_alpha_error_deg']:.2f}°/"
                     f"{row['rms_mu_error_deg']:.2f}°, n_z {lo:.2f}..{hi:.2f} g")
 
+    def reversal(row: dict) -> str:
+        if row.get("heading_change_ref_deg") is None or row.get("heading_change_deg") is None:
+            return "no heading"
+        return f"{row['heading_change_deg']:.0f}° of the reference's {row['heading_change_ref_deg']:.0f}°"
+
     free, tied = rows.get("paper-unconstrained"), rows.get("paper-constrained")
     remedy, fast = rows.get("paper-roll-vectoring"), rows.get("min-time")
     if free:
         ok, text = tracked(free)
-        out.append(f"Unconstrained aileron (gains as the case sets them, daisy chain): α, β, μ tracked with "
-                   f"|β| ≤ 1° and n_z within eq. 5: {verdict(ok)} ({text}).")
+        out.append(f"Unconstrained aileron (daisy chain): |β| ≤ 1° and n_z within eq. 5 over the whole "
+                   f"manoeuvre, the paper's measure of tracking: {verdict(ok)} ({text}).")
     if free and tied:
         tied_ok, text = tracked(tied)
         if not tracked(free)[0]:
@@ -125,9 +151,15 @@ def claims(rows: dict[str, dict]) -> list[str]:
                    f"{verdict(ok)} ({text}{note}).")
     if fast:
         ok, text = tracked(fast)
-        if fast.get("heading_change_deg") is not None:
-            text += f"; Δχ {fast['heading_change_deg']:.0f}° in {fast['manoeuvre_time_s']:.1f} s"
         out.append(f"Minimum-time Herbst (WLS, roll vectoring): |β| ≤ 1° and n_z within eq. 5: {verdict(ok)} ({text}).")
+    flown = [(case, row) for case, row in rows.items() if row.get("heading_change_deg") is not None]
+    if flown:
+        turned = all(row.get("status") == "completed" and row.get("heading_change_ref_deg") is not None
+                     and abs(row["heading_change_deg"] - row["heading_change_ref_deg"]) <= HEADING_TOLERANCE_DEG
+                     for _, row in flown)
+        out.append(f"The flown manoeuvres reverse the heading as their references do (within "
+                   f"{HEADING_TOLERANCE_DEG:.0f}°; the controller tracks α, β, μ, not the path): {verdict(turned)} ("
+                   + "; ".join(f"{case} {reversal(row)}" for case, row in flown) + ").")
     return out
 
 
@@ -169,6 +201,7 @@ def write_summary(out_dir: Path, rows: list[dict], references: list[str]) -> tup
              "|" + "---|" * len(COLUMNS)]
     lines += ["| " + " | ".join(_fmt(row.get(c)) for c, _ in COLUMNS) + " |" for row in rows]
     lines += ["", "## References flown", ""] + references
+    lines += ["", "## How to read it", "", *NOTES]
     lines += ["", "## The paper's claims", ""]
     for variant, _, text in VARIANTS:
         cases = {r["case"]: r for r in rows if r["variant"] == variant}
@@ -244,10 +277,12 @@ def run_study(out_dir: Path, jobs: int | None = None, executor: str = "local",
     from harness.batch import expand_spec, run_batch
     from harness.plots import plot_run
 
+    if jobs is not None and jobs < 1:
+        raise InputError(f"harv herbst: --jobs {jobs}: expected a positive number of parallel runs")
     study_dir = Path(study_dir or default_study_dir())
     out_dir = Path(out_dir)
-    if (out_dir / "runs").exists():
-        raise InputError(f"{out_dir}: already holds a study; give a new --out")
+    if out_dir.exists() and (not out_dir.is_dir() or any(out_dir.iterdir())):
+        raise InputError(f"{out_dir}: already holds files (an earlier study?); remove it or give another --out")
     scenarios = [Path(r["scenario"]) for _, spec, _ in VARIANTS for r in expand_spec(study_dir / spec)]
     references = _reference_files(scenarios)
     spec_copy = out_dir / "spec" / "herbst"
@@ -283,8 +318,14 @@ def register(subparsers) -> None:
 
 
 def _herbst(args) -> int:
+    from trajectory.herbst_solve import SolverFailure
+
     out = Path(args.out)
-    rows = run_study(out, args.jobs, args.executor, Path(args.study) if args.study else None)
+    try:
+        rows = run_study(out, args.jobs, args.executor, Path(args.study) if args.study else None)
+    except SolverFailure as err:
+        print(f"harv herbst: a reference could not be computed: {err}; {out} holds what was done", file=sys.stderr)
+        return 1
     print((out / "summary.md").read_text())
     print(f"harv herbst: results in {out} (summary.md, summary.csv, cases-<variant>.png, runs/<variant>/<case>/)")
     return 0 if all(r["status"] != "failed" for r in rows) else 1

@@ -86,6 +86,8 @@ def read_table(path: Path) -> tuple[tuple[str, ...], tuple[tuple[float, ...], ..
             raise InputError(f"{path}: line {n}: expected numbers, got {','.join(line)}") from None
         if not all(math.isfinite(x) for x in row):
             raise InputError(f"{path}: line {n}: expected finite numbers")
+        if "throttle" in header and not 0.0 <= row[1 + header.index("throttle")] <= 1.0:
+            raise InputError(f"{path}: line {n}, column throttle: expected a number in [0, 1]")
         if rows and row[0] <= rows[-1][0]:
             raise InputError(f"{path}: line {n}: time_s must increase, {row[0]:g} after {rows[-1][0]:g}")
         rows.append(row)

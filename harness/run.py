@@ -4,6 +4,7 @@ flight is over, so a bad input leaves the output folder untouched."""
 
 from __future__ import annotations
 
+import hashlib
 import math
 import tempfile
 import time
@@ -12,7 +13,7 @@ from pathlib import Path
 import aircraft
 from aircraft.errors import InputError
 from harness import runlog
-from harness.adapter import InitialCondition, JSBSimAdapter, TrimError, UnknownPropertyError
+from harness.adapter import ICMismatchError, InitialCondition, JSBSimAdapter, TrimError, UnknownPropertyError
 from harness.loop import DepartureLimits, LoopConfig, fly
 from harness.metrics import summarise
 from harness.openloop import OpenLoopController
@@ -59,15 +60,27 @@ def _initialise(adapter: JSBSimAdapter, sc: Scenario) -> None:
             raise InputError(f"{sc.source}: [initial] trim: {err}") from None
         return
     r = math.radians
-    adapter.set_initial(InitialCondition(v_mps, ini.h_m, r(ini.alpha_deg), r(ini.beta_deg), r(ini.mu_deg),
-                                         r(ini.gamma_deg), r(ini.chi_deg), r(ini.p_dps), r(ini.q_dps),
-                                         r(ini.r_dps), ini.throttle))
+    try:
+        adapter.set_initial(InitialCondition(v_mps, ini.h_m, r(ini.alpha_deg), r(ini.beta_deg), r(ini.mu_deg),
+                                             r(ini.gamma_deg), r(ini.chi_deg), r(ini.p_dps), r(ini.q_dps),
+                                             r(ini.r_dps), ini.throttle))
+    except ICMismatchError as err:
+        raise InputError(f"{sc.source}: [initial]: {err}") from None
+
+
+def _input_file_hashes(resolved: dict) -> dict[str, str]:
+    """SHA-256 of every file the resolved scenario names (aero, reference, command table, ...)."""
+    paths = sorted({v for section in resolved.values() for v in section.values()
+                    if isinstance(v, str) and Path(v).is_file()})
+    return {p: hashlib.sha256(Path(p).read_bytes()).hexdigest() for p in paths}
 
 
 def run_scenario(sc: Scenario, out_dir: str | Path, plots: bool | None = None) -> dict:
     """Fly ``sc`` and write ``out_dir/log.csv`` and ``out_dir/meta.json``; returns the meta data."""
     wall0 = time.perf_counter()
     out_dir = Path(out_dir)
+    if out_dir.exists() and not out_dir.is_dir():
+        raise InputError(f"{out_dir}: --out names a file, not a folder")
     root, airframe = _load_airframe(sc)
     reference = load_reference(sc)
     sim = sc.simulation
@@ -100,6 +113,7 @@ def run_scenario(sc: Scenario, out_dir: str | Path, plots: bool | None = None) -
         "scenario_file": str(sc.source),
         "overrides": sc.overrides,
         "scenario": sc.resolved,
+        "input_files_sha256": _input_file_hashes(sc.resolved),
         "aircraft": {"name": sc.aircraft.name, "root": str(root),
                      "aero_file": str(sc.aircraft.aero) if sc.aircraft.aero else None,
                      "files_sha256": dict(airframe.files)},

@@ -270,6 +270,9 @@ def load_scenario(path: str | Path, overrides: Mapping[str, Any] | None = None,
                     out[key] = value        # the controller's own parameter; checked by it
                     continue
                 if section == "properties":  # checked against the aircraft when it is loaded
+                    if key == "fcs/limit-set":
+                        raise InputError(f"{path}: [properties] fcs/limit-set: choose the limit set with "
+                                         f"[aircraft] limit_set (the controller and the metrics follow it)")
                     if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
                         raise InputError(f"{path}: [properties] {key}: expected a number, got {value!r}")
                     out[key] = float(value)

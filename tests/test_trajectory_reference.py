@@ -100,3 +100,14 @@ def test_cli_steepest_descent_refuses_the_min_time_problem(tmp_path, capsys):
                  "--out", str(out)]) == 2
     assert "paper only" in capsys.readouterr().err
     assert not out.exists()
+
+
+def test_mu_crossing_180_deg_is_interpolated_the_short_way(tmp_path):
+    table = pd.DataFrame({name: np.zeros(2) for name in COLUMNS})
+    table["time_s"] = [0.0, 1.0]
+    table["mu_deg"] = [170.0, -170.0]  # 20 deg through +-180, not 340 deg through 0
+    write_reference(tmp_path / "r.csv", table, {})
+    ref = read_reference(tmp_path / "r.csv")
+    assert math.degrees(ref.at(0.5)[2]) == pytest.approx(-180.0)
+    assert math.degrees(ref.at(0.25)[2]) == pytest.approx(175.0)
+    assert math.degrees(ref.at(0.75)[2]) == pytest.approx(-175.0)

@@ -11,7 +11,7 @@ from __future__ import annotations
 import json
 import math
 import os
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
@@ -56,6 +56,11 @@ class ReferenceTable:
 
     path: Path
     data: dict[str, np.ndarray]
+    _mu_unwrapped_deg: np.ndarray = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        # a table whose mu crosses +-180 deg is interpolated the short way round
+        object.__setattr__(self, "_mu_unwrapped_deg", np.degrees(np.unwrap(np.radians(self.data["mu_deg"]))))
 
     @property
     def time_s(self) -> np.ndarray:
@@ -66,10 +71,12 @@ class ReferenceTable:
         return float(self.time_s[-1] - self.time_s[0])
 
     def at(self, t_s: float) -> tuple[float, float, float]:
-        """(alpha_rad, beta_rad, mu_rad) at ``t_s``: linear interpolation, held at the ends."""
+        """(alpha_rad, beta_rad, mu_rad) at ``t_s``: linear interpolation, held at the ends; mu
+        interpolated across +-180 deg the short way and returned within [-pi, pi)."""
         t = self.time_s
-        return tuple(math.radians(float(np.interp(t_s, t, self.data[name])))
-                     for name in ("alpha_deg", "beta_deg", "mu_deg"))
+        alpha, beta = (math.radians(float(np.interp(t_s, t, self.data[n]))) for n in ("alpha_deg", "beta_deg"))
+        mu = math.radians(float(np.interp(t_s, t, self._mu_unwrapped_deg)))
+        return alpha, beta, (mu + math.pi) % (2.0 * math.pi) - math.pi
 
 
 def read_reference(path: str | os.PathLike) -> ReferenceTable:
