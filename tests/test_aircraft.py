@@ -177,16 +177,29 @@ def test_shipped_aero_files_are_the_build_tools_output(tmp_path):
         assert out.read_text() == (AERO_DIR / name).read_text(), f"{name} differs from `harv aero build`"
 
 
-def test_polynomial_fit_is_close_to_the_tables_and_its_error_is_reported():
+def test_polynomial_fit_is_the_least_squares_fit_and_its_error_is_reported():
     fit = aerobuild.fit_polynomials(aerobuild.read_aero_csv(CSV))
     alpha_tab, tab = csv_table()
+    x = np.radians(alpha_tab)
     text = (AERO_DIR / "harv_polynomial.xml").read_text()
     for name, poly in fit.coefficients.items():
-        err = np.polynomial.polynomial.polyval(np.radians(alpha_tab), poly) - tab[name]
+        err = np.polynomial.polynomial.polyval(x, poly) - tab[name]
         assert np.max(np.abs(err)) == pytest.approx(fit.max_error[name])
-        # within 3 % (RMS) of the coefficient's range, or the degree cap of 6 was reached
-        assert fit.rms_error[name] <= 0.03 * np.ptp(tab[name]) + 1e-15 or len(poly) == 7
         assert f"{name:8s} {fit.max_error[name]:.3e}" in text
+        # least squares: the residual is orthogonal to every power of alpha in the fit
+        basis = np.vander(x, len(poly), increasing=True)
+        assert np.abs(basis.T @ err).max() <= 1e-9 * max(1.0, np.abs(tab[name]).max()) * len(x)
+
+
+def test_polynomial_fit_of_the_static_coefficients_is_close():
+    # Lift, drag and pitching moment decide trim and the trajectory; their fits stay within a few
+    # per cent of each coefficient's range (measured: RMS 2.3 %, 2.0 %, 4.6 %). The rate and
+    # control derivatives are not held to this: with at most degree 6 their fits are rough (RMS up
+    # to 17 % of range) and the header of harv_polynomial.xml says by how much.
+    fit = aerobuild.fit_polynomials(aerobuild.read_aero_csv(CSV))
+    _, tab = csv_table()
+    for name, rms_bound in (("CL", 0.03), ("CD0", 0.03), ("Cm", 0.06)):
+        assert fit.rms_error[name] <= rms_bound * np.ptp(tab[name]), name
 
 
 def test_swapped_aero_file_flies_in_jsbsim_and_matches_the_reader(tmp_path):
