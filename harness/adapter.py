@@ -91,6 +91,7 @@ class Sample(NamedTuple):
     tv_roll_rad: float     # differential nozzle pitch
     thrust_lbf: float      # both engines
     on_ground: bool        # a landing-gear contact touches the ground
+    state_values: tuple[float, ...] = ()   # the state's fields in STATE_FIELDS order (what the log stores)
 
 
 @dataclass(frozen=True)
@@ -290,11 +291,12 @@ class JSBSimAdapter:
         x_m = (lat - self._lat0_rad) * self._north_m_per_rad     # flat Earth, see kin.local_radii_m
         y_m = (lon - self._lon0_rad) * self._east_m_per_rad
         mass_kg = mass_slug * SLUG_KG
-        state = _new_state((t, vt_fps * FT_M, alpha, beta, mu, gamma, chi, p, q, r, x_m, y_m, h_m,
-                            phi, theta, psi, qbar_psf * PSF_PA, mach, thr_l * LBF_N, thr_r * LBF_N, mass_kg,
-                            dsl, dsr, da, dr, tvl, tvr, tvy))
+        values = (t, vt_fps * FT_M, alpha, beta, mu, gamma, chi, p, q, r, x_m, y_m, h_m,
+                  phi, theta, psi, qbar_psf * PSF_PA, mach, thr_l * LBF_N, thr_r * LBF_N, mass_kg,
+                  dsl, dsr, da, dr, tvl, tvr, tvy)
         nz = kin.load_factor_nz(fz_aero * LBF_N, fz_prop * LBF_N, mass_kg)
-        return Sample(state, nz, h_agl_ft * FT_M, de, dsd, tvp, tvroll, thr_l + thr_r, wow != 0.0)
+        return Sample(_new_state(values), nz, h_agl_ft * FT_M, de, dsd, tvp, tvroll, thr_l + thr_r, wow != 0.0,
+                      values)
 
     def write(self, cmd: EffectorCommands) -> None:
         """Send effector commands (rad) and throttle (both engines) to the flight control system."""
@@ -310,7 +312,7 @@ class JSBSimAdapter:
             run()
 
 
-_STATE_FIELDS = tuple(f.name for f in dataclasses.fields(FlightState))
+STATE_FIELDS = tuple(f.name for f in dataclasses.fields(FlightState))
 
 
 def _new_state(values: tuple[float, ...]) -> FlightState:
@@ -318,7 +320,7 @@ def _new_state(values: tuple[float, ...]) -> FlightState:
     gives the same object as ``FlightState(*values)`` in a third of the time (the frozen
     dataclass's ``__init__`` costs a third of a JSBSim step); tests check the equality."""
     state = object.__new__(FlightState)
-    state.__dict__.update(zip(_STATE_FIELDS, values))
+    state.__dict__.update(zip(STATE_FIELDS, values))
     return state
 
 

@@ -1,9 +1,11 @@
 """The fixed-rate loop: JSBSim every step, the controller every k-th step, one log row per
 controller step, and departure detection that ends the flight cleanly.
 
-Log rows go into a preallocated numpy array in the units they are read in (rad, rad/s, SI);
-``FlightLog.table()`` converts the angle columns to degrees once, at the end. Controller
-``extras`` follow the base columns; one that repeats a base column's name is logged as ``ctrl_<name>``.
+Log rows go into a preallocated numpy array in the order and units they are read in (the
+FlightState fields, then the Sample's logged quantities, the reference and the throttle; rad,
+rad/s, SI); ``FlightLog.table()`` puts them in column order and converts the angle columns to
+degrees once, at the end. Controller ``extras`` follow the base columns; one that repeats a base
+column's name is logged as ``ctrl_<name>``.
 """
 
 from __future__ import annotations
@@ -16,22 +18,33 @@ from typing import Protocol
 import numpy as np
 
 from controllers.types import Controller, EffectorCommands
-from harness.adapter import JSBSimAdapter, Sample
+from harness.adapter import STATE_FIELDS, JSBSimAdapter, Sample
 
 R2D = 180.0 / math.pi
 
-# (column, factor from the stored unit to the logged one), in row order; see _row().
-BASE_COLUMNS: tuple[tuple[str, float], ...] = (
-    ("time_s", 1.0), ("v_mps", 1.0), ("alpha_deg", R2D), ("beta_deg", R2D), ("mu_deg", R2D),
-    ("gamma_deg", R2D), ("chi_deg", R2D), ("p_dps", R2D), ("q_dps", R2D), ("r_dps", R2D),
-    ("x_m", 1.0), ("y_m", 1.0), ("h_m", 1.0), ("nz_g", 1.0),
-    ("de_deg", R2D), ("da_deg", R2D), ("dr_deg", R2D), ("stab_left_deg", R2D), ("stab_right_deg", R2D),
-    ("tv_pitch_deg", R2D), ("tv_yaw_deg", R2D), ("thrust_lbf", 1.0),
-    ("alpha_ref_deg", R2D), ("beta_ref_deg", R2D), ("mu_ref_deg", R2D),
-    ("phi_deg", R2D), ("theta_deg", R2D), ("psi_deg", R2D), ("dsd_deg", R2D),
-    ("tv_pitch_left_deg", R2D), ("tv_pitch_right_deg", R2D), ("tv_roll_deg", R2D),
-    ("qbar_pa", 1.0), ("mach", 1.0), ("mass_kg", 1.0), ("throttle_cmd", 1.0),
+# A stored row: what _row() packs, in this order.
+STORED = (*STATE_FIELDS, "nz_g", "elevator_rad", "stab_diff_rad", "tv_pitch_rad", "tv_roll_rad", "thrust_lbf",
+          "alpha_ref_rad", "beta_ref_rad", "mu_ref_rad", "throttle_cmd")
+
+# (column, stored quantity, factor from the stored unit to the logged one), in column order.
+_LOGGED: tuple[tuple[str, str, float], ...] = (
+    ("time_s", "t_s", 1.0), ("v_mps", "v_mps", 1.0), ("alpha_deg", "alpha_rad", R2D),
+    ("beta_deg", "beta_rad", R2D), ("mu_deg", "mu_rad", R2D), ("gamma_deg", "gamma_rad", R2D),
+    ("chi_deg", "chi_rad", R2D), ("p_dps", "p_rps", R2D), ("q_dps", "q_rps", R2D), ("r_dps", "r_rps", R2D),
+    ("x_m", "x_m", 1.0), ("y_m", "y_m", 1.0), ("h_m", "h_m", 1.0), ("nz_g", "nz_g", 1.0),
+    ("de_deg", "elevator_rad", R2D), ("da_deg", "aileron_rad", R2D), ("dr_deg", "rudder_rad", R2D),
+    ("stab_left_deg", "stab_left_rad", R2D), ("stab_right_deg", "stab_right_rad", R2D),
+    ("tv_pitch_deg", "tv_pitch_rad", R2D), ("tv_yaw_deg", "tv_yaw_rad", R2D), ("thrust_lbf", "thrust_lbf", 1.0),
+    ("alpha_ref_deg", "alpha_ref_rad", R2D), ("beta_ref_deg", "beta_ref_rad", R2D),
+    ("mu_ref_deg", "mu_ref_rad", R2D), ("phi_deg", "phi_rad", R2D), ("theta_deg", "theta_rad", R2D),
+    ("psi_deg", "psi_rad", R2D), ("dsd_deg", "stab_diff_rad", R2D),
+    ("tv_pitch_left_deg", "tv_pitch_left_rad", R2D), ("tv_pitch_right_deg", "tv_pitch_right_rad", R2D),
+    ("tv_roll_deg", "tv_roll_rad", R2D), ("qbar_pa", "qbar_pa", 1.0), ("mach", "mach", 1.0),
+    ("mass_kg", "mass_kg", 1.0), ("throttle_cmd", "throttle_cmd", 1.0),
 )
+# (column, factor), in column order
+BASE_COLUMNS: tuple[tuple[str, float], ...] = tuple((column, factor) for column, _, factor in _LOGGED)
+_BASE_ORDER = tuple(STORED.index(stored) for _, stored, _ in _LOGGED)
 NAN3 = (math.nan, math.nan, math.nan)
 
 
@@ -66,15 +79,16 @@ class FlightLog:
 
     columns: tuple[str, ...]
     scales: np.ndarray
-    rows: np.ndarray          # (n_rows, n_columns), only the first n_rows are valid
+    rows: np.ndarray          # (n_rows, len(STORED) + extras) as stored, only the first n_rows are valid
     n_rows: int
     status: str               # "completed" or "departed"
     reason: str
     jsbsim_steps: int
 
     def table(self) -> np.ndarray:
-        """The valid rows in logged units (degrees for angles)."""
-        return self.rows[: self.n_rows] * self.scales
+        """The valid rows in column order and logged units (degrees for angles)."""
+        order = list(_BASE_ORDER) + list(range(len(STORED), self.rows.shape[1]))
+        return self.rows[: self.n_rows, order] * self.scales
 
 
 def departure_reason(sample: Sample, limits: DepartureLimits) -> str | None:
@@ -95,14 +109,9 @@ def departure_reason(sample: Sample, limits: DepartureLimits) -> str | None:
 
 
 def _row(smp: Sample, ref: tuple[float, float, float], cmd: EffectorCommands) -> tuple[float, ...]:
-    s = smp.state
-    return (s.t_s, s.v_mps, s.alpha_rad, s.beta_rad, s.mu_rad, s.gamma_rad, s.chi_rad,
-            s.p_rps, s.q_rps, s.r_rps, s.x_m, s.y_m, s.h_m, smp.nz_g,
-            smp.elevator_rad, s.aileron_rad, s.rudder_rad, s.stab_left_rad, s.stab_right_rad,
-            smp.tv_pitch_rad, s.tv_yaw_rad, smp.thrust_lbf, ref[0], ref[1], ref[2],
-            s.phi_rad, s.theta_rad, s.psi_rad, smp.stab_diff_rad,
-            s.tv_pitch_left_rad, s.tv_pitch_right_rad, smp.tv_roll_rad,
-            s.qbar_pa, s.mach, s.mass_kg, cmd.throttle)
+    """The stored row (``STORED``)."""
+    return (*smp.state_values, smp.nz_g, smp.elevator_rad, smp.stab_diff_rad, smp.tv_pitch_rad,
+            smp.tv_roll_rad, smp.thrust_lbf, *ref, cmd.throttle)
 
 
 def fly(adapter: JSBSimAdapter, controller: Controller, reference: Reference | None,
@@ -112,25 +121,26 @@ def fly(adapter: JSBSimAdapter, controller: Controller, reference: Reference | N
     n_ticks = int(round(config.duration_s / (adapter.dt_s * k)))
     smp = adapter.read()
     controller.reset(smp.state)
-    n_base = len(BASE_COLUMNS)
+    n_base = len(STORED)
     rows = extras_keys = None
     status, reason, steps = "completed", "", 0
     ref_at = reference.at if reference is not None else (lambda t: NAN3)
     cmd = written = None
-    run = adapter.fdm.run
+    read, run, limits = adapter.read, adapter.fdm.run, config.limits
     for tick in range(n_ticks + 1):
         if tick:
-            smp = adapter.read()
-        why = departure_reason(smp, config.limits)
-        ref = ref_at(smp.state.t_s)
+            smp = read()
+        state = smp.state
+        why = departure_reason(smp, limits)
+        ref = ref_at(state.t_s)
         if why is not None:
-            status, reason = "departed", f"t={smp.state.t_s:.3f} s: {why}"
+            status, reason = "departed", f"t={state.t_s:.3f} s: {why}"
             if rows is not None:
                 rows[tick, :n_base] = _row(smp, ref, cmd)
                 rows[tick, n_base:] = math.nan
                 tick += 1
             break
-        cmd = controller.step(smp.state.t_s, smp.state)
+        cmd = controller.step(state.t_s, state)
         if rows is None:
             extras_keys = tuple(cmd.extras)
             rows = np.empty((n_ticks + 1, n_base + len(extras_keys)))
@@ -141,9 +151,13 @@ def fly(adapter: JSBSimAdapter, controller: Controller, reference: Reference | N
         if cmd is not written:          # a controller may return the same commands object again
             adapter.write(cmd)
             written = cmd
-        pack_base(buffer, tick * row_bytes, *_row(smp, ref, cmd))
+        offset = tick * row_bytes
+        pack_base(buffer, offset, *_row(smp, ref, cmd))
         if extras_keys:
-            pack_extras(buffer, tick * row_bytes + n_base * 8, *[cmd.extras.get(key, math.nan) for key in extras_keys])
+            try:                        # the usual case: the same keys every step
+                pack_extras(buffer, offset + n_base * 8, *map(cmd.extras.__getitem__, extras_keys))
+            except KeyError:
+                pack_extras(buffer, offset + n_base * 8, *[cmd.extras.get(key, math.nan) for key in extras_keys])
         if tick < n_ticks:
             if k == 1:
                 run()
