@@ -61,12 +61,13 @@ def rate_limits(limits) -> tuple[float, ...]:
 
 
 def rate_bounds(position: Bounds, rates_rps, u_now, dt_s: float) -> Bounds:
-    """Position box intersected with what the rate limits allow in ``dt_s`` from ``u_now``."""
+    """Position box intersected with what the rate limits allow in ``dt_s`` from ``u_now``:
+    u_now -+ rate dt, each clipped into the position box."""
     lower, upper = [], []
     for lo, hi, u, rate in zip(position.lower, position.upper, u_now, rates_rps):
-        reach = rate * dt_s
-        lower.append(max(lo, min(u - reach, hi)))
-        upper.append(min(hi, max(u + reach, lo)))
+        down, up = u - rate * dt_s, u + rate * dt_s
+        lower.append(lo if down < lo else hi if down > hi else down)
+        upper.append(lo if up < lo else hi if up > hi else up)
     return Bounds(tuple(lower), tuple(upper))
 
 
@@ -100,8 +101,8 @@ def wls_active_set(B: np.ndarray, v, lower, upper, w_u: np.ndarray, w_v: np.ndar
     """
     n = B.shape[1]
     sqrt_gamma = math.sqrt(gamma)
-    A = np.vstack([sqrt_gamma * w_v[:, None] * B, np.diag(w_u)])
-    b = np.concatenate([sqrt_gamma * w_v * np.asarray(v, dtype=float), w_u * u_pref])
+    A = np.concatenate((sqrt_gamma * w_v[:, None] * B, np.diag(w_u)))
+    b = np.concatenate((sqrt_gamma * w_v * np.asarray(v, dtype=float), w_u * u_pref))
     lower, upper = floats(lower), floats(upper)
     active = [int(a) for a in active_start]
     u = [lo if a < 0 else hi if a > 0 else min(max(x, lo), hi)
@@ -110,12 +111,14 @@ def wls_active_set(B: np.ndarray, v, lower, upper, w_u: np.ndarray, w_v: np.ndar
         free = [i for i in range(n) if active[i] == 0]
         step = [0.0] * n
         if free:
-            for i, s in zip(free, _least_squares(A[:, free], b - A @ np.array(u))):
+            for i, s in zip(free, _least_squares(A if len(free) == n else A[:, free], b - A @ np.array(u))):
                 step[i] = s
         trial = [x + s for x, s in zip(u, step)]
         blocked = [i for i in free if not lower[i] <= trial[i] <= upper[i]]
         if not blocked:
             u = trial
+            if len(free) == n:          # no bound held: the unconstrained optimum
+                return np.array(u), np.array(active)
             gradient = (A.T @ (A @ np.array(u) - b)).tolist()
             multiplier = [-a * g for a, g in zip(active, gradient)]          # >= 0 at the optimum
             worst = min(range(n), key=multiplier.__getitem__)

@@ -192,15 +192,9 @@ def evaluate(model: OnboardModel, state: FlightState, u) -> ModelPoint:
     arm_left, arm_right = model.nozzle_arms
     f_left, m_left, dp_left, dy_left = _nozzle(state.thrust_left_n, u4, cos_yaw, sin_yaw, arm_left)
     f_right, m_right, dp_right, dy_right = _nozzle(state.thrust_right_n, u5, cos_yaw, sin_yaw, arm_right)
-    effectiveness = np.empty((3, 7))
-    effectiveness[:, :4] = loads[3:, 1:5]
-    effectiveness[:, 4:] = np.array([dp_left, dp_right, [a + b for a, b in zip(dy_left, dy_right)]]).T
-    return ModelPoint(
-        coefficients=grid[:, 0],
-        force_wind_n=loads[:3, 0],
-        force_wind_rate=loads[:3, 5:],
-        body_from_wind=np.array(c_bw),
-        thrust_body_n=np.array([a + b for a, b in zip(f_left, f_right)]),
-        moment_nm=loads[3:, 0] + [a + b for a, b in zip(m_left, m_right)],
-        effectiveness=effectiveness,
-    )
+    # columns: moment, d/d left pitch, d/d right pitch, d/d yaw (both nozzles)
+    nozzle = np.array([[a + b for a, b in zip(m_left, m_right)], dp_left, dp_right,
+                       [a + b for a, b in zip(dy_left, dy_right)]]).T
+    return ModelPoint(grid[:, 0], loads[:3, 0], loads[:3, 5:], np.array(c_bw),
+                      np.array([a + b for a, b in zip(f_left, f_right)]), loads[3:, 0] + nozzle[:, 0],
+                      np.concatenate((loads[3:, 1:5], nozzle[:, 1:]), axis=1))
