@@ -7,6 +7,9 @@ Prints, best of ``--repeat`` runs: steps per second of bare ``FGFDMExec.run()``;
 loop with the DI controller and logging (daisy chain and WLS, with and without roll vectoring),
 the ratio closed loop / bare (goal >= 1/3 with WLS) and the controller's own cost per step (us).
 ``--every K`` calls the controller every K-th JSBSim step (the harness's controller_every).
+Last, the cost per call of the two look-ups the closed loop makes outside ``controllers/``: the
+reference table (``ReferenceTable.at``, twice a controller step: the controller and the log) and
+the aero table (``AeroModel.coefficients``, once a controller step, inside the on-board model).
 """
 
 from __future__ import annotations
@@ -15,6 +18,7 @@ import argparse
 import math
 import tempfile
 import time
+import timeit
 from pathlib import Path
 
 import numpy as np
@@ -106,7 +110,16 @@ def main() -> None:
                                  for _ in range(args.repeat))
                 label = f"DI + {allocator}{' + roll vectoring' if roll else ''} + log"
                 print(f"{label:42s}  {rate:8.0f} steps/s   ratio {rate / b:.3f}   controller {cost:6.0f} us/step")
+        at = _per_call_us(lambda: reference.at(3.0))
+        lookup = _per_call_us(lambda: airframe.aero.coefficients(30.0))
+    print(f"look-ups per call: reference.at {at:.1f} us (twice a controller step), "
+          f"AeroModel.coefficients {lookup:.1f} us (once)")
     print("goal: closed loop (DI + WLS + logging) >= 1/3 of bare JSBSim")
+
+
+def _per_call_us(call, number: int = 20000) -> float:
+    """Best-of-5 microseconds per call of ``call`` in a tight loop."""
+    return 1e6 * min(timeit.repeat(call, number=number, repeat=5)) / number
 
 
 if __name__ == "__main__":
