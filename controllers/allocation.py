@@ -181,7 +181,7 @@ def daisy_chain(B, v, bounds: Bounds, roll_vectoring: bool) -> np.ndarray:
     while any(free):
         rhs = list(v)
         for j in range(7):
-            if not free[j]:
+            if not free[j] and z[j]:        # held controls (the nozzles start held at zero)
                 rhs = [x - c * z[j] for x, c in zip(rhs, controls[j])]
         chosen = [j for j in range(7) if free[j]]
         for j, zj in zip(chosen, _least_norm([controls[j] for j in chosen], rhs)):
