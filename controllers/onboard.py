@@ -180,12 +180,12 @@ def evaluate(model: OnboardModel, state: FlightState, u) -> ModelPoint:
     r_x, r_y, r_z = (cross(model.ref_arm, axis) for axis in zip(*c_bw))   # r x (wind axes in body)
     qsb, qsc = qs * model.span_m, qs * model.chord_m
     # (CL, CD, CY, Cl, Cm, Cn) -> ((-D, Y, -L) wind axes, (l, m, n) about the CG)
-    to_loads = np.array([[0.0, -qs, 0.0, 0.0, 0.0, 0.0],
-                         [0.0, 0.0, qs, 0.0, 0.0, 0.0],
-                         [-qs, 0.0, 0.0, 0.0, 0.0, 0.0],
-                         [-qs * r_z[0], -qs * r_x[0], qs * r_y[0], qsb, 0.0, 0.0],
-                         [-qs * r_z[1], -qs * r_x[1], qs * r_y[1], 0.0, qsc, 0.0],
-                         [-qs * r_z[2], -qs * r_x[2], qs * r_y[2], 0.0, 0.0, qsb]])
+    to_loads = np.array([0.0, -qs, 0.0, 0.0, 0.0, 0.0,           # flat: a nested list converts slower
+                         0.0, 0.0, qs, 0.0, 0.0, 0.0,
+                         -qs, 0.0, 0.0, 0.0, 0.0, 0.0,
+                         -qs * r_z[0], -qs * r_x[0], qs * r_y[0], qsb, 0.0, 0.0,
+                         -qs * r_z[1], -qs * r_x[1], qs * r_y[1], 0.0, qsc, 0.0,
+                         -qs * r_z[2], -qs * r_x[2], qs * r_y[2], 0.0, 0.0, qsb]).reshape(6, 6)
     loads = to_loads @ grid
 
     cos_yaw, sin_yaw = math.cos(u6), math.sin(u6)
