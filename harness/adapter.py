@@ -295,8 +295,8 @@ class JSBSimAdapter:
                   phi, theta, psi, qbar_psf * PSF_PA, mach, thr_l * LBF_N, thr_r * LBF_N, mass_kg,
                   dsl, dsr, da, dr, tvl, tvr, tvy)
         nz = kin.load_factor_nz(fz_aero * LBF_N, fz_prop * LBF_N, mass_kg)
-        return Sample(_new_state(values), nz, h_agl_ft * FT_M, de, dsd, tvp, tvroll, thr_l + thr_r, wow != 0.0,
-                      values)
+        return _new_sample((_new_state(values), nz, h_agl_ft * FT_M, de, dsd, tvp, tvroll, thr_l + thr_r,
+                            wow != 0.0, values))
 
     def write(self, cmd: EffectorCommands) -> None:
         """Send effector commands (rad) and throttle (both engines) to the flight control system."""
@@ -322,6 +322,11 @@ def _new_state(values: tuple[float, ...]) -> FlightState:
     state = object.__new__(FlightState)
     state.__dict__.update(zip(STATE_FIELDS, values))
     return state
+
+
+def _new_sample(fields: tuple) -> Sample:
+    """Sample(*fields) without the NamedTuple's Python-level ``__new__`` (half its cost)."""
+    return tuple.__new__(Sample, fields)
 
 
 def _wrap(angle_rad: float) -> float:

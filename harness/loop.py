@@ -124,7 +124,7 @@ def fly(adapter: JSBSimAdapter, controller: Controller, reference: Reference | N
     n_base = len(STORED)
     rows = extras_keys = None
     status, reason, steps = "completed", "", 0
-    ref_at = reference.at if reference is not None else (lambda t: NAN3)
+    ref_at = reference.at if reference is not None else None
     cmd = written = None
     read, run, limits = adapter.read, adapter.fdm.run, config.limits
     for tick in range(n_ticks + 1):
@@ -132,7 +132,7 @@ def fly(adapter: JSBSimAdapter, controller: Controller, reference: Reference | N
             smp = read()
         state = smp.state
         why = departure_reason(smp, limits)
-        ref = ref_at(state.t_s)
+        ref = ref_at(state.t_s) if ref_at is not None else NAN3
         if why is not None:
             status, reason = "departed", f"t={state.t_s:.3f} s: {why}"
             if rows is not None:
