@@ -44,9 +44,9 @@ def _wind_angle_terms(state: FlightState, point: ModelPoint):
     _, f_y, f_z = point.force_wind_n.tolist()
     (_, c01, c02), (_, c11, c12), (_, c21, c22) = point.body_from_wind.tolist()   # wind y, z axes
     t_x, t_y, t_z = point.thrust_body_n.tolist()
-    _, rate_y, rate_z = point.force_wind_rate.tolist()
-    y_p, y_q, y_r = (d / m for d in rate_y)                        # d a_wy / d omega
-    z_p, z_q, z_r = (d / m for d in rate_z)                        # d a_wz / d omega
+    _, (y_p, y_q, y_r), (z_p, z_q, z_r) = point.force_wind_rate.tolist()
+    y_p, y_q, y_r = y_p / m, y_q / m, y_r / m                       # d a_wy / d omega
+    z_p, z_q, z_r = z_p / m, z_q / m, z_r / m                       # d a_wz / d omega
     # specific force (aerodynamic, thrust, gravity) at zero rates, wind y and z
     a_y = (f_y + (c01 * t_x + c11 * t_y + c21 * t_z)) / m + G_MPS2 * (cg * sm) - (y_p * p + y_q * q + y_r * r)
     a_z = (f_z + (c02 * t_x + c12 * t_y + c22 * t_z)) / m + G_MPS2 * (cg * cm) - (z_p * p + z_q * q + z_r * r)
@@ -81,6 +81,6 @@ def commanded_rates(state: FlightState, point: ModelPoint, command_rad, gains_pe
     desired = (k_alpha * (alpha_c - state.alpha_rad), k_beta * (beta_c - state.beta_rad),
                k_mu * wrap_angle_rad(mu_c - state.mu_rad))
     if max_rate_rps is not None:
-        desired = [min(max(d, -limit), limit) for d, limit in zip(desired, max_rate_rps)]
+        desired = [-limit if d < -limit else limit if d > limit else d for d, limit in zip(desired, max_rate_rps)]
     (h0, h1, h2), c = _wind_angle_terms(state, point)
     return solve(c, (desired[0] - h0, desired[1] - h1, desired[2] - h2))
