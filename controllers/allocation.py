@@ -24,7 +24,6 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-
 from scipy.linalg.lapack import dgels
 
 from controllers.onboard import EFFECTORS, ModelPoint, OnboardModel, evaluate
@@ -104,7 +103,7 @@ def wls_active_set(B: np.ndarray, v, lower, upper, w_u: np.ndarray, w_v: np.ndar
     A = np.concatenate((sqrt_gamma * w_v[:, None] * B, np.diag(w_u)))
     b = np.concatenate((sqrt_gamma * w_v * np.asarray(v, dtype=float), w_u * u_pref))
     lower, upper = floats(lower), floats(upper)
-    active = [int(a) for a in active_start]
+    active = np.asarray(active_start, dtype=int).tolist()
     u = [lo if a < 0 else hi if a > 0 else min(max(x, lo), hi)
          for x, lo, hi, a in zip(floats(u_start), lower, upper, active)]
     for _ in range(max_iterations):

@@ -71,6 +71,23 @@ def test_wls_warm_start_from_the_optimal_set_returns_at_once(harv):
     assert np.array_equal(active_again, active)
 
 
+def test_wls_solves_a_rank_deficient_problem(harv):
+    """Nozzles without thrust and without weight: their columns of the LS matrix vanish (the QR
+    solver refuses, the SVD takes over) and the surfaces still solve the problem."""
+    model, state, u0, point = _setup(harv, v_mps=110.0, alpha_deg=25.0)
+    B = point.effectiveness.copy()
+    B[:, 4:] = 0.0
+    bounds = position_bounds(harv.limit_sets["paper"])
+    v = B[:, :4] @ np.radians([-4.0, -2.0, 3.0, 5.0])
+    w_u, w_v, gamma = np.array([1.0, 1.0, 1.0, 1.0, 0.0, 0.0, 0.0]), 1.0 / np.diag(harv.inertia_kgm2), 1e6
+    u, _ = wls_active_set(B, v, bounds.lower, bounds.upper, w_u, w_v, gamma, np.zeros(7), u0, np.zeros(7, dtype=int))
+    A = np.vstack([math.sqrt(gamma) * w_v[:, None] * B[:, :4], np.diag(w_u[:4])])
+    b = np.concatenate([math.sqrt(gamma) * w_v * v, np.zeros(4)])
+    oracle = lsq_linear(A, b, bounds=(bounds.lower[:4], bounds.upper[:4]), method="bvls", tol=1e-15).x
+    np.testing.assert_allclose(u[:4], oracle, rtol=0, atol=1e-8)
+    assert np.all(u >= bounds.lower) and np.all(u <= bounds.upper)
+
+
 def test_daisy_chain_uses_surfaces_only_when_they_suffice(small):
     model, state, u0, point = _setup(small, positions_deg=ZERO_POSITIONS)
     bounds = position_bounds(small.limit_sets["paper"])
