@@ -8,6 +8,7 @@ Both files are written to a temporary file in the target folder first, then move
 
 from __future__ import annotations
 
+import bisect
 import json
 import math
 import os
@@ -56,11 +57,16 @@ class ReferenceTable:
 
     path: Path
     data: dict[str, np.ndarray]
-    _mu_unwrapped_deg: np.ndarray = field(init=False, repr=False, compare=False)
+    _times: list = field(init=False, repr=False, compare=False)
+    _rows_rad: list = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
-        # a table whose mu crosses +-180 deg is interpolated the short way round
-        object.__setattr__(self, "_mu_unwrapped_deg", np.degrees(np.unwrap(np.radians(self.data["mu_deg"]))))
+        # the controller's look-up, once or twice a step: plain lists; a mu crossing +-180 deg is
+        # interpolated the short way round
+        mu = np.degrees(np.unwrap(np.radians(self.data["mu_deg"])))
+        rows = np.radians(np.column_stack([self.data["alpha_deg"], self.data["beta_deg"], mu]))
+        object.__setattr__(self, "_times", self.time_s.tolist())
+        object.__setattr__(self, "_rows_rad", rows.tolist())
 
     @property
     def time_s(self) -> np.ndarray:
@@ -73,9 +79,16 @@ class ReferenceTable:
     def at(self, t_s: float) -> tuple[float, float, float]:
         """(alpha_rad, beta_rad, mu_rad) at ``t_s``: linear interpolation, held at the ends; mu
         interpolated across +-180 deg the short way and returned within [-pi, pi)."""
-        t = self.time_s
-        alpha, beta = (math.radians(float(np.interp(t_s, t, self.data[n]))) for n in ("alpha_deg", "beta_deg"))
-        mu = math.radians(float(np.interp(t_s, t, self._mu_unwrapped_deg)))
+        times, rows = self._times, self._rows_rad
+        i = bisect.bisect_right(times, t_s)
+        if i == 0:
+            alpha, beta, mu = rows[0]
+        elif i == len(times):
+            alpha, beta, mu = rows[-1]
+        else:
+            w = (t_s - times[i - 1]) / (times[i] - times[i - 1])
+            (a0, b0, m0), (a1, b1, m1) = rows[i - 1], rows[i]
+            alpha, beta, mu = a0 + w * (a1 - a0), b0 + w * (b1 - b0), m0 + w * (m1 - m0)
         return alpha, beta, (mu + math.pi) % (2.0 * math.pi) - math.pi
 
 
