@@ -25,18 +25,14 @@ import numpy as np
 from aircraft import DEFAULT_AIRCRAFT, aircraft_dir
 from aircraft.aerobuild import ALPHA_FIT_PROPERTY, COEFFICIENT_PREFIX, COEFFICIENTS
 from aircraft.errors import InputError
+from aircraft.units import FT_M, INCH_M, LBF_N, LBM_KG, SLUGFT2_KGM2
 
-FT = 0.3048
-INCH = 0.0254
-LBM = 0.45359237
-LBF = 4.4482216152605
-SLUGFT2 = 14.5939029372064 * FT**2
 DEG = math.pi / 180.0
 
 EFFECTORS = ("stab", "aileron", "rudder", "tv_pitch", "tv_yaw")
 
 _UNIT = {  # (element unit attribute) -> factor to SI
-    "FT2": FT**2, "FT": FT, "IN": INCH, "LBS": LBM, "SLUG*FT2": SLUGFT2, "M": 1.0, "M2": 1.0,
+    "FT2": FT_M**2, "FT": FT_M, "IN": INCH_M, "LBS": LBM_KG, "SLUG*FT2": SLUGFT2_KGM2, "M": 1.0, "M2": 1.0,
     "KG": 1.0, "KG*M2": 1.0,
 }
 
@@ -253,15 +249,15 @@ class EngineModel:
 
     def max_thrust_n(self, h_m: float | np.ndarray, mach: float | np.ndarray) -> np.ndarray:
         """Total maximum thrust of all engines (N) at altitude ``h_m`` (m)."""
-        return self.n_engines * LBF * self.max_thrust_lbf(np.asarray(h_m) / FT, mach)
+        return self.n_engines * LBF_N * self.max_thrust_lbf(np.asarray(h_m) / FT_M, mach)
 
 
 def _read_engine(path: Path, n_engines: int) -> EngineModel:
     root = _parse(path)
     if root.tag != "turbine_engine":
         raise InputError(f"{path}: expected <turbine_engine>, found <{root.tag}>")
-    mil = _value(root.find("milthrust"), path, "milthrust", "LBS") / LBM
-    mx = _value(root.find("maxthrust"), path, "maxthrust", "LBS") / LBM
+    mil = _value(root.find("milthrust"), path, "milthrust", "LBS") / LBM_KG
+    mx = _value(root.find("maxthrust"), path, "maxthrust", "LBS") / LBM_KG
     aug = next((f for f in root.iter("function") if f.get("name") == "AugThrust"), None)
     if aug is None or aug.find("table") is None:
         raise InputError(f"{path}: missing <function name=\"AugThrust\"> table")
@@ -349,15 +345,15 @@ class Airframe:
 
     @property
     def wing_area_ft2(self) -> float:
-        return self.wing_area_m2 / FT**2
+        return self.wing_area_m2 / FT_M**2
 
     @property
     def span_ft(self) -> float:
-        return self.span_m / FT
+        return self.span_m / FT_M
 
     @property
     def chord_ft(self) -> float:
-        return self.chord_m / FT
+        return self.chord_m / FT_M
 
     @property
     def inertia_kgm2(self) -> np.ndarray:

@@ -23,11 +23,11 @@ import math
 
 import numpy as np
 
+from aircraft.units import G0_MPS2
 from controllers.onboard import ModelPoint
 from controllers.smallmat import solve
 from controllers.types import FlightState
 
-G_MPS2 = 9.80665
 
 
 def _wind_angle_terms(state: FlightState, point: ModelPoint):
@@ -48,8 +48,8 @@ def _wind_angle_terms(state: FlightState, point: ModelPoint):
     y_p, y_q, y_r = y_p / m, y_q / m, y_r / m                       # d a_wy / d omega
     z_p, z_q, z_r = z_p / m, z_q / m, z_r / m                       # d a_wz / d omega
     # specific force (aerodynamic, thrust, gravity) at zero rates, wind y and z
-    a_y = (f_y + (c01 * t_x + c11 * t_y + c21 * t_z)) / m + G_MPS2 * (cg * sm) - (y_p * p + y_q * q + y_r * r)
-    a_z = (f_z + (c02 * t_x + c12 * t_y + c22 * t_z)) / m + G_MPS2 * (cg * cm) - (z_p * p + z_q * q + z_r * r)
+    a_y = (f_y + (c01 * t_x + c11 * t_y + c21 * t_z)) / m + G0_MPS2 * (cg * sm) - (y_p * p + y_q * q + y_r * r)
+    a_z = (f_z + (c02 * t_x + c12 * t_y + c22 * t_z)) / m + G0_MPS2 * (cg * cm) - (z_p * p + z_q * q + z_r * r)
     h = (alpha_z * a_z, beta_y * a_y, mu_y * a_y + mu_z * a_z)
     c = ((-tb * ca + alpha_z * z_p, 1.0 + alpha_z * z_q, -tb * sa + alpha_z * z_r),
          (sa + beta_y * y_p, beta_y * y_q, -ca + beta_y * y_r),

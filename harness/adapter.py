@@ -19,13 +19,10 @@ from typing import Mapping, NamedTuple
 
 import jsbsim
 
+from aircraft.units import FT_M, LBF_N, PSF_PA, SLUG_KG
 from controllers.types import EffectorCommands, FlightState
 from harness import kinematics as kin
 
-FT_M = 0.3048
-LBF_N = 4.4482216152605
-SLUG_KG = 14.593902937
-PSF_PA = 47.880258889
 
 LIMIT_SET_INDEX = {"paper": 0, "aircraft": 1, "paper-free-aileron": 2}
 

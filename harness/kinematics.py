@@ -11,9 +11,10 @@ from __future__ import annotations
 
 import math
 
+from aircraft.units import G0_MPS2
+
 Mat3 = tuple[tuple[float, float, float], tuple[float, float, float], tuple[float, float, float]]
 
-G0_MPS2 = 9.80665
 WGS84_A_M = 6378137.0
 WGS84_E2 = 6.69437999014e-3
 

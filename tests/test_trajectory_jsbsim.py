@@ -11,7 +11,7 @@ from aircraft import jsbsim_root
 from aircraft.model import load_airframe
 from trajectory.herbst_model import IX, STATES, PointMassModel
 
-FT, LBF = 0.3048, 4.4482216152605
+from aircraft.units import FT_M as FT, LBF_N as LBF
 
 
 @pytest.fixture(scope="module")

@@ -14,7 +14,8 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
-G0_MPS2 = 9.80665
+from aircraft.units import G0_MPS2
+
 R_AIR_JPKGK = 287.05287          # specific gas constant of dry air (1976: R*/M0)
 GAMMA_AIR = 1.4
 EARTH_RADIUS_M = 6356766.0       # effective radius used for geopotential altitude (1976)

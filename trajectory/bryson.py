@@ -26,11 +26,10 @@ import casadi as ca
 import numpy as np
 
 from trajectory import collocation as col
-from trajectory.atmosphere import G0_MPS2, SmoothAtmosphere
+from aircraft.units import FT_M, G0_MPS2, LBF_N
+from trajectory.atmosphere import SmoothAtmosphere
 from trajectory.tables import linear_fit_error_2d, spline_2d
 
-LBF_TO_N = 4.4482216152605
-FT_TO_M = 0.3048
 WING_AREA_M2 = 49.2386
 ISP_S = 1600.0
 STATES = ("r_m", "h_m", "v_mps", "gamma_rad", "m_kg")
@@ -79,7 +78,7 @@ def make_dynamics(table: ThrustTable, atmosphere: SmoothAtmosphere):
         qbar = 0.5 * atmosphere.density(h) * v**2
         cl, cd = aero_coefficients(mach, alpha)
         lift, drag = qbar * WING_AREA_M2 * cl, qbar * WING_AREA_M2 * cd
-        t = thrust(ca.vertcat(h / FT_TO_M, mach)) * LBF_TO_N
+        t = thrust(ca.vertcat(h / FT_M, mach)) * LBF_N
         return ca.vertcat(
             v * ca.cos(gamma),
             v * ca.sin(gamma),

@@ -51,15 +51,14 @@ from dataclasses import dataclass, field
 import casadi as ca
 import numpy as np
 
-from trajectory.atmosphere import G0_MPS2, SmoothAtmosphere
+from aircraft.units import FT_M, G0_MPS2, LBF_N
+from trajectory.atmosphere import SmoothAtmosphere
 from trajectory.tables import linear_fit_error_2d, spline_1d, spline_2d
 
 STATES = ("v_mps", "gamma_rad", "chi_rad", "x_m", "y_m", "h_m",
           "alpha_rad", "mu_rad", "tv_pitch_rad", "tv_yaw_rad")
 CONTROLS = ("alpha_rate_rps", "mu_rate_rps", "tv_pitch_rate_rps", "tv_yaw_rate_rps")
 IX = {name: i for i, name in enumerate(STATES)}
-FT_TO_M = 0.3048
-LBF_TO_N = 4.4482216152605
 
 
 @dataclass(frozen=True)
@@ -128,7 +127,7 @@ class PointMassModel:
         mach = v / self.atmosphere.speed_of_sound(h)
         lift = qbar * self.wing_area_m2 * self.cl(alpha_deg)
         drag = qbar * self.wing_area_m2 * self.cd(alpha_deg)
-        thrust = self.n_engines * LBF_TO_N * self.thrust_lbf(ca.vertcat(h / FT_TO_M, mach))
+        thrust = self.n_engines * LBF_N * self.thrust_lbf(ca.vertcat(h / FT_M, mach))
         t_x = thrust * ca.cos(d_pv) * ca.cos(d_yv)                        # eq. 2
         t_y = thrust * ca.cos(d_pv) * ca.sin(d_yv)
         t_z = thrust * ca.sin(d_pv)
