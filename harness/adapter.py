@@ -8,6 +8,8 @@ lon 0): x north, y east, h above sea level.
 from __future__ import annotations
 
 import contextlib
+import difflib
+import functools
 import math
 import operator
 import os
@@ -144,7 +146,28 @@ def _stdout_silenced():
 
 
 class UnknownPropertyError(KeyError):
-    """A property to set that the loaded aircraft does not have."""
+    """A property to set that the loaded aircraft does not have: ``args = (name, nearest or None)``."""
+
+
+@functools.lru_cache(maxsize=8)
+def property_catalog(root: str, name: str) -> frozenset[str]:
+    """Every JSBSim property of aircraft ``name`` under ``root`` once loaded (cached per process)."""
+    _silence_jsbsim()
+    fdm = jsbsim.FGFDMExec(str(Path(root)), None)
+    fdm.set_debug_level(0)
+    if not fdm.load_model(name):
+        raise RuntimeError(f"{root}: JSBSim could not load aircraft {name!r}")
+    return frozenset(line.rsplit(" (", 1)[0].strip() for line in fdm.query_property_catalog("").splitlines()
+                     if line.strip())
+
+
+def check_properties(root: str | os.PathLike, name: str, properties: Mapping[str, float]) -> None:
+    """Raise UnknownPropertyError for the first of ``properties`` the aircraft does not have."""
+    catalog = property_catalog(str(root), name)
+    for prop in properties:
+        if prop not in catalog:
+            near = difflib.get_close_matches(prop, sorted(catalog), n=1, cutoff=0.6)
+            raise UnknownPropertyError(prop, near[0] if near else None)
 
 
 class JSBSimAdapter:
@@ -168,9 +191,8 @@ class JSBSimAdapter:
         self._limit_set = LIMIT_SET_INDEX[limit_set]
         self.fdm["fcs/limit-set"] = self._limit_set
         self._properties = dict(properties or {})
-        unknown = [p for p in self._properties if not pm.hasNode(p)]
-        if unknown:
-            raise UnknownPropertyError(unknown[0])
+        if self._properties:
+            check_properties(root, name, self._properties)
         self._lat0_rad = 0.0
         self._lon0_rad = 0.0
         self._ground_h_m = ground_h_m

@@ -38,6 +38,7 @@ from aircraft.errors import InputError
 from aircraft.files import atomic_write
 from harness import runlog
 from harness.metrics import METRIC_NAMES
+from harness.run import check_scenario_properties
 from harness.scenario import load_scenario, nearest_hint
 
 SPEC_KEYS = ("scenarios", "sweep", "overrides")
@@ -97,8 +98,9 @@ def expand_spec(spec_path: Path) -> list[dict]:
                     raise InputError(f"{spec_path}: {sorted(both)[0]}: given in [sweep] and in [[overrides]]")
                 overrides = {**dict(zip(sweep, point)), **extra}
                 run_id = f"{len(runs) + 1:04d}-{path.stem}"
-                load_scenario(path, overrides, override_base=spec_path.parent,
-                              override_origin=f"{spec_path.name} run {run_id}")
+                sc = load_scenario(path, overrides, override_base=spec_path.parent,
+                                   override_origin=f"{spec_path.name} run {run_id}")
+                check_scenario_properties(sc, f"{spec_path}: run {run_id}")
                 runs.append({"id": run_id, "scenario": str(path), "overrides": overrides,
                              "override_base": str(spec_path.parent)})
     return runs

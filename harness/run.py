@@ -13,7 +13,8 @@ from pathlib import Path
 import aircraft
 from aircraft.errors import InputError
 from harness import runlog
-from harness.adapter import ICMismatchError, InitialCondition, JSBSimAdapter, TrimError, UnknownPropertyError
+from harness.adapter import (ICMismatchError, InitialCondition, JSBSimAdapter, TrimError, UnknownPropertyError,
+                             check_properties)
 from harness.loop import DepartureLimits, LoopConfig, fly
 from harness.metrics import summarise
 from harness.openloop import OpenLoopController
@@ -48,6 +49,22 @@ def make_controller(sc: Scenario, airframe, reference, initial_throttle: float):
         return OpenLoopController(sc.controller.params, initial_throttle)
     from controllers.ndi import NDIController
     return NDIController(sc.controller.params, airframe, reference)
+
+
+def unknown_property_message(sc: Scenario, err: UnknownPropertyError, where: str) -> str:
+    """One line for a ``[properties]`` key the aircraft does not have, with the nearest one."""
+    prop, near = err.args
+    hint = f" (did you mean {near!r}?)" if near else ""
+    return f"{where}: [properties] {prop}: aircraft {sc.aircraft.name!r} has no such JSBSim property{hint}"
+
+
+def check_scenario_properties(sc: Scenario, where: str) -> None:
+    """InputError unless the scenario's aircraft has every ``[properties]`` key (loads it once)."""
+    if sc.properties:
+        try:
+            check_properties(aircraft.jsbsim_root(sc.aircraft.root), sc.aircraft.name, sc.properties)
+        except UnknownPropertyError as err:
+            raise InputError(unknown_property_message(sc, err, where)) from None
 
 
 def _initialise(adapter: JSBSimAdapter, sc: Scenario) -> None:
@@ -93,8 +110,7 @@ def run_scenario(sc: Scenario, out_dir: str | Path, plots: bool | None = None) -
             adapter = JSBSimAdapter(jsb_root, sc.aircraft.name, sim.rate_hz, sc.aircraft.limit_set, sim.ground_h_m,
                                     sc.properties)
         except UnknownPropertyError as err:
-            raise InputError(f"{sc.source}: [properties] {err.args[0]}: aircraft {sc.aircraft.name!r} has no "
-                             f"such JSBSim property") from None
+            raise InputError(unknown_property_message(sc, err, str(sc.source))) from None
         _initialise(adapter, sc)
         initial_throttle = adapter.throttle
         controller = make_controller(sc, airframe, reference, initial_throttle)

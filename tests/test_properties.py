@@ -70,3 +70,14 @@ def test_limit_properties_reach_the_airframe_the_controller_sees():
     assert changed.limit_sets["paper"].aileron.max_rad == pytest.approx(math.radians(30.0))
     assert changed.limit_sets["aircraft"].aileron == af.limit_sets["aircraft"].aileron
     assert with_property_overrides(af, {}).limit_sets == af.limit_sets
+
+
+def test_a_misspelt_property_in_a_batch_spec_stops_the_batch_before_any_run(tmp_path):
+    (tmp_path / "s.toml").write_text(STEP_SCENARIO)
+    (tmp_path / "spec.toml").write_text('scenarios = ["s.toml"]\n[[overrides]]\n'
+                                        'properties."fcs/limits/stab-rate-dpss" = 10.0\n')
+    result = harv("batch", str(tmp_path / "spec.toml"), "--out", str(tmp_path / "out"))
+    assert result.returncode == 2 and result.stderr.count("\n") == 1
+    assert "spec.toml: run 0001-s: [properties] fcs/limits/stab-rate-dpss" in result.stderr
+    assert "did you mean 'fcs/limits/stab-rate-dps'?" in result.stderr
+    assert not (tmp_path / "out").exists()
