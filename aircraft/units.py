@@ -8,6 +8,6 @@ FT_M = 0.3048                          # international foot (m)
 INCH_M = 0.0254
 LBM_KG = 0.45359237                    # pound mass (kg)
 LBF_N = LBM_KG * G0_MPS2               # pound force (N), 4.4482216152605
-SLUG_KG = LBF_N / FT_M                 # slug (kg), 14.593902937206364
+SLUG_KG = LBF_N / FT_M                 # slug (kg), 14.593902937206362
 SLUGFT2_KGM2 = SLUG_KG * FT_M**2       # slug ft^2 (kg m^2)
 PSF_PA = LBF_N / FT_M**2               # lbf/ft^2 (Pa), 47.880258980335840

@@ -133,7 +133,8 @@ def wls_active_set(B: np.ndarray, v, lower, upper, w_u: np.ndarray, w_v: np.ndar
 
 
 def _least_squares(A: np.ndarray, b: np.ndarray) -> list[float]:
-    """argmin ||A z - b|| by LAPACK's QR solver (``dgels``); an SVD if A is rank-deficient."""
+    """argmin ||A z - b|| by LAPACK's QR solver (``dgels``); numpy's SVD solver if dgels finds A
+    exactly rank-deficient (a zero on R's diagonal)."""
     _, x, info = dgels(A, b)
     if info > 0:
         return np.linalg.lstsq(A, b, rcond=None)[0].tolist()

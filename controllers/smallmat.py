@@ -2,7 +2,8 @@
 
 The controller's per-step work is on 3x3 to 3x7 matrices, where one numpy call costs more than
 the arithmetic it does; these helpers take sequences (tuples, lists, rows of a matrix) and
-return tuples. ``solve`` is Gaussian elimination with partial pivoting, as LAPACK's ``gesv``.
+return tuples. ``solve`` is Cramer's rule, for the well-conditioned 1x1 to 3x3 systems of the control laws (it
+raises only on an exactly zero determinant).
 """
 
 from __future__ import annotations

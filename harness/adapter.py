@@ -149,24 +149,27 @@ class UnknownPropertyError(KeyError):
     """A property to set that the loaded aircraft does not have: ``args = (name, nearest or None)``."""
 
 
-@functools.lru_cache(maxsize=8)
-def property_catalog(root: str, name: str) -> frozenset[str]:
-    """Every JSBSim property of aircraft ``name`` under ``root`` once loaded (cached per process)."""
+@functools.lru_cache(maxsize=4)
+def _loaded(root: str, name: str) -> jsbsim.FGFDMExec:
+    """Aircraft ``name`` under ``root`` loaded once per process, to ask which properties it has."""
     _silence_jsbsim()
     fdm = jsbsim.FGFDMExec(str(Path(root)), None)
     fdm.set_debug_level(0)
     if not fdm.load_model(name):
         raise RuntimeError(f"{root}: JSBSim could not load aircraft {name!r}")
-    return frozenset(line.rsplit(" (", 1)[0].strip() for line in fdm.query_property_catalog("").splitlines()
-                     if line.strip())
+    return fdm
 
 
-def check_properties(root: str | os.PathLike, name: str, properties: Mapping[str, float]) -> None:
-    """Raise UnknownPropertyError for the first of ``properties`` the aircraft does not have."""
-    catalog = property_catalog(str(root), name)
+def check_properties(root: str | os.PathLike, name: str, properties: Mapping[str, float],
+                     fdm: jsbsim.FGFDMExec | None = None) -> None:
+    """Raise UnknownPropertyError for the first of ``properties`` the aircraft (``fdm``, or the
+    aircraft loaded from ``root``) does not have; JSBSim decides, as it would when setting it."""
+    fdm = fdm or _loaded(str(root), name)
+    pm = fdm.get_property_manager()
     for prop in properties:
-        if prop not in catalog:
-            near = difflib.get_close_matches(prop, sorted(catalog), n=1, cutoff=0.6)
+        if not pm.hasNode(prop):
+            catalog = [line.rsplit(" (", 1)[0].strip() for line in fdm.query_property_catalog("").splitlines()]
+            near = difflib.get_close_matches(prop, catalog, n=1, cutoff=0.6)
             raise UnknownPropertyError(prop, near[0] if near else None)
 
 
@@ -192,7 +195,7 @@ class JSBSimAdapter:
         self.fdm["fcs/limit-set"] = self._limit_set
         self._properties = dict(properties or {})
         if self._properties:
-            check_properties(root, name, self._properties)
+            check_properties(root, name, self._properties, self.fdm)
         self._lat0_rad = 0.0
         self._lon0_rad = 0.0
         self._ground_h_m = ground_h_m

@@ -38,7 +38,7 @@ from aircraft.errors import InputError
 from aircraft.files import atomic_write
 from harness import runlog
 from harness.metrics import METRIC_NAMES
-from harness.run import check_scenario_properties
+from harness.run import check_scenario_properties, run_scenario
 from harness.scenario import load_scenario, nearest_hint
 
 SPEC_KEYS = ("scenarios", "sweep", "overrides")
@@ -108,7 +108,6 @@ def expand_spec(spec_path: Path) -> list[dict]:
 
 def execute(run: dict, out_dir: str) -> dict:
     """Fly one run into ``out_dir/<id>``; a crash becomes a "failed" meta.json. Returns its summary row."""
-    from harness.run import run_scenario
     run_dir = Path(out_dir) / run["id"]
     t0 = time.perf_counter()
     try:

@@ -62,7 +62,12 @@ def check_scenario_properties(sc: Scenario, where: str) -> None:
     """InputError unless the scenario's aircraft has every ``[properties]`` key (loads it once)."""
     if sc.properties:
         try:
-            check_properties(aircraft.jsbsim_root(sc.aircraft.root), sc.aircraft.name, sc.properties)
+            root = aircraft.jsbsim_root(sc.aircraft.root)
+            aircraft.aircraft_dir(sc.aircraft.name, root)
+        except FileNotFoundError as err:
+            raise InputError(f"{where}: [aircraft]: {err}") from None
+        try:
+            check_properties(root, sc.aircraft.name, sc.properties)
         except UnknownPropertyError as err:
             raise InputError(unknown_property_message(sc, err, where)) from None
 
