@@ -76,10 +76,6 @@ def default_study_dir() -> Path:
     return aircraft.jsbsim_root() / "runs" / "herbst"
 
 
-def _wrap_deg(x: np.ndarray) -> np.ndarray:
-    return (x + 180.0) % 360.0 - 180.0
-
-
 def case_metrics(run_dir: Path, variant: str) -> dict:
     """The summary row of one flown case, from its log and meta."""
     meta = runlog.read_meta(run_dir) or {}
@@ -87,23 +83,14 @@ def case_metrics(run_dir: Path, variant: str) -> dict:
            "reason": meta.get("reason") or ""}
     if not (run_dir / runlog.LOG_NAME).is_file():
         return row
-    columns, table = runlog.read_log(run_dir)
-    col = {name: table[:, i] for i, name in enumerate(columns)}
-    chi = np.degrees(np.unwrap(np.radians(col["chi_deg"])))
     reference = meta.get("scenario", {}).get("reference", {}).get("file")
     if reference:
         from trajectory.reference import read_reference
         ref_chi = np.degrees(np.unwrap(np.radians(read_reference(reference).data["chi_deg"])))
         row["heading_change_ref_deg"] = float(ref_chi[-1] - ref_chi[0])
-    row.update({
-        "manoeuvre_time_s": float(col["time_s"][-1]),
-        "max_alpha_error_deg": float(np.nanmax(np.abs(col["alpha_deg"] - col["alpha_ref_deg"]))),
-        "max_mu_error_deg": float(np.nanmax(np.abs(_wrap_deg(col["mu_deg"] - col["mu_ref_deg"])))),
-        "heading_change_deg": float(chi[-1] - chi[0]),
-        "final_speed_mps": float(col["v_mps"][-1]),
-        "altitude_change_m": float(col["h_m"][-1] - col["h_m"][0]),
-    })
-    row.update({k: v for k, v in meta.get("metrics", {}).items() if k in dict(COLUMNS)})
+    metrics = meta.get("metrics", {})
+    row["manoeuvre_time_s"] = metrics.get("duration_s")
+    row.update({k: v for k, v in metrics.items() if k in dict(COLUMNS)})
     return row
 
 

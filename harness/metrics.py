@@ -15,8 +15,9 @@ EFFECTOR_COLUMNS = {
     "tv_yaw": ("tv_yaw_deg",),
 }
 SATURATION_TOL_DEG = 0.01   # an actuator clipped at its limit sits exactly on it; this is float slack
-METRIC_NAMES = ("duration_s", "max_abs_beta_deg", "rms_alpha_error_deg", "rms_mu_error_deg", "nz_min_g",
-                "nz_max_g") + tuple(f"saturated_{e}_s" for e in EFFECTOR_COLUMNS)
+METRIC_NAMES = ("duration_s", "max_abs_beta_deg", "rms_alpha_error_deg", "max_alpha_error_deg",
+                "rms_mu_error_deg", "max_mu_error_deg", "nz_min_g", "nz_max_g", "heading_change_deg",
+                "final_speed_mps", "altitude_change_m") + tuple(f"saturated_{e}_s" for e in EFFECTOR_COLUMNS)
 
 
 def _finite_or_none(x: float) -> float | None:
@@ -28,10 +29,16 @@ def _rms(err: np.ndarray) -> float | None:
     return _finite_or_none(float(np.sqrt(np.mean(err ** 2)))) if err.size else None
 
 
+def _max_abs(err: np.ndarray) -> float | None:
+    err = err[np.isfinite(err)]
+    return float(np.max(np.abs(err))) if err.size else None
+
+
 def summarise(columns: tuple[str, ...], table: np.ndarray, period_s: float, limits) -> dict:
-    """max |β|, RMS α and μ tracking errors (deg; None without a reference), n_z range and the time
-    (s) each effector spent at a position limit. ``limits`` is an ``aircraft.model``
-    Limits (``limits.stab.min_rad``, ...), or None to skip saturation."""
+    """max |β|, RMS and largest α and μ tracking errors (deg; None without a reference), n_z range,
+    heading change (deg, unwrapped), final speed (m/s), altitude change (m) and the time (s) each
+    effector spent at a position limit. ``limits`` is an ``aircraft.model`` Limits
+    (``limits.stab.min_rad``, ...), or None to skip saturation."""
     col = {name: table[:, i] for i, name in enumerate(columns)}
     mu_err = (col["mu_deg"] - col["mu_ref_deg"] + 180.0) % 360.0 - 180.0
     nz = col["nz_g"][np.isfinite(col["nz_g"])]
@@ -40,10 +47,18 @@ def summarise(columns: tuple[str, ...], table: np.ndarray, period_s: float, limi
         "duration_s": _finite_or_none(float(col["time_s"][-1])) if len(table) else None,
         "max_abs_beta_deg": _finite_or_none(float(beta.max())) if beta.size else None,
         "rms_alpha_error_deg": _rms(col["alpha_deg"] - col["alpha_ref_deg"]),
+        "max_alpha_error_deg": _max_abs(col["alpha_deg"] - col["alpha_ref_deg"]),
         "rms_mu_error_deg": _rms(mu_err),
+        "max_mu_error_deg": _max_abs(mu_err),
         "nz_min_g": _finite_or_none(float(nz.min())) if nz.size else None,
         "nz_max_g": _finite_or_none(float(nz.max())) if nz.size else None,
+        "heading_change_deg": None, "final_speed_mps": None, "altitude_change_m": None,
     }
+    if len(table):
+        chi = np.degrees(np.unwrap(np.radians(col["chi_deg"])))
+        out.update(heading_change_deg=_finite_or_none(float(chi[-1] - chi[0])),
+                   final_speed_mps=_finite_or_none(float(col["v_mps"][-1])),
+                   altitude_change_m=_finite_or_none(float(col["h_m"][-1] - col["h_m"][0])))
     if limits is not None:
         for effector, names in EFFECTOR_COLUMNS.items():
             lim = getattr(limits, effector)
