@@ -150,7 +150,7 @@ MU_STEP_BETA_BOUND_DEG = {("daisy-chain",): 1.05, ("wls",): 1.0, ("daisy-chain",
 
 
 @pytest.mark.parametrize("case", sorted(MU_STEP_BETA_BOUND_DEG))
-def test_mu_step_at_30_deg_alpha_keeps_sideslip_within_one_degree(flights, case):
+def test_mu_step_at_30_deg_alpha_keeps_sideslip_at_the_one_degree_line(flights, case):
     meta, log = flights[("mu", *case)]
     assert meta["status"] == "completed", meta["reason"]
     rise, overshoot, final_error = step_response(log, "mu_deg", MU_STEP_S, MU_END_S, 0.0, 90.0)
