@@ -50,6 +50,16 @@ class FlightState:
         """Total thrust of both engines (N)."""
         return self.thrust_left_n + self.thrust_right_n
 
+    @property
+    def tv_pitch_rad(self) -> float:
+        """Symmetric nozzle pitch, the mean of the two (rad; EffectorCommands.tv_pitch_rad)."""
+        return 0.5 * (self.tv_pitch_left_rad + self.tv_pitch_right_rad)
+
+    @property
+    def tv_roll_rad(self) -> float:
+        """Differential nozzle pitch, half right minus left (rad; EffectorCommands.tv_roll_rad)."""
+        return 0.5 * (self.tv_pitch_right_rad - self.tv_pitch_left_rad)
+
 
 @dataclass(frozen=True)
 class EffectorCommands:

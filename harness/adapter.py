@@ -281,8 +281,7 @@ class JSBSimAdapter:
         for prop, value in _PILOT_ZERO:
             self.fdm[prop] = value
         self.write(EffectorCommands(s.stab_left_rad, s.stab_right_rad, s.aileron_rad, s.rudder_rad,
-                                    0.5 * (s.tv_pitch_left_rad + s.tv_pitch_right_rad), s.tv_yaw_rad,
-                                    0.5 * (s.tv_pitch_right_rad - s.tv_pitch_left_rad), self.throttle))
+                                    s.tv_pitch_rad, s.tv_yaw_rad, s.tv_roll_rad, self.throttle))
 
     def _start(self, throttle: float) -> None:
         """Reset every model (time 0, full tanks, filters and actuators at rest), then run_ic with

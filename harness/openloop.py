@@ -121,9 +121,9 @@ class OpenLoopController:
         s, d = initial_state, 180.0 / math.pi
         start = {"stab_left_deg": s.stab_left_rad * d, "stab_right_deg": s.stab_right_rad * d,
                  "aileron_deg": s.aileron_rad * d, "rudder_deg": s.rudder_rad * d,
-                 "tv_pitch_deg": 0.5 * (s.tv_pitch_left_rad + s.tv_pitch_right_rad) * d,
+                 "tv_pitch_deg": s.tv_pitch_rad * d,
                  "tv_yaw_deg": s.tv_yaw_rad * d,
-                 "tv_roll_deg": 0.5 * (s.tv_pitch_right_rad - s.tv_pitch_left_rad) * d,
+                 "tv_roll_deg": s.tv_roll_rad * d,
                  "throttle": self._initial_throttle}
         self._constant = start | self._given
         self._fixed = None if self._columns else self._commands(self._constant)
