@@ -98,10 +98,16 @@ def _children(pid: int) -> list[int]:
     return kids
 
 
+def _as_from_a_terminal() -> None:
+    """Ctrl-C at a terminal reaches a foreground job with SIGINT at its default; a CI runner may start
+    the tests as a background job of a non-interactive shell, which leaves SIGINT ignored (inherited)."""
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 def _start_batch(spec: Path, out: Path, *extra: str) -> subprocess.Popen:
     return subprocess.Popen([sys.executable, "-m", "harness.cli", "batch", str(spec), "--out", str(out), *extra],
-                            cwd=REPO, start_new_session=True, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                            text=True)
+                            cwd=REPO, start_new_session=True, preexec_fn=_as_from_a_terminal,
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
 
 
 def _wait_for(condition, timeout_s: float = 60.0) -> None:
