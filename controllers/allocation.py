@@ -71,6 +71,49 @@ def rate_bounds(position: Bounds, rates_rps, u_now, dt_s: float) -> Bounds:
 
 
 @dataclass(frozen=True)
+class RowLimit:
+    """One linear limit ``lower <= row . u <= upper`` on the effector vector (EFFECTORS order)."""
+
+    row: tuple[float, ...]
+    lower: float
+    upper: float
+
+    def value(self, u) -> float:
+        return dot(self.row, floats(u))
+
+    def at_bound(self, u) -> bool:
+        x = self.value(u)
+        return x <= self.lower + _AT_BOUND_RAD or x >= self.upper - _AT_BOUND_RAD
+
+    def within(self, bounds: Bounds) -> "RowLimit":
+        """This limit narrowed to what the box can reach; if the two do not overlap, pinned to the
+        reachable value nearest to them (so the box and the limit together are never empty)."""
+        low = sum(r * (lo if r > 0 else hi) for r, lo, hi in zip(self.row, bounds.lower, bounds.upper))
+        high = sum(r * (hi if r > 0 else lo) for r, lo, hi in zip(self.row, bounds.lower, bounds.upper))
+        lower, upper = max(self.lower, low), min(self.upper, high)
+        if lower > upper:
+            lower = upper = high if high < self.lower else low
+        return RowLimit(self.row, lower, upper)
+
+
+def equivalent_aileron_limit(surface_roll_per_rad, lower_rad: float, upper_rad: float) -> RowLimit:
+    """``lower_rad <= total equivalent aileron <= upper_rad`` as a RowLimit over EFFECTORS.
+
+    The total equivalent aileron is the rolling moment of the stabilator halves and the aileron,
+    ``Cl_dsl dsl + Cl_dsr dsr + Cl_da da``, divided by the aileron's own ``Cl_da`` (the paper's
+    section 4.1: "calculated by adding the aerodynamic contribution of aileron to the aerodynamic
+    contribution of da"); ``surface_roll_per_rad`` is dCl/d(stab_left, stab_right, aileron) per rad
+    at the current alpha. It needs Cl_da > 0 (the HARV's tables: alpha -14 to 80 deg); where
+    Cl_da <= 0 the aileron has no roll authority to be equivalent to, and the limit holds the
+    surfaces' rolling moment at zero.
+    """
+    cl_dsl, cl_dsr, cl_da = surface_roll_per_rad
+    if cl_da > 0.0:
+        return RowLimit((cl_dsl / cl_da, cl_dsr / cl_da, 1.0, 0.0, 0.0, 0.0, 0.0), lower_rad, upper_rad)
+    return RowLimit((cl_dsl, cl_dsr, cl_da, 0.0, 0.0, 0.0, 0.0), 0.0, 0.0)
+
+
+@dataclass(frozen=True)
 class WLSWeights:
     """Weights of the WLS problem (documented choice, dimensionless once scaled).
 
@@ -90,46 +133,108 @@ class WLSWeights:
 
 
 def wls_active_set(B: np.ndarray, v, lower, upper, w_u: np.ndarray, w_v: np.ndarray, gamma: float,
-                   u_pref: np.ndarray, u_start, active_start, max_iterations: int = 100) -> tuple[np.ndarray, np.ndarray]:
+                   u_pref: np.ndarray, u_start, active_start, max_iterations: int = 100,
+                   limit: RowLimit | None = None) -> tuple[np.ndarray, np.ndarray]:
     """Box-constrained WLS allocation by the active-set method (Härkegård 2002, ``wls_alloc``).
 
-    Minimises ||W_u (u - u_pref)||^2 + gamma ||W_v (B u - v)||^2 over lower <= u <= upper.
-    ``active_start`` (-1 lower, +1 upper, 0 free) is the working set to start from, e.g. the
-    previous step's; returns the solution and its active set. ``B``, ``w_u``, ``w_v`` and
-    ``u_pref`` are arrays; the matrix products stay in numpy, the per-effector logic is scalar.
+    Minimises ||W_u (u - u_pref)||^2 + gamma ||W_v (B u - v)||^2 over lower <= u <= upper and,
+    with ``limit``, ``limit.lower <= limit.row . u <= limit.upper`` (narrowed to what the box can
+    reach, ``RowLimit.within``). ``active_start`` (-1 lower, +1 upper, 0 free; one more entry for
+    the limit) is the working set to start from, e.g. the previous step's; returns the solution
+    and its active set. With the limit in the working set the step stays on it: one free
+    variable is eliminated through the row. ``B``, ``w_u``, ``w_v`` and ``u_pref`` are arrays;
+    the matrix products stay in numpy, the per-effector logic is scalar.
     """
     n = B.shape[1]
     sqrt_gamma = math.sqrt(gamma)
     A = np.concatenate((sqrt_gamma * w_v[:, None] * B, np.diag(w_u)))
     b = np.concatenate((sqrt_gamma * w_v * np.asarray(v, dtype=float), w_u * u_pref))
     lower, upper = floats(lower), floats(upper)
-    active = np.asarray(active_start, dtype=int).tolist()
+    active = np.asarray(active_start, dtype=int).tolist()[:n + (limit is not None)]
+    active += [0] * (n + (limit is not None) - len(active))
     u = [lo if a < 0 else hi if a > 0 else min(max(x, lo), hi)
          for x, lo, hi, a in zip(floats(u_start), lower, upper, active)]
+    row = None
+    if limit is not None:
+        limit = limit.within(Bounds(tuple(lower), tuple(upper)))
+        row = list(limit.row[:n])
+        value = dot(row, u)
+        target = (limit.lower if active[n] < 0 else limit.upper if active[n] > 0
+                  else min(max(value, limit.lower), limit.upper))
+        u, moved = _onto_row(u, row, target, lower, upper, [a != 0 for a in active[:n]])
+        for i in moved:
+            active[i] = 0                # a start on the row limit; moved variables leave the working set
+        if abs(dot(row, u) - target) > _AT_BOUND_RAD:
+            active[n] = 0
     for _ in range(max_iterations):
         free = [i for i in range(n) if active[i] == 0]
+        on_row = row is not None and active[n] != 0 and any(row[i] for i in free)
         step = [0.0] * n
         if free:
-            for i, s in zip(free, _least_squares(A if len(free) == n else A[:, free], b - A @ np.array(u))):
-                step[i] = s
+            residual = b - A @ np.array(u)
+            if on_row:
+                k = max(free, key=lambda i: abs(row[i]))
+                others = [i for i in free if i != k]
+                ratios = np.array([row[i] / row[k] for i in others])
+                if others:
+                    for i, s in zip(others, _least_squares(A[:, others] - np.outer(A[:, k], ratios), residual)):
+                        step[i] = s
+                step[k] = -sum(r * step[i] for r, i in zip(ratios.tolist(), others))
+            else:
+                for i, s in zip(free, _least_squares(A if len(free) == n else A[:, free], residual)):
+                    step[i] = s
         trial = [x + s for x, s in zip(u, step)]
-        blocked = [i for i in free if not lower[i] <= trial[i] <= upper[i]]
-        if not blocked:
+        blocking = [(((lower[i] if step[i] < 0 else upper[i]) - u[i]) / step[i], i)
+                    for i in free if step[i] and not lower[i] <= trial[i] <= upper[i]]
+        if row is not None and not active[n]:
+            value, change = dot(row, u), dot(row, step)
+            if change and not limit.lower <= value + change <= limit.upper:
+                blocking.append((((limit.lower if change < 0 else limit.upper) - value) / change, n))
+        if not blocking:
             u = trial
-            if len(free) == n:          # no bound held: the unconstrained optimum
+            if len(free) == n and not (row is not None and active[n]):   # nothing held
                 return np.array(u), np.array(active)
             gradient = (A.T @ (A @ np.array(u) - b)).tolist()
-            multiplier = [-a * g for a, g in zip(active, gradient)]          # >= 0 at the optimum
-            worst = min(range(n), key=multiplier.__getitem__)
+            # KKT: gradient = sum of (bound and row) normals times multipliers >= 0; the row's part
+            # (mu * row) follows from the free components, where no bound acts
+            mu = 0.0
+            if on_row:
+                mu = sum(row[i] * gradient[i] for i in free) / sum(row[i] ** 2 for i in free)
+            multiplier = [-a * (g - mu * (row[i] if row else 0.0)) for i, (a, g) in enumerate(zip(active, gradient))]
+            if row is not None:
+                multiplier.append(-active[n] * mu if on_row else 0.0)
+            worst = min(range(len(multiplier)), key=multiplier.__getitem__)
             if multiplier[worst] >= -1e-12 * max(1.0, max(map(abs, gradient))):
                 return np.array(u), np.array(active)
             active[worst] = 0
             continue
-        fraction, hit = min((((lower[i] if step[i] < 0 else upper[i]) - u[i]) / step[i], i) for i in blocked)
-        u = [x + fraction * s for x, s in zip(u, step)]
-        u[hit] = lower[hit] if step[hit] < 0 else upper[hit]
-        active[hit] = -1 if step[hit] < 0 else 1
+        fraction, hit = min((max(f, 0.0), i) for f, i in blocking)
+        u = [min(max(x + fraction * s, lo), hi) for x, s, lo, hi in zip(u, step, lower, upper)]
+        if hit == n:
+            active[n] = -1 if dot(row, step) < 0 else 1
+        else:
+            u[hit] = lower[hit] if step[hit] < 0 else upper[hit]
+            active[hit] = -1 if step[hit] < 0 else 1
+            if row is not None and active[n] and not any(row[i] for i in range(n) if active[i] == 0):
+                active[n] = 0          # every variable of the row is held: the row is implied
     raise RuntimeError(f"WLS active-set allocation did not converge in {max_iterations} iterations")
+
+
+def _onto_row(u: list, row: list, target: float, lower: list, upper: list, held: list) -> tuple[list, list]:
+    """``u`` moved within its box until ``row . u`` reaches ``target`` (or as near as the box
+    allows): largest row entries first, variables not ``held`` before held ones. Returns the
+    moved vector and the indices that moved."""
+    u, value, moved = list(u), dot(row, u), []
+    for i in sorted((i for i in range(len(u)) if row[i]), key=lambda i: (held[i], -abs(row[i]))):
+        gap = target - value
+        if abs(gap) <= _AT_BOUND_RAD:
+            break
+        x = min(max(u[i] + gap / row[i], lower[i]), upper[i])
+        if x != u[i]:
+            value += row[i] * (x - u[i])
+            u[i] = x
+            moved.append(i)
+    return u, moved
 
 
 def _least_squares(A: np.ndarray, b: np.ndarray) -> list[float]:
@@ -158,15 +263,33 @@ _BACKUP = {0: 4, 1: 4, 3: 5}                 # daisy chain: stabilator halves ->
 _BACKUP_ROLL = {**_BACKUP, 2: 6}             # and aileron -> roll vector
 
 
-def daisy_chain(B, v, bounds: Bounds, roll_vectoring: bool) -> np.ndarray:
+def _least_norm_on_row(columns: list, b, row: list, value: float) -> list[float]:
+    """``_least_norm`` restricted to ``row . z = value``: z = z0 + N y with z0 the row's own
+    minimum-norm solution and N an orthonormal basis of its null space, y the minimum-norm
+    least-squares solution of A N y = b - A z0 (so z is the minimum-norm one where A z = b
+    can be met on the row)."""
+    c = np.asarray(row, dtype=float)
+    z0 = c * (value / (c @ c))
+    null = np.linalg.svd(c[None, :])[2][1:].T            # (k, k - 1)
+    A = np.array(columns).T
+    if null.shape[1] == 0:
+        return z0.tolist()
+    y = np.linalg.lstsq(A @ null, np.asarray(b, dtype=float) - A @ z0, rcond=None)[0]
+    return (z0 + null @ y).tolist()
+
+
+def daisy_chain(B, v, bounds: Bounds, roll_vectoring: bool, limit: RowLimit | None = None) -> np.ndarray:
     """The paper's daisy chain (section 4.4) on the linearised problem B u = v.
 
     Minimum-norm solution over the free controls, which are at first the four surfaces with the
     nozzles at zero. The control that overruns its limit most (as a fraction of its range) is
     held there and, if it has one, its backup joins the free set: the pitch vector (both
     nozzles) for a stabilator half, the yaw vector for the rudder, the roll vector (differential
-    nozzle pitch, if ``roll_vectoring``) for the aileron. Repeats until nothing overruns; least
-    squares (in the row scaling of B and v) once too few are free. ``B`` as rows (3 x 7).
+    nozzle pitch, if ``roll_vectoring``) for the aileron. ``limit`` (the total equivalent
+    aileron) counts as one more control: when it overruns most it is held at its limit (the
+    solution stays on the row from then on) and the roll vector is its backup too. Repeats until
+    nothing overruns; least squares (in the row scaling of B and v) once too few are free.
+    ``B`` as rows (3 x 7).
     """
     lo, hi = bounds.lower, bounds.upper
     b0, b1, b2, b3, left, right, yaw = zip(*B)         # columns
@@ -174,17 +297,28 @@ def daisy_chain(B, v, bounds: Bounds, roll_vectoring: bool) -> np.ndarray:
     controls = [b0, b1, b2, b3, [x + y for x, y in zip(left, right)], yaw, [y - x for x, y in zip(left, right)]]
     lower = [*lo[:4], max(lo[4], lo[5]), lo[6], 0.0]
     upper = [*hi[:4], min(hi[4], hi[5]), hi[6], 0.0]
+    row = None
+    if limit is not None:                                # the row over the controls: surfaces only
+        limit = limit.within(bounds)
+        row = [*limit.row[:4], 0.0, 0.0, 0.0]
     backup = _BACKUP_ROLL if roll_vectoring else _BACKUP
     z = [0.0] * 7
     free = [True] * 4 + [False] * 3
     held = [False] * 7
+    on_row = None                                        # the value the row is held at
     while any(free):
         rhs = list(v)
         for j in range(7):
             if not free[j] and z[j]:        # held controls (the nozzles start held at zero)
                 rhs = [x - c * z[j] for x, c in zip(rhs, controls[j])]
         chosen = [j for j in range(7) if free[j]]
-        for j, zj in zip(chosen, _least_norm([controls[j] for j in chosen], rhs)):
+        columns = [controls[j] for j in chosen]
+        if on_row is not None and any(row[j] for j in chosen):
+            held_part = sum(row[j] * z[j] for j in range(7) if not free[j])
+            solution = _least_norm_on_row(columns, rhs, [row[j] for j in chosen], on_row - held_part)
+        else:
+            solution = _least_norm(columns, rhs)
+        for j, zj in zip(chosen, solution):
             z[j] = zj
         lower[6], upper[6] = max(lo[5] - z[4], z[4] - hi[4]), min(hi[5] - z[4], z[4] - lo[4])
         i, worst = 0, 0.0
@@ -192,6 +326,14 @@ def daisy_chain(B, v, bounds: Bounds, roll_vectoring: bool) -> np.ndarray:
             overrun = max(lower[j] - z[j], z[j] - upper[j]) / (upper[j] - lower[j] + 1e-12)
             if overrun > worst:
                 i, worst = j, overrun
+        if row is not None and on_row is None:
+            value = dot(row, z)
+            overrun = max(limit.lower - value, value - limit.upper) / (limit.upper - limit.lower + 1e-12)
+            if overrun > worst:
+                on_row = limit.lower if value < limit.lower else limit.upper
+                if roll_vectoring and not held[6]:
+                    free[6] = True
+                continue
         if worst <= 0.0:
             break
         z[i] = min(max(z[i], lower[i]), upper[i])
@@ -199,6 +341,9 @@ def daisy_chain(B, v, bounds: Bounds, roll_vectoring: bool) -> np.ndarray:
         if i in backup and not held[backup[i]]:
             free[backup[i]] = True
     z[6] = min(max(z[6], lo[5] - z[4], z[4] - hi[4]), hi[5] - z[4], z[4] - lo[4])  # if pitch moved later
+    if row is not None:       # the last of the row's surfaces held at its box may have left the row
+        value = dot(row, z)
+        z, _ = _onto_row(z, row, min(max(value, limit.lower), limit.upper), lower, upper, held)
     return np.array([z[0], z[1], z[2], z[3], z[4] - z[6], z[4] + z[6], z[5]])
 
 
@@ -221,9 +366,9 @@ class Allocation:
 def allocate(model: OnboardModel, state: FlightState, moment_req_nm: np.ndarray, bounds: Bounds,
              method: str, roll_vectoring: bool, u_lin: np.ndarray, point_lin: ModelPoint,
              active: np.ndarray | None = None, weights: WLSWeights = WLSWeights(),
-             refinements: int = 0) -> Allocation:
-    """Effector positions within ``bounds`` that produce ``moment_req_nm`` (or the best the
-    allocator can do), starting from the model evaluated at ``u_lin`` (``point_lin``).
+             refinements: int = 0, limit: RowLimit | None = None) -> Allocation:
+    """Effector positions within ``bounds`` (and ``limit``) that produce ``moment_req_nm`` (or
+    the best the allocator can do), starting from the model evaluated at ``u_lin`` (``point_lin``).
 
     Moment errors are weighed as angular-acceleration errors (rows scaled by 1 / I_ii) by both
     allocators. ``refinements`` re-linearisations at the solution remove the nozzles'
@@ -242,10 +387,10 @@ def allocate(model: OnboardModel, state: FlightState, moment_req_nm: np.ndarray,
         moment = point.moment_nm.tolist()
         v = [m_req - m + dot(row, u_lin) for m_req, m, row in zip(moment_req_nm, moment, effectiveness)]
         if method == "wls":
-            u, active = _wls(point.effectiveness, v, bounds, roll_vectoring, u_lin, active, w_v, weights)
+            u, active = _wls(point.effectiveness, v, bounds, roll_vectoring, u_lin, active, w_v, weights, limit)
         elif method == "daisy-chain":
             u = daisy_chain([[w * e for e in row] for w, row in zip(w_v, effectiveness)],
-                            [w * x for w, x in zip(w_v, v)], bounds, roll_vectoring)
+                            [w * x for w, x in zip(w_v, v)], bounds, roll_vectoring, limit)
         else:
             raise ValueError(f"allocator {method!r}: expected one of {ALLOCATORS}")
     du = [a - b for a, b in zip(u.tolist(), u_lin)]
@@ -254,7 +399,7 @@ def allocate(model: OnboardModel, state: FlightState, moment_req_nm: np.ndarray,
 
 
 def _wls(effectiveness: np.ndarray, v, bounds: Bounds, roll_vectoring: bool, u_lin: list, active,
-         w_v, weights: WLSWeights) -> tuple[np.ndarray, np.ndarray]:
+         w_v, weights: WLSWeights, limit: RowLimit | None) -> tuple[np.ndarray, np.ndarray]:
     """``wls_active_set`` over the allocation variables (without roll vectoring the nozzles are
     one variable, whose box is both nozzles' boxes); the solution in EFFECTORS order."""
     B, z_start, lower, upper = effectiveness, u_lin, bounds.lower, bounds.upper
@@ -263,9 +408,12 @@ def _wls(effectiveness: np.ndarray, v, bounds: Bounds, roll_vectoring: bool, u_l
         z_start = [*u_lin[:4], 0.5 * (u_lin[4] + u_lin[5]), u_lin[6]]
         lower = [*lower[:4], max(lower[4], lower[5]), lower[6]]
         upper = [*upper[:4], min(upper[4], upper[5]), upper[6]]
+        if limit is not None:
+            limit = RowLimit(tuple((np.array(limit.row) @ _GANG).tolist()), limit.lower, limit.upper)
     n = B.shape[1]
     z, active = wls_active_set(B, v, lower, upper, _variable_weights(weights, roll_vectoring), np.array(w_v),
-                               weights.gamma, np.zeros(n), z_start, np.zeros(n, dtype=int) if active is None else active)
+                               weights.gamma, np.zeros(n), z_start, np.zeros(n, dtype=int) if active is None else active,
+                               limit=limit)
     return (z if roll_vectoring else _GANG @ z), active
 
 

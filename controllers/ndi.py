@@ -19,11 +19,13 @@ import numpy as np
 from aircraft.errors import InputError
 from aircraft.model import read_aero
 from controllers import inner, outer
-from controllers.allocation import ALLOCATORS, allocate, position_bounds, rate_bounds, rate_limits
+from controllers.allocation import (ALLOCATORS, allocate, equivalent_aileron_limit, position_bounds, rate_bounds,
+                                    rate_limits)
 from controllers.onboard import OnboardModel, evaluate, positions
 from controllers.types import EffectorCommands, FlightState
 
 AILERON_MODES = ("unconstrained", "constrained")
+AILERON_LIMITS = ("total-equivalent", "surface")
 LIMIT_SETS = ("paper", "aircraft", "paper-free-aileron")
 _GAIN_KEYS = ("k_p", "k_q", "k_r", "k_alpha", "k_beta", "k_mu")
 _MAX_GAIN_PER_S = 1000.0
@@ -41,8 +43,12 @@ class NDIParams:
     """Gains (1/s), desired-rate clips (deg/s), allocator and modes of the controller.
 
     ``aileron`` "unconstrained" or "constrained" (eq. 26) chooses the paper's gain set and, unless
-    ``limit_set`` is given, the limit set: "paper-free-aileron" or "paper". The field defaults are
-    the "unconstrained" preset. ``model_aero`` (a path, relative to the scenario file's folder in
+    ``limit_set`` is given, the limit set: "paper-free-aileron" or "paper". When constrained,
+    ``aileron_limit`` says what the limit set's aileron limits (eq. 26: +-24 deg) bind:
+    "total-equivalent" (the paper's delta_a, section 4.1: the aileron and the differential
+    stabilator together, by their rolling moment, see
+    ``controllers.allocation.equivalent_aileron_limit``) or "surface" (the aileron surface alone,
+    leaving the differential stabilator free). The field defaults are the "unconstrained" preset. ``model_aero`` (a path, relative to the scenario file's folder in
     a mapping) makes the on-board model read another aerodynamics file than the plant flies.
     """
 
@@ -57,6 +63,7 @@ class NDIParams:
     allocator: str = "daisy-chain"
     roll_vectoring: bool = False
     aileron: str = "unconstrained"
+    aileron_limit: str = "total-equivalent"
     limit_set: str | None = None
     model_aero: str | None = None   # aero XML for the on-board model instead of the plant's (mismatch)
 
@@ -93,6 +100,8 @@ class NDIParams:
                 values[key] = _positive(mapping[key], key, where, math.inf, "deg/s")
         if "allocator" in mapping:
             values["allocator"] = _choice(mapping, "allocator", ALLOCATORS, where, None)
+        if "aileron_limit" in mapping:
+            values["aileron_limit"] = _choice(mapping, "aileron_limit", AILERON_LIMITS, where, None)
         if "limit_set" in mapping:
             values["limit_set"] = _choice(mapping, "limit_set", LIMIT_SETS, where, None)
         if "roll_vectoring" in mapping:
@@ -134,7 +143,7 @@ PRESETS = {
 _COMMANDED = ("stab_left", "stab_right", "aileron", "rudder", "tv_pitch", "tv_yaw", "tv_roll")
 _EXTRA_KEYS = (("p_cmd_dps", "q_cmd_dps", "r_cmd_dps", "l_req_nm", "m_req_nm", "n_req_nm",
                 "l_ach_nm", "m_ach_nm", "n_ach_nm", "alpha_ref_deg", "beta_ref_deg", "mu_ref_deg")
-               + tuple(f"{name}_cmd_deg" for name in _COMMANDED))
+               + tuple(f"{name}_cmd_deg" for name in _COMMANDED) + ("aileron_equiv_cmd_deg",))
 
 
 class NDIController:
@@ -145,9 +154,11 @@ class NDIController:
     measured positions: the actuators lag their command (first order, 30-40 rad/s), and a box
     around the position would hold them to a fraction of their rate limit.
     Extras: commanded rates, required and achieved (model) moments, the reference, every
-    command in degrees (``<effector>_cmd_deg``) and saturation flags, 1.0 when an effector is
-    commanded to a position limit (``sat_tv_pitch``: either nozzle; ``sat_tv_roll``: either
-    nozzle with roll vectoring on).
+    command in degrees (``<effector>_cmd_deg``), the total equivalent aileron of the command
+    (``aileron_equiv_cmd_deg``, the paper's delta_a) and saturation flags, 1.0 when an effector is
+    commanded to a position limit (``sat_aileron``: the surface or, when it is limited, the total
+    equivalent aileron; ``sat_tv_pitch``: either nozzle; ``sat_tv_roll``: either nozzle with roll
+    vectoring on).
     """
 
     def __init__(self, params: NDIParams, airframe, reference: Reference):
@@ -158,6 +169,7 @@ class NDIController:
         self.limits = airframe.limit_sets[params.resolved_limit_set]
         self._position_bounds = position_bounds(self.limits)
         self._rates = rate_limits(self.limits)
+        self._limit_equivalent_aileron = params.aileron == "constrained" and params.aileron_limit == "total-equivalent"
         self._outer_gains = (params.k_alpha, params.k_beta, params.k_mu)
         self._inner_gains = (params.k_p, params.k_q, params.k_r)
         self._max_wind_rates = tuple(map(math.radians, (params.alpha_dot_max_dps, math.inf, params.mu_dot_max_dps)))
@@ -175,13 +187,16 @@ class NDIController:
         omega = (state.p_rps, state.q_rps, state.r_rps)
         moment_req = inner.required_moments(self.model.inertia_rows, omega, rates_cmd, self._inner_gains)
 
+        equivalent = equivalent_aileron_limit(point_now.surface_derivatives[3, :3].tolist(),
+                                              self.limits.aileron.min_rad, self.limits.aileron.max_rad)
+        limit = equivalent if self._limit_equivalent_aileron else None
         bounds, active = self._position_bounds, None
         if self._previous is not None:
             t_prev, active, u_prev = self._previous
             if self.params.allocator == "wls" and t_s > t_prev:
                 bounds = rate_bounds(bounds, self._rates, u_prev, t_s - t_prev)
         result = allocate(self.model, state, moment_req, bounds, self.params.allocator,
-                          self.params.roll_vectoring, u_now, point_now, active)
+                          self.params.roll_vectoring, u_now, point_now, active, limit=limit)
         u = result.u.tolist()
         self._previous = (t_s, result.active, u)
 
@@ -189,7 +204,9 @@ class NDIController:
         commanded = (u[0], u[1], u[2], u[3], pitch, u[6], roll)           # _COMMANDED order
         sl, sr, ail, rud, nl, nr, yaw = self._position_bounds.at_bound(u).tolist()
         extras = dict(zip(_EXTRA_KEYS, (*map(math.degrees, rates_cmd), *moment_req, *result.moment_nm,
-                                        *map(math.degrees, command), *map(math.degrees, commanded))))
+                                        *map(math.degrees, command), *map(math.degrees, commanded),
+                                        math.degrees(equivalent.value(u)))))
+        ail = ail or (limit is not None and limit.at_bound(u))
         extras.update(sat_stab=float(sl or sr), sat_aileron=float(ail), sat_rudder=float(rud),
                       sat_tv_pitch=float(nl or nr), sat_tv_yaw=float(yaw),
                       sat_tv_roll=float(self.params.roll_vectoring and (nl or nr)))

@@ -119,6 +119,7 @@ class ModelPoint(NamedTuple):
     thrust_body_n: np.ndarray      # (3,) total thrust (T_x, T_y, T_z)
     moment_nm: np.ndarray          # (3,) total (l, m + m_T, n + n_T) about the CG
     effectiveness: np.ndarray      # (3, 7) d moment_nm / d u, N·m per rad, columns as EFFECTORS
+    surface_derivatives: np.ndarray  # (6, 4) d coefficients / d (stab_left, stab_right, aileron, rudder), per rad
 
     @property
     def lift_n(self) -> float:
@@ -197,4 +198,4 @@ def evaluate(model: OnboardModel, state: FlightState, u) -> ModelPoint:
                        [a + b for a, b in zip(dy_left, dy_right)]]).T
     return ModelPoint(grid[:, 0], loads[:3, 0], loads[:3, 5:], np.array(c_bw),
                       np.array([a + b for a, b in zip(f_left, f_right)]), loads[3:, 0] + nozzle[:, 0],
-                      np.concatenate((loads[3:, 1:5], nozzle[:, 1:]), axis=1))
+                      np.concatenate((loads[3:, 1:5], nozzle[:, 1:]), axis=1), grid[:, 1:5])

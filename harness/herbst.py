@@ -58,10 +58,11 @@ COLUMNS = (
 
 
 NOTES = (
-    "- The eq. 26 aileron limit (±24°) binds the aileron surface. The differential stabilator (eq. 16's da, "
-    "the stronger roll effector at high α) is limited only by the stabilator halves' travel, in every case; "
-    "the paper's δa is the total equivalent aileron, so its constrained case has less roll authority than "
-    "this one.",
+    "- The eq. 26 aileron limit (±24°) binds the paper's δa, the total equivalent aileron (section 4.1): the "
+    "aileron and the differential stabilator by their rolling moment, δa + (Cl_dsl δsl + Cl_dsr δsr) / Cl_da. "
+    "From α 20° to 60° a degree of differential stabilator rolls 2 to 4 times as hard as a degree of aileron, so "
+    "the limit takes most of the roll authority there. `[controller] aileron_limit = \"surface\"` binds the aileron surface "
+    "alone instead. The unconstrained case has no limit on it.",
     "- The DI controller tracks α, β and μ; speed and path follow from the forces. The references use the "
     "pitch vector as a force (down to −25°), which the flown aircraft needs for pitching moment, so the path "
     "and the heading reached differ from the reference's.",
@@ -111,6 +112,16 @@ def claims(rows: dict[str, dict]) -> list[str]:
         return ok, (f"max |β| {beta:.2f}°, RMS α/μ error {row['rms_alpha_error_deg']:.2f}°/"
                     f"{row['rms_mu_error_deg']:.2f}°, n_z {lo:.2f}..{hi:.2f} g")
 
+    def change(before: dict, after: dict) -> str:
+        """How tracking moved from one completed case to another: max |beta|, RMS alpha and mu errors."""
+        parts = []
+        for key, name in (("max_abs_beta_deg", "max |β|"), ("rms_alpha_error_deg", "RMS α error"),
+                          ("rms_mu_error_deg", "RMS μ error")):
+            x, y = before[key], after[key]
+            ratio = f" (×{y / x:.1f})" if x > 0 else ""
+            parts.append(f"{name} {x:.2f}° → {y:.2f}°{ratio}")
+        return ", ".join(parts)
+
     def reversal(row: dict) -> str:
         if row.get("heading_change_ref_deg") is None or row.get("heading_change_deg") is None:
             return "no heading"
@@ -129,13 +140,14 @@ def claims(rows: dict[str, dict]) -> list[str]:
                        f"the unconstrained case itself is not tracked (constrained: {text}).")
         else:
             out.append(f"Constraining the aileron (eq. 26) takes tracking outside |β| ≤ 1°: {verdict(not tied_ok)} "
-                       f"({text}; unconstrained max |β| {free['max_abs_beta_deg']:.2f}°).")
+                       f"({text})" + (f". Against the unconstrained case: {change(free, tied)}."
+                                      if tied.get("status") == "completed" else "."))
     if remedy:
         ok, text = tracked(remedy)
-        degraded = tied is not None and not tracked(tied)[0]
-        note = "" if degraded else "; the constrained case was not degraded, so there was nothing to remove"
+        both = tied and tied.get("status") == remedy.get("status") == "completed"
+        against = f". Against the constrained case: {change(tied, remedy)}" if both else ""
         out.append(f"Roll vectoring with WLS allocation, constrained aileron: |β| ≤ 1° and n_z within eq. 5: "
-                   f"{verdict(ok)} ({text}{note}).")
+                   f"{verdict(ok)} ({text}){against}.")
     if fast:
         ok, text = tracked(fast)
         out.append(f"Minimum-time Herbst (WLS, roll vectoring): |β| ≤ 1° and n_z within eq. 5: {verdict(ok)} ({text}).")

@@ -1,7 +1,8 @@
 """``harv plot DIR``: a run's time histories as the paper's figures 2-16, PNG, reference overlaid.
 
 fig02 α, fig03 μ, fig04 β, fig05 v, fig06 χ, fig07 γ, fig08 h versus x, fig09 y versus x,
-fig10 3-D path, fig11 δa, fig12 δr, fig13 δe, fig14 δy (yaw vector), fig15 δz (pitch vector),
+fig10 3-D path, fig11 δa (with the differential stabilator and the total
+equivalent aileron when logged), fig12 δr, fig13 δe, fig14 δy (yaw vector), fig15 δz (pitch vector),
 fig16 n_z with the eq. 5 bounds. Each file is drawn to a temporary name and renamed.
 """
 
@@ -34,6 +35,10 @@ TIME_FIGURES = (
     ("fig15_dz", "tv_pitch_deg", "δz, pitch vector (deg)", None, "tv_pitch_deg"),
     ("fig16_nz", "nz_g", "n_z (g)", None, "nz_g"),
 )
+# more lines on a figure, drawn when the log has them: the paper's delta_a is the total equivalent
+# aileron (section 4.1), which a constrained aileron limits (eq. 26)
+COMPANIONS = {"fig11_da": (("dsd_deg", "differential stabilator"),
+                           ("aileron_equiv_cmd_deg", "total equivalent aileron (commanded)"))}
 WRAPPED = ("mu_deg", "mu_ref_deg", "chi_deg")   # drawn unwrapped, without ±180° jumps
 NZ_BOUNDS_G = (-2.0, 4.3)   # eq. 5
 
@@ -70,7 +75,10 @@ def plot_run(run_dir: Path, out_dir: Path | None = None) -> list[Path]:
     written = []
     for stem, name, label, logged_ref, table_ref in TIME_FIGURES:
         fig, ax = plt.subplots(figsize=(7, 4))
-        ax.plot(t, col[name], label="flown")
+        ax.plot(t, col[name], label="flown" if stem not in COMPANIONS else "aileron surface")
+        for extra, extra_label in COMPANIONS.get(stem, ()):
+            if extra in col:
+                ax.plot(t, col[extra], label=extra_label)
         if logged_ref is not None and np.isfinite(col[logged_ref]).any():
             ax.plot(t, col[logged_ref], "--", label="reference")
         elif table_ref is not None and ref is not None:

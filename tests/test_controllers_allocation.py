@@ -3,6 +3,7 @@ activation, roll vectoring's sign, and the required acceleration reproduced when
 
 from __future__ import annotations
 
+import itertools
 import math
 
 import numpy as np
@@ -11,8 +12,8 @@ from scipy.optimize import lsq_linear
 
 from aircraft.model import load_airframe
 from controllers import inner
-from controllers.allocation import (WLSWeights, allocate, daisy_chain, position_bounds,
-                                    rate_bounds, rate_limits, wls_active_set)
+from controllers.allocation import (RowLimit, WLSWeights, allocate, daisy_chain, equivalent_aileron_limit,
+                                    position_bounds, rate_bounds, rate_limits, wls_active_set)
 from controllers.onboard import OnboardModel, evaluate, positions
 from test_controllers_support import SmallAirframe, make_state, paper_rate_dynamics
 
@@ -192,3 +193,103 @@ def test_wls_weights_prefer_surfaces_to_vectoring(harv):
     swapped = allocate(model, state, moment, bounds, "wls", True, u0, point,
                        weights=WLSWeights(surface=5.0, nozzle=1.0)).u
     assert np.abs(default[4:]).max() < 0.2 * np.abs(swapped[4:]).max()
+
+
+def _equivalent_aileron(model, state, point, limits) -> RowLimit:
+    return equivalent_aileron_limit(point.surface_derivatives[3, :3].tolist(), limits.aileron.min_rad,
+                                    limits.aileron.max_rad)
+
+
+@pytest.mark.parametrize("alpha_deg", [5.0, 30.0, 60.0])
+def test_total_equivalent_aileron_is_the_surfaces_rolling_moment_over_cl_da(harv, alpha_deg):
+    """Section 4.1's definition, checked on the aero table itself: Cl_da times the equivalent
+    aileron is the rolling-moment coefficient the two stabilator halves and the aileron make."""
+    model, state, u0, point = _setup(harv, alpha_deg=alpha_deg)
+    limit = _equivalent_aileron(model, state, point, harv.limit_sets["paper"])
+    c = harv.aero.coefficients(alpha_deg)
+    cl = {name: c[harv.aero.index[name]] for name in ("Cl_dsl", "Cl_dsr", "Cl_da")}
+    u_deg = np.array([-8.0, 4.0, 10.0, 3.0, 2.0, -1.0, 5.0])
+    surfaces_cl = cl["Cl_dsl"] * u_deg[0] + cl["Cl_dsr"] * u_deg[1] + cl["Cl_da"] * u_deg[2]
+    assert math.degrees(limit.value(np.radians(u_deg))) == pytest.approx(surfaces_cl / cl["Cl_da"], rel=1e-12)
+    assert (limit.lower, limit.upper) == (math.radians(-24.0), math.radians(24.0))      # eq. 26
+    assert limit.value(np.radians([5.0, -5.0, 0, 0, 0, 0, 0])) > math.radians(5.0)      # da alone counts
+
+
+def _row_wls_oracle(A, b, lower, upper, row, row_lower, row_upper):
+    """The convex QP min ||A u - b|| over the box and the row limit by enumeration: every choice of
+    bounds and row held at a limit or not, each an equality-constrained least squares (KKT
+    system); the best feasible one is the optimum."""
+    n, best, best_cost = len(lower), None, math.inf
+    for choice in itertools.product((0, -1, 1), repeat=n):
+        fixed = np.array([lower[i] if c < 0 else upper[i] if c > 0 else 0.0 for i, c in enumerate(choice)])
+        free = [i for i, c in enumerate(choice) if c == 0]
+        A_free, rhs = A[:, free], b - A @ fixed
+        for target in (None, row_lower, row_upper):
+            if target is None:
+                x = np.linalg.lstsq(A_free, rhs, rcond=None)[0] if free else np.zeros(0)
+            else:
+                r = row[free]
+                if not free or not r.any():
+                    continue
+                kkt = np.block([[A_free.T @ A_free, r[:, None]], [r[None, :], np.zeros((1, 1))]])
+                x = np.linalg.solve(kkt, np.concatenate([A_free.T @ rhs, [target - row @ fixed]]))[:-1]
+            u = fixed.copy()
+            u[free] = x
+            if np.all(u >= lower - 1e-12) and np.all(u <= upper + 1e-12) and \
+                    row_lower - 1e-12 <= row @ u <= row_upper + 1e-12:
+                cost = float(np.sum((A @ u - b) ** 2))
+                if cost < best_cost:
+                    best, best_cost = u, cost
+    return best
+
+
+def test_wls_with_the_equivalent_aileron_limit_equals_the_enumerated_optimum(harv):
+    binding = 0
+    for case in range(12):
+        rng = np.random.default_rng(100 + case)
+        model, state, u0, point = _setup(harv, v_mps=rng.uniform(40, 150), alpha_deg=rng.uniform(10, 65))
+        limits = harv.limit_sets["paper"]
+        bounds = position_bounds(limits)
+        if case % 2:
+            bounds = rate_bounds(bounds, rate_limits(limits), u0, 1.0 / 10.0)
+        limit = _equivalent_aileron(model, state, point, limits).within(bounds)
+        B = point.effectiveness
+        # roll demands up to what the surfaces make at full differential deflection
+        v = B @ rng.uniform(bounds.lower, bounds.upper) * rng.uniform(0.5, 2.0)
+        v[0] += rng.choice([-1.0, 1.0]) * rng.uniform(0.5, 2.0) * abs(B[0, :3]) @ np.radians([20.0, 20.0, 24.0])
+        w_u, w_v, gamma = rng.uniform(0.5, 5.0, 7), 1.0 / np.diag(harv.inertia_kgm2), 1e6
+        warm = rng.integers(-1, 2, 8)
+        u, active = wls_active_set(B, v, bounds.lower, bounds.upper, w_u, w_v, gamma, np.zeros(7), u0, warm,
+                                   limit=limit)
+        A = np.vstack([math.sqrt(gamma) * w_v[:, None] * B, np.diag(w_u)])
+        b = np.concatenate([math.sqrt(gamma) * w_v * v, np.zeros(7)])
+        oracle = _row_wls_oracle(A, b, np.array(bounds.lower), np.array(bounds.upper), np.array(limit.row),
+                                 limit.lower, limit.upper)
+        np.testing.assert_allclose(u, oracle, rtol=0, atol=1e-8)
+        assert np.all(u >= bounds.lower) and np.all(u <= bounds.upper)
+        assert limit.lower - 1e-12 <= limit.value(u) <= limit.upper + 1e-12
+        binding += bool(active[7])
+    assert binding >= 4             # the row limit is what shapes several of these solutions
+
+
+@pytest.mark.parametrize("roll_vectoring", [False, True])
+def test_daisy_chain_holds_the_total_equivalent_aileron_at_its_limit(harv, roll_vectoring):
+    model, state, u0, point = _setup(harv, v_mps=70.0, alpha_deg=40.0, positions_deg=ZERO_POSITIONS)
+    limits = harv.limit_sets["paper"]
+    bounds = position_bounds(limits)
+    limit = _equivalent_aileron(model, state, point, limits)
+    B = point.effectiveness * (1.0 / np.diag(harv.inertia_kgm2))[:, None]
+    # a roll the surfaces alone can make only past the limit, with some pitch and yaw
+    v = B[:, :4] @ np.radians([-1.0, -9.0, 20.0, 4.0])
+    free = daisy_chain(B, v, bounds, roll_vectoring)
+    assert limit.value(free) > limit.upper                 # the surface-only chain passes it
+    held = daisy_chain(B, v, bounds, roll_vectoring, limit)
+    assert limit.value(held) == pytest.approx(limit.upper, abs=1e-12)
+    assert np.all(held >= bounds.lower) and np.all(held <= bounds.upper)
+    if roll_vectoring:
+        assert held[5] - held[4] > 0.0                     # the roll vector makes up the rest
+        np.testing.assert_allclose(B @ held, v, rtol=1e-9, atol=1e-9)
+    else:
+        # four equations (three moments and the held row) in the four surfaces, of which the row
+        # takes the surfaces' roll: the rudder's own roll is all that is left, so least squares
+        assert held[4] == held[5] and (B @ held)[0] < v[0]    # the roll deficit the paper reports

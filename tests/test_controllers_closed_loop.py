@@ -143,21 +143,24 @@ def test_alpha_steps_are_tracked_with_small_sideslip(flights, allocator):
     assert log.beta_deg.abs().max() < 1.0
 
 
-# The paper's 1 deg sideslip bound. The plain daisy chain (vectoring only once a surface saturates)
-# reaches it in this step: 0.995 deg with the trim's offset left in the pilot inputs, 1.001 deg
-# with commands as absolute positions; it is held to 1.05 deg and the closing note says so.
-MU_STEP_BETA_BOUND_DEG = {("daisy-chain",): 1.05, ("wls",): 1.0, ("daisy-chain", "roll"): 1.0}
+# Final mu error (mean over the last second, deg) each case is held to. The constrained aileron
+# is the paper's: its total equivalent aileron (aileron and differential stabilator by rolling
+# moment, eq. 26) within +-24 deg. The plain daisy chain has no roll backup, so its roll is slower
+# and still settling at the end (1.4 deg): the degradation the paper reports for this case. WLS
+# and the daisy chain with roll vectoring have the nozzles or a better split and settle within 1.
+MU_STEP_FINAL_ERROR_DEG = {("daisy-chain",): 2.0, ("wls",): 1.0, ("daisy-chain", "roll"): 1.0}
 
 
-@pytest.mark.parametrize("case", sorted(MU_STEP_BETA_BOUND_DEG))
-def test_mu_step_at_30_deg_alpha_keeps_sideslip_at_the_one_degree_line(flights, case):
+@pytest.mark.parametrize("case", sorted(MU_STEP_FINAL_ERROR_DEG))
+def test_mu_step_at_30_deg_alpha_keeps_sideslip_within_one_degree(flights, case):
     meta, log = flights[("mu", *case)]
     assert meta["status"] == "completed", meta["reason"]
     rise, overshoot, final_error = step_response(log, "mu_deg", MU_STEP_S, MU_END_S, 0.0, 90.0)
-    assert rise < 6.0 and overshoot < 5.0 and final_error < 1.0, (rise, overshoot, final_error)
+    assert rise < 6.0 and overshoot < 5.0, (rise, overshoot)
+    assert final_error < MU_STEP_FINAL_ERROR_DEG[case], final_error
+    assert log.beta_deg.abs().max() < 1.0
     after = log[log.time_s >= MU_STEP_S]
     assert (after.alpha_deg - 30.0).abs().max() < 2.0
-    assert log.beta_deg.abs().max() < MU_STEP_BETA_BOUND_DEG[case]
 
 
 @pytest.mark.parametrize("run", [("alpha", "daisy-chain"), ("alpha", "wls"), ("mu", "daisy-chain"), ("mu", "wls"),
@@ -170,6 +173,8 @@ def test_no_command_ever_leaves_its_limits(flights, run):
         lim = getattr(limits, limit)
         assert log[f"{name}_cmd_deg"].min() >= math.degrees(lim.min_rad) - margin_deg, name
         assert log[f"{name}_cmd_deg"].max() <= math.degrees(lim.max_rad) + margin_deg, name
+    # eq. 26 on the paper's delta_a, the total equivalent aileron (the constrained mode's limit)
+    assert log.aileron_equiv_cmd_deg.abs().max() <= math.degrees(limits.aileron.max_rad) + margin_deg
     lim = limits.tv_pitch
     for nozzle in (log.tv_pitch_cmd_deg - log.tv_roll_cmd_deg, log.tv_pitch_cmd_deg + log.tv_roll_cmd_deg):
         assert math.degrees(lim.min_rad) - margin_deg <= nozzle.min() <= nozzle.max() <= math.degrees(lim.max_rad) + margin_deg

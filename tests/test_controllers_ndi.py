@@ -57,6 +57,7 @@ def test_mapping_starts_from_the_aileron_modes_preset_and_overrides_gains():
     ({"aileron": "free"}, "aileron must be one of 'unconstrained', 'constrained', got 'free'"),
     ({"limit_set": "x31"}, "limit_set must be one of 'paper', 'aircraft', 'paper-free-aileron', got 'x31'"),
     ({"roll_vectoring": 1}, "roll_vectoring must be true or false, got int 1"),
+    ({"aileron_limit": "total"}, "aileron_limit must be one of 'total-equivalent', 'surface', got 'total'"),
     ({"model_aero": "no/such/aero.xml"}, "model_aero: file not found: runs/no/such/aero.xml"),
 ])
 def test_bad_parameters_are_one_line_errors_naming_file_and_key(mapping, expected):
@@ -87,6 +88,25 @@ def test_commands_never_leave_the_limits(harv, allocator, roll_vectoring):
             assert lim.min_rad - 1e-12 <= value <= lim.max_rad + 1e-12, name
         if not roll_vectoring:
             assert cmd.tv_roll_rad == 0.0 and cmd.extras["sat_tv_roll"] == 0.0
+        assert abs(cmd.extras["aileron_equiv_cmd_deg"]) <= 24.0 + 1e-9      # eq. 26 on the total equivalent
+
+
+@pytest.mark.parametrize("allocator", ["daisy-chain", "wls"])
+def test_the_constrained_aileron_limits_the_total_equivalent_unless_told_the_surface(harv, allocator):
+    """A hard roll demand at alpha 40 deg: the differential stabilator, free under "surface",
+    takes the total equivalent aileron far past 24 deg; "total-equivalent" (the default) holds it."""
+    reference = StepReference((math.radians(40.0), 0.0, math.radians(170.0)), (math.radians(40.0), 0.0, 0.0))
+    state = make_state(v_mps=80.0, alpha_deg=40.0, beta_deg=0.0, p_dps=0.0, q_dps=0.0, r_dps=0.0)
+    equivalent = {}
+    for mode in ("total-equivalent", "surface"):
+        params = NDIParams.from_mapping({"aileron": "constrained", "allocator": allocator, "aileron_limit": mode}, SOURCE)
+        controller = NDIController(params, harv, reference)
+        controller.reset(state)
+        cmd = controller.step(0.0, state)
+        equivalent[mode] = cmd.extras["aileron_equiv_cmd_deg"]
+        assert cmd.extras["sat_aileron"] == 1.0
+    assert equivalent["total-equivalent"] == pytest.approx(24.0, abs=1e-6)
+    assert equivalent["surface"] > 40.0
 
 
 def test_extras_log_rates_moments_references_and_saturation(harv):
@@ -99,7 +119,7 @@ def test_extras_log_rates_moments_references_and_saturation(harv):
                 "m_ach_nm", "n_ach_nm", "alpha_ref_deg", "beta_ref_deg", "mu_ref_deg", "sat_stab",
                 "sat_aileron", "sat_rudder", "sat_tv_pitch", "sat_tv_yaw", "sat_tv_roll", "stab_left_cmd_deg",
                 "stab_right_cmd_deg", "aileron_cmd_deg", "rudder_cmd_deg", "tv_pitch_cmd_deg", "tv_yaw_cmd_deg",
-                "tv_roll_cmd_deg"}
+                "tv_roll_cmd_deg", "aileron_equiv_cmd_deg"}
     assert set(extras) == expected
     assert extras["alpha_ref_deg"] == pytest.approx(20.0) and extras["beta_ref_deg"] == 0.0
     assert all(extras[k] in (0.0, 1.0) for k in expected if k.startswith("sat_"))
