@@ -161,11 +161,12 @@ def wls_active_set(B: np.ndarray, v, lower, upper, w_u: np.ndarray, w_v: np.ndar
         value = dot(row, u)
         target = (limit.lower if active[n] < 0 else limit.upper if active[n] > 0
                   else min(max(value, limit.lower), limit.upper))
-        u, moved = _onto_row(u, row, target, lower, upper, [a != 0 for a in active[:n]])
-        for i in moved:
-            active[i] = 0                # a start on the row limit; moved variables leave the working set
-        if abs(dot(row, u) - target) > _AT_BOUND_RAD:
-            active[n] = 0
+        if target != value:
+            u, moved = _onto_row(u, row, target, lower, upper, [a != 0 for a in active[:n]])
+            for i in moved:
+                active[i] = 0            # a start on the row limit; moved variables leave the working set
+            if abs(dot(row, u) - target) > _AT_BOUND_RAD:
+                active[n] = 0
     for _ in range(max_iterations):
         free = [i for i in range(n) if active[i] == 0]
         on_row = row is not None and active[n] != 0 and any(row[i] for i in free)
