@@ -23,7 +23,7 @@ import math
 
 import numpy as np
 
-from aircraft.units import G0_MPS2
+from aircraft.units import G0_MPS2, wrap_rad
 from controllers.onboard import ModelPoint
 from controllers.smallmat import solve
 from controllers.types import FlightState
@@ -63,11 +63,6 @@ def wind_angle_dynamics(state: FlightState, point: ModelPoint) -> tuple[np.ndarr
     return np.array(h), np.array(c)
 
 
-def wrap_angle_rad(angle: float) -> float:
-    """Angle wrapped to [-pi, pi)."""
-    return (angle + math.pi) % (2.0 * math.pi) - math.pi
-
-
 def commanded_rates(state: FlightState, point: ModelPoint, command_rad, gains_per_s,
                     max_rate_rps=None) -> tuple[float, float, float]:
     """(p_c, q_c, r_c) (rad/s) from eq. 27 (desired alpha, beta, mu dynamics) inverted by eq. 28.
@@ -79,7 +74,7 @@ def commanded_rates(state: FlightState, point: ModelPoint, command_rad, gains_pe
     alpha_c, beta_c, mu_c = command_rad
     k_alpha, k_beta, k_mu = gains_per_s
     desired = (k_alpha * (alpha_c - state.alpha_rad), k_beta * (beta_c - state.beta_rad),
-               k_mu * wrap_angle_rad(mu_c - state.mu_rad))
+               k_mu * wrap_rad(mu_c - state.mu_rad))
     if max_rate_rps is not None:
         desired = [-limit if d < -limit else limit if d > limit else d for d, limit in zip(desired, max_rate_rps)]
     (h0, h1, h2), c = _wind_angle_terms(state, point)

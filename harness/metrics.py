@@ -6,6 +6,8 @@ import math
 
 import numpy as np
 
+from aircraft.units import wrap_deg
+
 # Effector → log columns holding its position(s), for the saturation times.
 EFFECTOR_COLUMNS = {
     "stab": ("stab_left_deg", "stab_right_deg"),
@@ -40,7 +42,7 @@ def summarise(columns: tuple[str, ...], table: np.ndarray, period_s: float, limi
     effector spent at a position limit. ``limits`` is an ``aircraft.model`` Limits
     (``limits.stab.min_rad``, ...), or None to skip saturation."""
     col = {name: table[:, i] for i, name in enumerate(columns)}
-    mu_err = (col["mu_deg"] - col["mu_ref_deg"] + 180.0) % 360.0 - 180.0
+    mu_err = wrap_deg(col["mu_deg"] - col["mu_ref_deg"])
     nz = col["nz_g"][np.isfinite(col["nz_g"])]
     beta = np.abs(col["beta_deg"][np.isfinite(col["beta_deg"])])
     out = {

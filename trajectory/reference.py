@@ -20,6 +20,7 @@ import pandas as pd
 
 from aircraft.errors import InputError
 from aircraft.files import atomic_write
+from aircraft.units import wrap_rad
 
 COLUMNS = ("time_s", "alpha_deg", "mu_deg", "beta_deg", "v_mps", "gamma_deg", "chi_deg", "x_m",
            "y_m", "h_m", "tv_pitch_deg", "tv_yaw_deg", "nz_g", "stage")
@@ -89,7 +90,7 @@ class ReferenceTable:
             w = (t_s - times[i - 1]) / (times[i] - times[i - 1])
             (a0, b0, m0), (a1, b1, m1) = rows[i - 1], rows[i]
             alpha, beta, mu = a0 + w * (a1 - a0), b0 + w * (b1 - b0), m0 + w * (m1 - m0)
-        return alpha, beta, (mu + math.pi) % (2.0 * math.pi) - math.pi
+        return alpha, beta, wrap_rad(mu)
 
 
 def read_reference(path: str | os.PathLike) -> ReferenceTable:
