@@ -19,6 +19,7 @@ import os
 import xml.etree.ElementTree as ET
 from dataclasses import dataclass, field, replace
 from pathlib import Path
+from typing import Mapping
 
 import numpy as np
 
@@ -121,6 +122,16 @@ class AeroModel:
             return self.values[i] * (1.0 - w) + self.values[i + 1] * w
         x = np.radians(a)[..., None] ** np.arange(self.powers.shape[0])
         return x @ self.powers
+
+    def scaled(self, factors: Mapping[str, float]) -> "AeroModel":
+        """This model with coefficients multiplied by ``factors`` ({name: factor}) at every alpha
+        (an on-board model's errors in an uncertainty study). An unknown name raises KeyError."""
+        scale = np.ones(len(self.names))
+        for name, factor in factors.items():
+            scale[self.index[name]] = factor
+        if self.kind == "table":
+            return replace(self, values=self.values * scale)
+        return replace(self, powers=self.powers * scale)
 
     def get(self, name: str, alpha_deg: float | np.ndarray) -> float | np.ndarray:
         """One coefficient by name (a convenience; use ``coefficients`` in loops)."""

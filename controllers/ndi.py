@@ -161,9 +161,14 @@ class NDIController:
     vectoring on).
     """
 
-    def __init__(self, params: NDIParams, airframe, reference: Reference):
+    def __init__(self, params: NDIParams, airframe, reference: Reference,
+                 aero_scale: Mapping[str, float] | None = None):
+        """``aero_scale`` ({coefficient: factor}) multiplies the on-board model's coefficients:
+        its errors, in an uncertainty study; the plant is not changed."""
         self.params = params
-        aero = read_aero(params.model_aero) if params.model_aero is not None else None
+        aero = read_aero(params.model_aero) if params.model_aero is not None else airframe.aero
+        if aero_scale:
+            aero = aero.scaled(aero_scale)
         self.model = OnboardModel.from_airframe(airframe, aero)
         self.reference = reference
         self.limits = airframe.limit_sets[params.resolved_limit_set]

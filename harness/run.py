@@ -19,6 +19,7 @@ from harness.loop import DepartureLimits, LoopConfig, fly
 from harness.metrics import summarise
 from harness.openloop import OpenLoopController
 from harness.scenario import Scenario
+from harness.uncertainty import NOISE_KEYS, NoisyMeasurements, draw_model_factors
 
 
 def _load_airframe(sc: Scenario):
@@ -43,12 +44,16 @@ def load_reference(sc: Scenario):
     return read_reference(sc.reference.file)
 
 
-def make_controller(sc: Scenario, airframe, reference, initial_throttle: float):
-    """The ``[controller]`` of the scenario, ready for ``reset``."""
+def make_controller(sc: Scenario, airframe, reference, initial_throttle: float, model_factors=None):
+    """The ``[controller]`` of the scenario, ready for ``reset``: with ``model_factors`` (drawn by
+    ``harness.uncertainty``) in its on-board model and the scenario's measurement noise."""
     if sc.controller.type == "open-loop":
         return OpenLoopController(sc.controller.params, initial_throttle)
     from controllers.ndi import NDIController
-    return NDIController(sc.controller.params, airframe, reference)
+    controller = NDIController(sc.controller.params, airframe, reference, aero_scale=model_factors)
+    if sc.uncertainty.noisy:
+        return NoisyMeasurements(controller, sc.uncertainty, sc.simulation.seed)
+    return controller
 
 
 def unknown_property_message(sc: Scenario, err: UnknownPropertyError, where: str) -> str:
@@ -118,7 +123,8 @@ def run_scenario(sc: Scenario, out_dir: str | Path, plots: bool | None = None) -
             raise InputError(unknown_property_message(sc, err, str(sc.source))) from None
         _initialise(adapter, sc)
         initial_throttle = adapter.throttle
-        controller = make_controller(sc, airframe, reference, initial_throttle)
+        model_factors = draw_model_factors(sc.uncertainty, sim.seed)
+        controller = make_controller(sc, airframe, reference, initial_throttle, model_factors)
         a_lo, a_hi = airframe.aero.alpha_range_deg
         limits = DepartureLimits(math.radians(a_lo), math.radians(a_hi), math.radians(sim.beta_max_deg),
                                  sim.v_min_mps)
@@ -141,6 +147,8 @@ def run_scenario(sc: Scenario, out_dir: str | Path, plots: bool | None = None) -
         "versions": runlog.versions(),
         "git": runlog.git_commit(),
         "seed": sim.seed,
+        "uncertainty": {"model_factors": model_factors,
+                        "noise_sd": {k: getattr(sc.uncertainty, k) for k in NOISE_KEYS}},
         "rate_hz": sim.rate_hz,
         "controller_every": sim.controller_every,
         "controller_rate_hz": sim.rate_hz / sim.controller_every,

@@ -4,7 +4,8 @@ Sections: ``[aircraft]`` (root, name, aero, limit_set), ``[initial]`` (flight co
 ``trim = true``), ``[simulation]`` (duration_s, rate_hz, controller_every, seed, departure limits
 and the ground's altitude),
 ``[controller]`` (``type`` and that controller's parameters), ``[reference]`` (file),
-``[output]`` (plots). Every problem is one ``InputError`` line naming the file, the key and what
+``[properties]`` (JSBSim properties), ``[uncertainty]`` (``harness.uncertainty``), ``[output]``
+(plots). Every problem is one ``InputError`` line naming the file, the key and what
 was expected. Relative paths are relative to the scenario file (to the working folder for
 ``--set`` overrides of schema keys; a controller's own path keys, such as the open-loop ``table``,
 are always relative to the scenario file).
@@ -20,6 +21,7 @@ from pathlib import Path
 from typing import Any, Mapping
 
 from aircraft.errors import InputError
+from harness.uncertainty import Uncertainty
 
 CONTROLLER_TYPES = ("open-loop", "ndi")
 
@@ -88,6 +90,8 @@ SCHEMA: dict[str, dict[str, Key]] = {
     # JSBSim properties (numbers) set on the aircraft before the start, e.g. actuator rate limits
     # ("fcs/limits/stab-rate-dps") or bandwidths; any key that the loaded aircraft has.
     "properties": {},
+    # on-board model errors and measurement noise (standard deviations), see harness.uncertainty
+    "uncertainty": {},
     "output": {
         "plots": Key("bool", False),
     },
@@ -162,6 +166,7 @@ class Scenario:
     reference: ReferenceConfig
     output: OutputConfig
     properties: dict[str, float]
+    uncertainty: Uncertainty
     resolved: dict = field(repr=False, compare=False)   # every key with its value, paths absolute
     overrides: dict = field(default_factory=dict, compare=False)
 
@@ -176,6 +181,9 @@ def describe_schema() -> str:
             lines.append(f"  {key:18s} {spec.expected()}; {default}")
         if section == "controller":
             lines.append("  ...                the controller's own keys (open-loop: table, <effector>_deg, throttle)")
+        if section == "uncertainty":
+            lines.append("  control_sd, damping_sd, stability_sd, <coefficient>_sd   relative errors of the on-board model")
+            lines.append("  alpha_noise_sd_deg, beta_noise_sd_deg, mu_noise_sd_deg, rate_noise_sd_dps   measurement noise")
         if section == "properties":
             lines.append('  "<jsbsim/property>" a number set on the aircraft before the start, e.g. "fcs/limits/stab-rate-dps"')
     return "\n".join(lines)
@@ -266,8 +274,8 @@ def load_scenario(path: str | Path, overrides: Mapping[str, Any] | None = None,
         out: dict[str, Any] = {}
         for key, value in table.items():
             if key not in keys:
-                if section == "controller":
-                    out[key] = value        # the controller's own parameter; checked by it
+                if section in ("controller", "uncertainty"):
+                    out[key] = value        # the controller's own parameter, or checked by Uncertainty
                     continue
                 if section == "properties":  # checked against the aircraft when it is loaded
                     if key == "fcs/limit-set":
@@ -310,6 +318,11 @@ def load_scenario(path: str | Path, overrides: Mapping[str, Any] | None = None,
     if ctype == "ndi" and resolved["reference"]["file"] is None:
         raise InputError(f"{path}: [reference] file: the ndi controller needs a reference trajectory file")
     params = parse_controller_params(ctype, ctrl, path)
+    uncertainty = Uncertainty.from_mapping(resolved["uncertainty"], str(path))
+    if uncertainty.active and ctype != "ndi":
+        key = next(iter(resolved["uncertainty"]))
+        raise InputError(f"{path}: [uncertainty] {key}: the {ctype} controller has no on-board model or "
+                         f"measurements to make uncertain")
     if ctype == "ndi":      # the plant flies with the limits the controller allocates within
         wanted = params.resolved_limit_set
         if "limit_set" in raw.get("aircraft", {}) and resolved["aircraft"]["limit_set"] != wanted:
@@ -331,6 +344,7 @@ def load_scenario(path: str | Path, overrides: Mapping[str, Any] | None = None,
         reference=ReferenceConfig(**resolved["reference"]),
         output=OutputConfig(**resolved["output"]),
         properties=dict(resolved["properties"]),
+        uncertainty=uncertainty,
         resolved={s: paths_as_str(v) for s, v in resolved.items()},
         overrides=overrides,
     )

@@ -1,0 +1,121 @@
+"""The ``[uncertainty]`` of a scenario: errors of the controller's on-board aerodynamic model and
+noise on the state it measures, drawn from ``[simulation] seed`` (the plant is never changed).
+
+On-board model errors are multiplicative, one factor per coefficient of ``aircraft.aerobuild.
+COEFFICIENTS``, ``1 + sd * N(0, 1)``, drawn once per run: ``control_sd`` for every control
+derivative (``*_dsl, *_dsr, *_da, *_dr``), ``damping_sd`` for the rate derivatives (``*_p, *_q,
+*_r``), ``stability_sd`` for the static and sideslip terms (``CL, CD0, Cm, *_beta``), and
+``<coefficient>_sd`` (``Cm_sd``, ``Cl_da_sd``, ...) for one coefficient, overriding its group.
+Measurement noise is white and Gaussian, drawn at every controller step: ``alpha_noise_sd_deg``,
+``beta_noise_sd_deg``, ``mu_noise_sd_deg`` on the wind angles and ``rate_noise_sd_dps`` on each of
+p, q, r. Same seed, same draws: a Monte-Carlo batch sweeps ``simulation.seed``.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, replace
+from typing import Mapping
+
+import numpy as np
+
+from aircraft.aerobuild import COEFFICIENTS
+from aircraft.errors import InputError
+from controllers.types import EffectorCommands, FlightState
+
+GROUPS = {
+    "control_sd": ("dsl", "dsr", "da", "dr"),
+    "damping_sd": ("p", "q", "r"),
+    "stability_sd": ("", "beta"),
+}
+NOISE_KEYS = ("alpha_noise_sd_deg", "beta_noise_sd_deg", "mu_noise_sd_deg", "rate_noise_sd_dps")
+COEFFICIENT_KEYS = tuple(f"{name}_sd" for name in COEFFICIENTS)
+KEYS = (*GROUPS, *NOISE_KEYS, *COEFFICIENT_KEYS)
+_MAX_SD = {"rate_noise_sd_dps": 100.0}      # others: 1 (relative) or 10 deg
+
+
+def _group(name: str) -> str:
+    """The group key of a coefficient name (``Cl_da`` -> ``control_sd``)."""
+    suffix = name.partition("_")[2]
+    return next(key for key, suffixes in GROUPS.items() if suffix in suffixes)
+
+
+@dataclass(frozen=True)
+class Uncertainty:
+    """Standard deviations: relative per coefficient (``model_sd``, zeros left out) and of the
+    measurement noise (deg, deg/s)."""
+
+    model_sd: dict[str, float]
+    alpha_noise_sd_deg: float = 0.0
+    beta_noise_sd_deg: float = 0.0
+    mu_noise_sd_deg: float = 0.0
+    rate_noise_sd_dps: float = 0.0
+
+    @property
+    def noisy(self) -> bool:
+        return any(getattr(self, key) > 0.0 for key in NOISE_KEYS)
+
+    @property
+    def active(self) -> bool:
+        return bool(self.model_sd) or self.noisy
+
+    @classmethod
+    def from_mapping(cls, mapping: Mapping[str, object], source: str) -> "Uncertainty":
+        """From a scenario's ``[uncertainty]`` keys; bad input raises one-line ``InputError``."""
+        from harness.scenario import nearest_hint
+        values: dict[str, float] = {}
+        for key, value in mapping.items():
+            where = f"{source}: [uncertainty] {key}"
+            if key not in KEYS:
+                raise InputError(f"{where}: unknown key{nearest_hint(key, KEYS)}; expected a group "
+                                 f"({', '.join(GROUPS)}), a noise ({', '.join(NOISE_KEYS)}) or <coefficient>_sd "
+                                 f"for a coefficient of the aero tables")
+            upper = _MAX_SD.get(key, 10.0 if key.endswith("_deg") else 1.0)
+            if isinstance(value, bool) or not isinstance(value, (int, float)) or not 0.0 <= value <= upper:
+                raise InputError(f"{where}: expected a standard deviation in [0, {upper:g}], got {value!r}")
+            values[key] = float(value)
+        model_sd = {}
+        for name in COEFFICIENTS:
+            sd = values.get(f"{name}_sd", values.get(_group(name), 0.0))
+            if sd > 0.0:
+                model_sd[name] = sd
+        return cls(model_sd, **{key: values.get(key, 0.0) for key in NOISE_KEYS})
+
+
+def _streams(seed: int) -> tuple[np.random.Generator, np.random.Generator]:
+    """Independent generators for the model errors and the noise, from one seed."""
+    model, noise = np.random.SeedSequence(seed).spawn(2)
+    return np.random.default_rng(model), np.random.default_rng(noise)
+
+
+def draw_model_factors(uncertainty: Uncertainty, seed: int) -> dict[str, float]:
+    """The on-board model's factor per uncertain coefficient, ``1 + sd * N(0, 1)``, in
+    COEFFICIENTS order (so a seed gives the same factors whatever else the scenario says)."""
+    rng, _ = _streams(seed)
+    draws = rng.standard_normal(len(COEFFICIENTS))
+    return {name: 1.0 + uncertainty.model_sd[name] * z
+            for name, z in zip(COEFFICIENTS, draws.tolist()) if name in uncertainty.model_sd}
+
+
+class NoisyMeasurements:
+    """A controller that sees the state with measurement noise added (``Controller`` protocol);
+    the plant and the log keep the true state."""
+
+    def __init__(self, controller, uncertainty: Uncertainty, seed: int):
+        self.controller = controller
+        self._sd = tuple(map(math.radians, (uncertainty.alpha_noise_sd_deg, uncertainty.beta_noise_sd_deg,
+                                            uncertainty.mu_noise_sd_deg, uncertainty.rate_noise_sd_dps,
+                                            uncertainty.rate_noise_sd_dps, uncertainty.rate_noise_sd_dps)))
+        self._seed = seed
+        self._rng = _streams(seed)[1]
+
+    def reset(self, initial_state: FlightState) -> None:
+        self._rng = _streams(self._seed)[1]
+        self.controller.reset(initial_state)
+
+    def step(self, t_s: float, state: FlightState) -> EffectorCommands:
+        da, db, dm, dp, dq, dr = (s * z for s, z in zip(self._sd, self._rng.standard_normal(6).tolist()))
+        measured = replace(state, alpha_rad=state.alpha_rad + da, beta_rad=state.beta_rad + db,
+                           mu_rad=state.mu_rad + dm, p_rps=state.p_rps + dp, q_rps=state.q_rps + dq,
+                           r_rps=state.r_rps + dr)
+        return self.controller.step(t_s, measured)
