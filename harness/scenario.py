@@ -59,6 +59,7 @@ SCHEMA: dict[str, dict[str, Key]] = {
     },
     "initial": {
         "trim": Key("bool", False),
+        "from_reference": Key("bool", False),    # start where the [reference] starts
         "v_mps": Key("float", lo=1.0, hi=1500.0),
         "mach": Key("float", lo=0.01, hi=3.0),
         "h_m": Key("float", 3000.0, lo=-5000.0, hi=25000.0),   # above [simulation] ground_h_m
@@ -73,7 +74,7 @@ SCHEMA: dict[str, dict[str, Key]] = {
         "throttle": Key("float", 1.0, lo=0.0, hi=1.0),
     },
     "simulation": {
-        "duration_s": Key("float", 10.0, lo=0.0, hi=3600.0),
+        "duration_s": Key("float", lo=0.0, hi=3600.0),    # default: the reference's, else 10 s
         "rate_hz": Key("float", 120.0, lo=10.0, hi=2000.0),
         "controller_every": Key("int", 1, lo=1, hi=1000),
         "seed": Key("int", 0, lo=0, hi=2**63 - 1),
@@ -99,6 +100,9 @@ SCHEMA: dict[str, dict[str, Key]] = {
 
 # Keys that the trim decides; giving them with trim = true is an error.
 TRIM_SETS = ("alpha_deg", "beta_deg", "mu_deg", "p_dps", "q_dps", "r_dps", "throttle")
+# Keys that the reference's first row decides with from_reference = true (body rates stay as given).
+REFERENCE_SETS = ("v_mps", "mach", "h_m", "alpha_deg", "beta_deg", "mu_deg", "gamma_deg", "chi_deg")
+DEFAULT_DURATION_S = 10.0
 
 
 @dataclass(frozen=True)
@@ -112,9 +116,11 @@ class AircraftConfig:
 @dataclass(frozen=True)
 class InitialConfig:
     """Initial flight condition (m, m/s, deg, deg/s). With ``trim`` the keys in TRIM_SETS are None:
-    the trim decides them."""
+    the trim decides them. With ``from_reference`` the keys in REFERENCE_SETS are the reference
+    table's first row (x and y are the origin)."""
 
     trim: bool
+    from_reference: bool
     v_mps: float | None
     mach: float | None
     h_m: float
@@ -303,9 +309,22 @@ def load_scenario(path: str | Path, overrides: Mapping[str, Any] | None = None,
             raise InputError(f"{path}: [initial] {clash[0]}: set by the trim; remove it or set trim = false")
         for key in TRIM_SETS:
             ini[key] = None
+    ref_file = resolved["reference"]["file"]
+    if ini["from_reference"]:
+        if ini["trim"]:
+            raise InputError(f"{path}: [initial] from_reference: not with trim = true; choose one")
+        if ref_file is None:
+            raise InputError(f"{path}: [initial] from_reference: needs a [reference] file")
+        clash = [k for k in REFERENCE_SETS if k in given]
+        if clash:
+            raise InputError(f"{path}: [initial] {clash[0]}: set by the reference's first row; remove it "
+                             f"or set from_reference = false")
+        ini.update(_reference_start(ref_file))
+    sim = resolved["simulation"]
+    if sim["duration_s"] is None:
+        sim["duration_s"] = _reference_duration_s(ref_file) if ref_file is not None else DEFAULT_DURATION_S
     if (ini["v_mps"] is None) == (ini["mach"] is None):
         raise InputError(f"{path}: [initial] v_mps: expected exactly one of v_mps or mach")
-    sim = resolved["simulation"]
     if ini["h_m"] < sim["ground_h_m"]:
         raise InputError(f"{path}: [initial] h_m: expected not below the ground, [simulation] ground_h_m = "
                          f"{sim['ground_h_m']:g} m, got {ini['h_m']:g}")
@@ -348,6 +367,21 @@ def load_scenario(path: str | Path, overrides: Mapping[str, Any] | None = None,
         resolved={s: paths_as_str(v) for s, v in resolved.items()},
         overrides=overrides,
     )
+
+
+def _reference_start(path: Path) -> dict[str, float]:
+    """The REFERENCE_SETS keys from a reference table's first row (InputError if unreadable)."""
+    from trajectory.reference import read_reference
+    data = read_reference(path).data
+    return {"v_mps": float(data["v_mps"][0]), "mach": None, "h_m": float(data["h_m"][0]),
+            **{k: float(data[k][0]) for k in ("alpha_deg", "beta_deg", "mu_deg", "gamma_deg", "chi_deg")}}
+
+
+def _reference_duration_s(path: Path) -> float:
+    """How long a reference table lasts (s)."""
+    from trajectory.reference import read_reference
+    time_s = read_reference(path).data["time_s"]
+    return float(time_s[-1] - time_s[0])
 
 
 def parse_controller_params(ctype: str, mapping: dict, source: Path):

@@ -6,6 +6,7 @@ from pathlib import Path
 import pytest
 
 from harness.cli import main
+from aircraft.errors import InputError
 from harness.scenario import load_scenario, parse_override
 
 GOOD = """
@@ -126,3 +127,45 @@ def test_good_scenario_resolves_defaults_and_overrides(tmp_path):
     assert sc.resolved["simulation"]["beta_max_deg"] == 30.0
     assert parse_override("output.plots=true") == ("output.plots", True)
     assert parse_override("aircraft.name=f18harv") == ("aircraft.name", "f18harv")
+
+
+REFERENCE = Path(__file__).resolve().parent.parent / "runs" / "optimise" / "min-time-collocation.csv"
+
+
+def _with_reference(tmp_path: Path, initial: str, simulation: str = "") -> Path:
+    path = tmp_path / "r.toml"
+    path.write_text(f'[initial]\n{initial}\n[simulation]\n{simulation}\n[controller]\ntype = "ndi"\n'
+                    f'[reference]\nfile = "{REFERENCE}"\n')
+    return path
+
+
+def test_from_reference_starts_where_the_reference_starts_and_lasts_as_long(tmp_path):
+    from trajectory.reference import read_reference
+    data = read_reference(REFERENCE).data
+    sc = load_scenario(_with_reference(tmp_path, "from_reference = true\nq_dps = 1.0"))
+    assert (sc.initial.v_mps, sc.initial.alpha_deg, sc.initial.h_m) == (data["v_mps"][0], data["alpha_deg"][0],
+                                                                        data["h_m"][0])
+    assert sc.initial.mach is None and sc.initial.q_dps == 1.0
+    assert sc.simulation.duration_s == pytest.approx(data["time_s"][-1])
+    assert sc.resolved["initial"]["alpha_deg"] == data["alpha_deg"][0]          # meta.json says what was flown
+    assert load_scenario(_with_reference(tmp_path, "v_mps = 90.0", "duration_s = 2.0")).simulation.duration_s == 2.0
+
+
+@pytest.mark.parametrize("initial, expected", [
+    ("from_reference = true\nalpha_deg = 5.0",
+     "[initial] alpha_deg: set by the reference's first row; remove it or set from_reference = false"),
+    ("from_reference = true\ntrim = true", "[initial] from_reference: not with trim = true; choose one"),
+])
+def test_from_reference_clashes_are_one_line_errors(tmp_path, initial, expected):
+    with pytest.raises(InputError) as err:
+        load_scenario(_with_reference(tmp_path, initial))
+    assert expected in str(err.value) and "\n" not in str(err.value)
+
+
+def test_from_reference_needs_a_reference(tmp_path):
+    path = tmp_path / "s.toml"
+    path.write_text("[initial]\nfrom_reference = true\n")
+    with pytest.raises(InputError, match=r"s.toml: \[initial\] from_reference: needs a \[reference\] file"):
+        load_scenario(path)
+    path.write_text("[initial]\nv_mps = 100.0\n")
+    assert load_scenario(path).simulation.duration_s == 10.0          # no reference: the default

@@ -28,7 +28,8 @@ def assert_one_line_exit_2(result, *needles):
 def test_a_start_state_jsbsim_cannot_hold_names_the_initial_section(tmp_path):
     out = tmp_path / "out"
     result = harv("run", str(RUNS / "herbst" / "scenarios" / "min-time.toml"), "--out", str(out),
-                  "--set", "initial.beta_deg=90")
+                  "--set", "initial.from_reference=false", "--set", "initial.v_mps=100.0",
+                  "--set", "initial.alpha_deg=6.65545998", "--set", "initial.beta_deg=90")
     assert_one_line_exit_2(result, "min-time.toml: [initial]", "differs from the request")
     assert not out.exists()
 
