@@ -31,6 +31,9 @@ from aircraft.units import FT_M, INCH_M, LBF_N, LBM_KG, SLUGFT2_KGM2
 DEG = math.pi / 180.0
 
 EFFECTORS = ("stab", "aileron", "rudder", "tv_pitch", "tv_yaw")
+# The limit sets of Systems/limits.xml in fcs/limit-set order (a test checks the XML has these):
+# what a scenario may choose before the aircraft is loaded.
+LIMIT_SETS = ("paper", "aircraft", "paper-free-aileron")
 
 _UNIT = {  # (element unit attribute) -> factor to SI
     "FT2": FT_M**2, "FT": FT_M, "IN": INCH_M, "LBS": LBM_KG, "SLUG*FT2": SLUGFT2_KGM2, "M": 1.0, "M2": 1.0,

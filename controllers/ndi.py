@@ -17,7 +17,7 @@ from typing import Mapping, Protocol
 import numpy as np
 
 from aircraft.errors import InputError
-from aircraft.model import read_aero
+from aircraft.model import LIMIT_SETS, read_aero
 from controllers import inner, outer
 from controllers.allocation import (ALLOCATORS, allocate, equivalent_aileron_limit, position_bounds, rate_bounds,
                                     rate_limits)
@@ -26,7 +26,6 @@ from controllers.types import EffectorCommands, FlightState
 
 AILERON_MODES = ("unconstrained", "constrained")
 AILERON_LIMITS = ("total-equivalent", "surface")
-LIMIT_SETS = ("paper", "aircraft", "paper-free-aileron")
 _GAIN_KEYS = ("k_p", "k_q", "k_r", "k_alpha", "k_beta", "k_mu")
 _MAX_GAIN_PER_S = 1000.0
 _RATE_CLIP_KEYS = ("alpha_dot_max_dps", "mu_dot_max_dps")

@@ -21,6 +21,7 @@ from pathlib import Path
 from typing import Any, Mapping
 
 from aircraft.errors import InputError
+from aircraft.model import LIMIT_SETS
 from harness.uncertainty import Uncertainty
 
 CONTROLLER_TYPES = ("open-loop", "ndi")
@@ -55,7 +56,7 @@ SCHEMA: dict[str, dict[str, Key]] = {
         "root": Key("dir"),
         "name": Key("str", "f18harv"),
         "aero": Key("file"),
-        "limit_set": Key("choice", "paper", choices=("paper", "aircraft", "paper-free-aileron")),
+        "limit_set": Key("choice", "paper", choices=LIMIT_SETS),
     },
     "initial": {
         "trim": Key("bool", False),

@@ -457,3 +457,10 @@ def test_installed_package_carries_the_aircraft_files(tmp_path):
     names = set(zipfile.ZipFile(wheel).namelist())
     shipped = {str(p.relative_to(repo)) for p in (repo / "aircraft" / "f18harv").rglob("*.xml")}
     assert shipped and shipped <= names
+
+
+def test_the_xml_defines_the_named_limit_sets_in_fcs_limit_set_order():
+    from aircraft.model import LIMIT_SETS, load_airframe
+    sets = load_airframe().limit_sets
+    assert tuple(sets) == LIMIT_SETS
+    assert [sets[name].index for name in LIMIT_SETS] == list(range(len(LIMIT_SETS)))
