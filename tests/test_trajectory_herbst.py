@@ -61,6 +61,72 @@ def test_min_time_reference_is_pitch_trimmable(solved):
         assert trim["untrimmable_fraction"] > 0.5
 
 
+def test_formulation_defaults_are_recorded(solved):
+    # paper: the paper's formulation; min-time: the flyable one (module docstring of herbst_problems)
+    cfg, _, meta, _ = solved
+    recorded = meta["config"]
+    flyable = cfg.problem == "min-time"
+    assert recorded["vector_force"] is (not flyable)
+    assert recorded["stabilator_trim_forces"] is flyable
+    assert meta["constraint_violations"]["pitch_trim"]["stabilator_trim_forces"] is flyable
+
+
+def test_thrust_turns_only_with_vector_force(solved, airframe):
+    # vector_force false: both vector angles stay 0 and the thrust of the model the solution was
+    # found with lies along body x at every collocation point; true: the paper's solution uses them
+    cfg, table, meta, sol = solved
+    vectors = table[["tv_pitch_deg", "tv_yaw_deg"]].abs().to_numpy().max()
+    if cfg.vector_force:
+        assert vectors > 5.0
+        assert meta["constraint_violations"]["vector_held_at_zero_rad"] is None
+        return
+    assert vectors < 1e-9
+    assert meta["constraint_violations"]["vector_held_at_zero_rad"] < 1e-9
+    import casadi as ca
+    model = cfg.model(airframe)
+    xs = ca.MX.sym("x", 10)
+    f = model.forces(xs)
+    fn = ca.Function("t", [xs], [ca.vertcat(f["thrust"], f["t_x"], f["t_y"], f["t_z"])])
+    x = np.vstack([p.x for p in sol.phases])
+    thrust, t_x, t_y, t_z = np.asarray(fn.map(x.shape[0])(x.T))
+    assert np.all(thrust > 1e5)                                      # both engines, N
+    assert np.allclose(t_x, thrust, rtol=1e-12)
+    assert np.max(np.abs(t_y) + np.abs(t_z)) < 1e-9 * thrust.max()
+
+
+@pytest.mark.parametrize("alpha_deg", (10.0, 30.0, 42.0))       # aero table breakpoints
+def test_trim_force_term_is_qs_times_stabilator_tables_times_trim_deflection(airframe, model,
+                                                                            alpha_deg):
+    # the lift and drag the trim-force model adds are q S (CL_dsl + CL_dsr) de and
+    # q S (CD_dsl + CD_dsr) de, coefficients read from the tables here, de the stabilator that
+    # zeroes the model's pitching moment (at a state with every angle and both vectors non-zero)
+    import casadi as ca
+    trimmed = PointMassModel.from_airframe(airframe, stabilator_trim_forces=True)
+    x = np.array([80.0, 0.2, -0.7, 0, 0, 500.0, np.radians(alpha_deg), -0.5, -0.1, 0.05])
+    xs = ca.MX.sym("x", 10)
+    out = lambda m: ca.Function("f", [xs], [ca.vertcat(
+        m.forces(xs)["lift"], m.forces(xs)["drag"], m.forces(xs)["qbar"], m.trim_stab_rad(xs))])(x)
+    lift_on, drag_on, qbar, stab_rad = np.asarray(out(trimmed)).ravel()
+    lift_off, drag_off, _, _ = np.asarray(out(model)).ravel()
+    row = airframe.aero.coefficients(np.array([alpha_deg]))[0]
+    ix = airframe.aero.index
+    qs = qbar * airframe.wing_area_m2
+    de_deg = np.degrees(stab_rad)
+    assert abs(de_deg) > 1.0                  # unbounded here; the trim constraint bounds it
+    assert lift_on - lift_off == pytest.approx(qs * (row[ix["CL_dsl"]] + row[ix["CL_dsr"]]) * de_deg,
+                                               rel=1e-9)
+    assert drag_on - drag_off == pytest.approx(qs * (row[ix["CD_dsl"]] + row[ix["CD_dsr"]]) * de_deg,
+                                               rel=1e-9)
+    moment = ca.Function("m", [xs], [trimmed.pitch_moment_nm(xs, stab_rad)])(x)
+    assert abs(float(moment)) < 1e-9 * qs * airframe.chord_m
+
+
+def test_trim_forces_need_the_trim_constraint():
+    cfg = hp.HerbstConfig.for_problem("min-time", trim_constraint=False)
+    with pytest.raises(InputError, match="stabilator_trim_forces needs the pitch-trim constraint"):
+        cfg.validate()
+
+
 def test_resimulation_matches_collocation(solved):
     # solve_ivp from the collocated controls: the Hermite-Simpson error on 16-24 intervals per stage
     # of a few seconds is well below the tracking tolerances that matter (1 m, 0.1 m/s, 0.1 deg)
@@ -97,8 +163,9 @@ def test_stages_are_continuous_and_hit_their_targets(solved):
     assert table["time_s"].iloc[-1] == pytest.approx(sol.duration_s)
 
 
-def test_starts_in_level_equilibrium(solved, model):
-    _, table, _, sol = solved
+def test_starts_in_level_equilibrium(solved, airframe):
+    cfg, table, _, sol = solved
+    model = cfg.model(airframe)                # with its formulation's forces
     x0 = sol.phases[0].x[0]
     assert x0[IX["v_mps"]] == pytest.approx(100.0) and x0[IX["h_m"]] == pytest.approx(0.0)
     import casadi as ca

@@ -79,3 +79,35 @@ def test_trim_stabilator_balances_jsbsims_aero_moment(model):
     assert fdm.run_ic()
     assert fdm["fcs/stab-left-pos-rad"] == pytest.approx(stab_rad, abs=1e-6)
     assert abs(fdm["moments/m-aero-lbsft"]) < 0.02 * abs(clean["moments/m-aero-lbsft"])
+
+
+@pytest.mark.parametrize("alpha_deg", (10.0, 30.0))   # breakpoints, trim within the stab limits
+def test_trim_force_model_matches_jsbsim_at_its_trim_stabilator(alpha_deg):
+    # with the stabilator trim forces the model's lift and drag are JSBSim's at the model's trim
+    # stabilator, and that stabilator balances JSBSim's aerodynamic moment against the model's
+    # nozzle thrust moment (JSBSim's engines are off at run_ic): the stabilator's r x F is inside
+    # the balance now, so the residual is the atmosphere fit's (0.1 %), not the 2 % above
+    model = PointMassModel.from_airframe(load_airframe(), stabilator_trim_forces=True)
+    v, h = 60.0, 1000.0
+    x = np.zeros(len(STATES))
+    x[IX["v_mps"]], x[IX["h_m"]], x[IX["alpha_rad"]] = v, h, math.radians(alpha_deg)
+    xs = ca.MX.sym("x", len(STATES))
+    f = model.forces(xs)
+    fn = ca.Function("f", [xs], [f["lift"], f["drag"], f["thrust"], model.trim_stab_rad(xs)])
+    lift, drag, thrust, stab_rad = (float(v_) for v_ in fn(x))
+    assert math.radians(-24.0) < stab_rad < 0.0
+    fdm = jsbsim.FGFDMExec(str(jsbsim_root()))
+    fdm.set_debug_level(0)
+    assert fdm.load_model("f18harv")
+    fdm["fcs/stab-left-cmd-rad"] = stab_rad
+    fdm["fcs/stab-right-cmd-rad"] = stab_rad
+    a = math.radians(alpha_deg)
+    fdm["ic/u-fps"], fdm["ic/w-fps"] = v / FT * math.cos(a), v / FT * math.sin(a)
+    fdm["ic/theta-rad"], fdm["ic/h-sl-ft"] = a, h / FT
+    assert fdm.run_ic()
+    assert fdm["fcs/stab-left-pos-rad"] == pytest.approx(stab_rad, abs=1e-6)
+    assert lift == pytest.approx(fdm["forces/fwz-aero-lbs"] * LBF, rel=1e-3)
+    assert drag == pytest.approx(fdm["forces/fwx-aero-lbs"] * LBF, rel=1e-3)
+    aero_moment = fdm["moments/m-aero-lbsft"] * LBF * FT
+    nozzle_moment = model.nozzles_from_cg_m[0][2] * thrust
+    assert abs(aero_moment + nozzle_moment) < 1e-3 * abs(aero_moment)

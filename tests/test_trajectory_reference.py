@@ -63,6 +63,8 @@ def test_reader_reports_a_missing_file(tmp_path):
     ["--method", "simplex"],
     ["--alpha-max-deg", "120"],
     ["--intervals", "1"],
+    ["--problem", "min-time", "--trim-constraint", "off"],       # its trim forces need it
+    ["--method", "steepest-descent", "--no-vector-force"],        # the paper's formulation only
 ])
 def test_cli_bad_input_exits_2_and_writes_nothing(tmp_path, capsys, argv):
     out = tmp_path / "ref.csv"
@@ -92,6 +94,18 @@ def test_cli_writes_a_readable_reference_with_its_record(tmp_path):
     assert ref.duration_s == pytest.approx(meta["cost"]["final_time_s"])
     assert any(p.endswith("f18harv.xml") for p in meta["model_files"])
     assert [c for c in pd.read_csv(out).columns] == list(COLUMNS)
+
+
+def test_cli_formulation_flags_reach_the_problem_and_its_record(tmp_path):
+    # the min-time problem in the paper's formulation: the optimiser turns the thrust
+    out = tmp_path / "min-time-vectored.csv"
+    assert main(["optimise", "herbst", "--problem", "min-time", "--intervals", "16",
+                 "--vector-force", "--no-trim-forces", "--out", str(out)]) == 0
+    meta = json.loads(out.with_suffix(".json").read_text())
+    assert meta["config"]["vector_force"] is True
+    assert meta["config"]["stabilator_trim_forces"] is False
+    assert meta["constraint_violations"]["pitch_trim"]["stabilator_trim_forces"] is False
+    assert pd.read_csv(out)["tv_pitch_deg"].abs().max() > 5.0
 
 
 def test_cli_steepest_descent_refuses_the_min_time_problem(tmp_path, capsys):

@@ -2,6 +2,8 @@
 
 ``herbst`` writes FILE.csv (``trajectory.reference.COLUMNS``) and FILE.json; bad input exits 2
 with one line, a solver failure exits 1 with the solver's status and writes nothing.
+``--[no-]vector-force`` and ``--[no-]trim-forces`` choose the point-mass formulation
+(``HerbstConfig.vector_force``, ``stabilator_trim_forces``; defaults per problem).
 """
 
 from __future__ import annotations
@@ -39,6 +41,12 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                         help="collocation intervals per stage (paper 20, min-time 40)")
     herbst.add_argument("--trim-constraint", choices=("on", "off"), default=None,
                         help="pitch-trim path constraint (default: on for min-time only)")
+    herbst.add_argument("--vector-force", action=argparse.BooleanOptionalAction, default=None,
+                        help="thrust vector angles as controls that turn the thrust (eq. 2); "
+                             "--no-vector-force holds them at 0 (default: paper on, min-time off)")
+    herbst.add_argument("--trim-forces", action=argparse.BooleanOptionalAction, default=None,
+                        help="lift and drag of the trimming stabilator in the point-mass forces; "
+                             "needs the trim constraint (default: paper off, min-time on)")
     herbst.add_argument("--max-iter", type=int, default=3000,
                         help="iteration limit: IPOPT's, or per stage for steepest descent")
     herbst.add_argument("--sd-intervals", type=int, default=100,
@@ -60,7 +68,8 @@ def _config(args: argparse.Namespace):
     overrides = {"h0_m": args.h0_m, "v0_mps": args.v0_mps, "max_iterations": args.max_iter}
     for key, value in (("final_speed_mps", args.final_speed_mps),
                        ("min_end_speed_mps", args.min_end_speed_mps),
-                       ("n_intervals", args.intervals)):
+                       ("n_intervals", args.intervals), ("vector_force", args.vector_force),
+                       ("stabilator_trim_forces", args.trim_forces)):
         if value is not None:
             overrides[key] = value
     if args.trim_constraint is not None:
@@ -92,6 +101,9 @@ def _herbst(args: argparse.Namespace) -> int:
     if args.method == "steepest-descent" and cfg.problem != "paper":
         raise InputError("harv optimise herbst: --method steepest-descent solves --problem paper "
                          "only (the paper's three-stage terminal-cost problem)")
+    if args.method == "steepest-descent" and (not cfg.vector_force or cfg.stabilator_trim_forces):
+        raise InputError("harv optimise herbst: --method steepest-descent solves the paper's "
+                         "formulation only (--vector-force, --no-trim-forces)")
     if not 4 <= args.sd_intervals <= 2000:
         raise InputError(f"harv optimise herbst: --sd-intervals {args.sd_intervals}: expected 4..2000")
     try:

@@ -42,6 +42,17 @@ Checks on a trajectory: the load factor of eq. 5, the body rates that the trajec
 trajectory's pitch vector, the symmetric stabilator needed for zero pitching moment about the CG
 must lie within its limits (moment from Cm, Cm_dsl + Cm_dsr about the aero reference point,
 transferred to the CG with r x F, plus the thrust of both nozzles r_n x T).
+
+Stabilator trim forces (``stabilator_trim_forces``, off by default: the paper keeps the surfaces
+fixed, assumption 3, and its point mass has no control forces). On, the symmetric stabilator that trims the pitching moment,
+delta_e(x) in degrees, adds its lift and drag to the point-mass forces,
+
+    L = q S (CL + (CL_dsl + CL_dsr) delta_e),   D = q S (CD0 + (CD_dsl + CD_dsr) delta_e),
+
+the tables JSBSim's LIFT and DRAG axes sum (``aero/harv_tables.xml``). The same forces enter the
+moment transfer r x F, so the moment stays linear in the stabilator and delta_e is its root,
+exact: M(delta_e) = 0 with M(d) = M(0) + d (M(1 deg) - M(0)). The deflection is unbounded here;
+the problem keeps it within the stabilator limits by the pitch-trim constraint.
 """
 
 from __future__ import annotations
@@ -74,15 +85,19 @@ class PointMassModel:
     cl: ca.Function               # alpha_deg -> CL
     cd: ca.Function               # alpha_deg -> CD0
     cm: ca.Function               # alpha_deg -> (Cm, Cm_dsl + Cm_dsr) (per degree of stabilator)
+    stab_force: ca.Function       # alpha_deg -> (CL_dsl + CL_dsr, CD_dsl + CD_dsr) (per degree)
     thrust_lbf: ca.Function       # (alt_ft, mach) -> thrust of one engine, lbf
     n_engines: int
     atmosphere: SmoothAtmosphere
+    stabilator_trim_forces: bool = False
     fit_error: dict = field(default_factory=dict)
     files: dict = field(default_factory=dict)
 
     @classmethod
-    def from_airframe(cls, af, limit_set: str = "paper") -> "PointMassModel":
-        """Build from an ``aircraft.model.Airframe``; ``limit_set`` names the stabilator limits."""
+    def from_airframe(cls, af, limit_set: str = "paper",
+                      stabilator_trim_forces: bool = False) -> "PointMassModel":
+        """Build from an ``aircraft.model.Airframe``; ``limit_set`` names the stabilator limits,
+        ``stabilator_trim_forces`` adds the trimming stabilator's lift and drag (module docstring)."""
         aero = af.aero
         if aero.kind == "table":
             alpha = np.asarray(aero.breakpoints_deg, dtype=float)
@@ -91,7 +106,8 @@ class PointMassModel:
         c = np.asarray(aero.coefficients(alpha))
         col = aero.index
         cl_y, cd_y = c[:, col["CL"]], c[:, col["CD0"]]
-        cm_y = np.column_stack([c[:, col["Cm"]], c[:, col["Cm_dsl"]] + c[:, col["Cm_dsr"]]])
+        both = lambda name: c[:, col[f"{name}_dsl"]] + c[:, col[f"{name}_dsr"]]
+        cm_y = np.column_stack([c[:, col["Cm"]], both("Cm")])
         eng = af.engine
         model = cls(
             mass_kg=float(af.mass_kg), wing_area_m2=float(af.wing_area_m2), chord_m=float(af.chord_m),
@@ -102,15 +118,20 @@ class PointMassModel:
                              af.limit_sets[limit_set].stab.max_rad),
             cl=spline_1d("CL", alpha, cl_y), cd=spline_1d("CD0", alpha, cd_y),
             cm=spline_1d("Cm", alpha, cm_y),
+            stab_force=spline_1d("stab_force", alpha, np.column_stack([both("CL"), both("CD")])),
             thrust_lbf=spline_2d("thrust_lbf", eng.alt_ft, eng.mach, eng.table_lbf),
             n_engines=int(eng.n_engines), atmosphere=SmoothAtmosphere(-2000.0, 20000.0, 250.0),
-            files=dict(af.files),
+            stabilator_trim_forces=bool(stabilator_trim_forces), files=dict(af.files),
         )
         fine = np.linspace(alpha[0], alpha[-1], 1041)     # 0.1 deg
         true = np.asarray(aero.coefficients(fine))          # what JSBSim interpolates
         spline = lambda f: np.asarray(f(fine[None])).reshape(-1, fine.size)[0]
         fit = {f"{name}_max_abs": float(np.max(np.abs(spline(f) - true[:, col[name]])))
                for name, f in (("CL", model.cl), ("CD0", model.cd), ("Cm", model.cm))}
+        stab_true = [true[:, col[f"{n}_dsl"]] + true[:, col[f"{n}_dsr"]] for n in ("CL", "CD")]
+        stab_fit = np.asarray(model.stab_force(fine[None]))
+        fit.update({f"{n}_ds_max_abs": float(np.max(np.abs(stab_fit[i] - stab_true[i])))
+                    for i, n in enumerate(("CL", "CD"))})
         fit["thrust_lbf_max_abs"] = linear_fit_error_2d(model.thrust_lbf, eng.alt_ft, eng.mach,
                                                         eng.table_lbf)
         fit.update({f"atmosphere_{k}": v for k, v in model.atmosphere.fit_error().items()})
@@ -118,21 +139,58 @@ class PointMassModel:
         return model
 
     # --- forces -------------------------------------------------------------------------------
-    def forces(self, x):
-        """Lift, drag, thrust components (N), dynamic pressure (Pa) and Mach of state ``x``."""
+    def _flow(self, x) -> dict:
+        """Dynamic pressure (Pa), Mach, q S (N), alpha (deg) and the thrust components (N, eq. 2)."""
         v, h, alpha = x[IX["v_mps"]], x[IX["h_m"]], x[IX["alpha_rad"]]
         d_pv, d_yv = x[IX["tv_pitch_rad"]], x[IX["tv_yaw_rad"]]
-        alpha_deg = alpha * (180.0 / np.pi)
         qbar = 0.5 * self.atmosphere.density(h) * v**2
         mach = v / self.atmosphere.speed_of_sound(h)
-        lift = qbar * self.wing_area_m2 * self.cl(alpha_deg)
-        drag = qbar * self.wing_area_m2 * self.cd(alpha_deg)
         thrust = self.n_engines * LBF_N * self.thrust_lbf(ca.vertcat(h / FT_M, mach))
-        t_x = thrust * ca.cos(d_pv) * ca.cos(d_yv)                        # eq. 2
-        t_y = thrust * ca.cos(d_pv) * ca.sin(d_yv)
-        t_z = thrust * ca.sin(d_pv)
-        return dict(lift=lift, drag=drag, thrust=thrust, t_x=t_x, t_y=t_y, t_z=t_z,
-                    qbar=qbar, mach=mach)
+        return dict(qbar=qbar, mach=mach, qs=qbar * self.wing_area_m2,
+                    alpha_deg=alpha * (180.0 / np.pi), thrust=thrust,
+                    t_x=thrust * ca.cos(d_pv) * ca.cos(d_yv),                 # eq. 2
+                    t_y=thrust * ca.cos(d_pv) * ca.sin(d_yv),
+                    t_z=thrust * ca.sin(d_pv))
+
+    def _lift_drag(self, flow: dict, stab_rad):
+        """Lift and drag (N) at symmetric stabilator ``stab_rad``; the stabilator's share only
+        with ``stabilator_trim_forces`` (else the paper's CL, CD0 alone)."""
+        cl, cd = self.cl(flow["alpha_deg"]), self.cd(flow["alpha_deg"])
+        if self.stabilator_trim_forces:
+            per_deg = self.stab_force(flow["alpha_deg"])
+            cl = cl + per_deg[0] * stab_rad * (180.0 / np.pi)
+            cd = cd + per_deg[1] * stab_rad * (180.0 / np.pi)
+        return flow["qs"] * cl, flow["qs"] * cd
+
+    def _moment(self, x, flow: dict, stab_rad):
+        """Pitching moment about the CG (N m, nose up +) at symmetric stabilator ``stab_rad``."""
+        alpha = x[IX["alpha_rad"]]
+        lift, drag = self._lift_drag(flow, stab_rad)
+        cm = self.cm(flow["alpha_deg"])
+        m_ref = flow["qs"] * self.chord_m * (cm[0] + cm[1] * stab_rad * 180.0 / np.pi)
+        f_xb = -drag * ca.cos(alpha) + lift * ca.sin(alpha)                # body axes, aero
+        f_zb = -drag * ca.sin(alpha) - lift * ca.cos(alpha)
+        r = self.aero_ref_from_cg_m
+        moment = m_ref + r[2] * f_xb - r[0] * f_zb
+        per_engine = 1.0 / len(self.nozzles_from_cg_m)
+        for rn in self.nozzles_from_cg_m:
+            moment = moment + per_engine * (rn[2] * flow["t_x"] - rn[0] * flow["t_z"])
+        return moment
+
+    def _trim(self, x, flow: dict):
+        """Root of the moment, linear in the stabilator (rad, unbounded)."""
+        m0 = self._moment(x, flow, 0.0)
+        m1 = self._moment(x, flow, np.pi / 180.0)
+        return -m0 / (m1 - m0) * (np.pi / 180.0)
+
+    def forces(self, x):
+        """Lift, drag, thrust components (N), dynamic pressure (Pa) and Mach of state ``x``; with
+        ``stabilator_trim_forces`` lift and drag include the trimming stabilator's."""
+        flow = self._flow(x)
+        stab_rad = self._trim(x, flow) if self.stabilator_trim_forces else 0.0
+        lift, drag = self._lift_drag(flow, stab_rad)
+        return dict(lift=lift, drag=drag, thrust=flow["thrust"], t_x=flow["t_x"],
+                    t_y=flow["t_y"], t_z=flow["t_z"], qbar=flow["qbar"], mach=flow["mach"])
 
     def path_rates(self, x):
         """(v', gamma', chi') of the corrected eq. set 1 at beta = 0 (see module docstring)."""
@@ -164,32 +222,19 @@ class PointMassModel:
 
     def pitch_moment_nm(self, x, stab_rad):
         """Pitching moment about the CG (N m, nose up +) at symmetric stabilator ``stab_rad``."""
-        f = self.forces(x)
-        alpha = x[IX["alpha_rad"]]
-        alpha_deg = alpha * (180.0 / np.pi)
-        cm = self.cm(alpha_deg)
-        m_ref = f["qbar"] * self.wing_area_m2 * self.chord_m * (cm[0] + cm[1] * stab_rad * 180.0 / np.pi)
-        f_xb = -f["drag"] * ca.cos(alpha) + f["lift"] * ca.sin(alpha)      # body axes, aero
-        f_zb = -f["drag"] * ca.sin(alpha) - f["lift"] * ca.cos(alpha)
-        r = self.aero_ref_from_cg_m
-        moment = m_ref + r[2] * f_xb - r[0] * f_zb
-        per_engine = 1.0 / len(self.nozzles_from_cg_m)
-        for rn in self.nozzles_from_cg_m:
-            moment = moment + per_engine * (rn[2] * f["t_x"] - rn[0] * f["t_z"])
-        return moment
+        return self._moment(x, self._flow(x), stab_rad)
 
     def trim_margins(self, x):
         """(M(stab_min), -M(stab_max)) / (m g c): both >= 0 iff a stabilator within its limits
         balances the pitching moment at the trajectory's alpha, speed and pitch vector."""
         ref = self.mass_kg * G0_MPS2 * self.chord_m
         lo, hi = self.stab_limits_rad
-        return ca.vertcat(self.pitch_moment_nm(x, lo) / ref, -self.pitch_moment_nm(x, hi) / ref)
+        flow = self._flow(x)
+        return ca.vertcat(self._moment(x, flow, lo) / ref, -self._moment(x, flow, hi) / ref)
 
     def trim_stab_rad(self, x):
         """Symmetric stabilator (rad) that zeroes the pitching moment (unbounded)."""
-        m0 = self.pitch_moment_nm(x, 0.0)
-        m1 = self.pitch_moment_nm(x, np.pi / 180.0)
-        return -m0 / (m1 - m0) * (np.pi / 180.0)
+        return self._trim(x, self._flow(x))
 
     def body_rates(self, x, u):
         """Body rates (p, q, r) in rad/s implied by the trajectory at beta = 0: wind-frame rates

@@ -16,6 +16,18 @@ level (gamma = 0, mu = 0), altitude never below the start, end speed at least
 ``min_end_speed_mps``, alpha at most 70 deg; its rate penalty weight is 0.01, so the cost is
 the final time to within a fraction of a percent.
 
+Two switches choose how the point mass is forced, each with a per-problem default:
+``vector_force`` (paper: true) makes the thrust vector angles controls that turn the thrust
+(eq. 2); false holds them at 0 (thrust along body x), as the dynamic-inversion controller's
+allocator uses the nozzles for moment only. ``stabilator_trim_forces`` (paper: false) adds the
+lift and drag of the symmetric stabilator that trims the pitching moment to the point-mass forces
+(``PointMassModel``); it needs the pitch-trim constraint, which keeps that stabilator within its
+limits. The min-time problem defaults to the flyable formulation (vector_force false,
+stabilator_trim_forces true): flown in JSBSim with ideal actuators it reverses the heading by
+-181.0 deg where the paper's formulation gives -162.7 deg, at 1.24 s more manoeuvre time. The
+paper problem keeps the paper's: with the stage-1 target (30 m/s at gamma 60 deg) the trimmed
+formulation leaves the stabilator no authority.
+
 Both: vector angle limits (eq. 3) and rates (eq. 4) from the aircraft's limit set, -2 <= n_z <= 4.3
 (eq. 5), |alpha'| and |mu'| bounded (defaults 30 deg/s: the DI outer loop must follow them), the
 flight starts in level equilibrium (gamma' = 0, mu = 0, vectors neutral), h >= h0 (h0 is the ground
@@ -58,6 +70,8 @@ class HerbstConfig:
     min_end_speed_mps: float = 50.0                           # min-time only
     n_intervals: int = 20                                     # per stage
     trim_constraint: bool | None = None                       # None: problem's default
+    vector_force: bool = True                                 # min-time default: False
+    stabilator_trim_forces: bool = False                      # min-time default: True
     rate_weight: float = 1.0
     max_iterations: int = 3000                                # IPOPT iteration limit
 
@@ -67,7 +81,8 @@ class HerbstConfig:
             raise InputError(f"problem {problem!r}: unknown, expected one of {', '.join(PROBLEMS)}")
         base = cls(problem=problem)
         if problem == "min-time":
-            base = replace(base, alpha_bounds_deg=(-14.0, 70.0), n_intervals=40, rate_weight=0.01)
+            base = replace(base, alpha_bounds_deg=(-14.0, 70.0), n_intervals=40, rate_weight=0.01,
+                           vector_force=False, stabilator_trim_forces=True)
         return replace(base, **overrides)
 
     @property
@@ -103,6 +118,16 @@ class HerbstConfig:
         for key in ("stage1_target", "stage2_target"):
             if not getattr(self, key)[0] > 0.0:
                 bad(key, f"= {getattr(self, key)}: speed must be positive")
+        for key in ("vector_force", "stabilator_trim_forces"):
+            if not isinstance(getattr(self, key), bool):
+                bad(key, f"= {getattr(self, key)!r}: expected true or false")
+        if self.stabilator_trim_forces and not self.use_trim_constraint:
+            bad("stabilator_trim_forces", "needs the pitch-trim constraint (trim_constraint), "
+                "which keeps the trimming stabilator within its limits")
+
+    def model(self, af) -> PointMassModel:
+        """The point-mass model of this problem from an ``aircraft.model.Airframe``."""
+        return PointMassModel.from_airframe(af, self.limit_set, self.stabilator_trim_forces)
 
 
 def state_bounds(cfg: HerbstConfig, limits) -> tuple[np.ndarray, np.ndarray]:
@@ -116,10 +141,17 @@ def state_bounds(cfg: HerbstConfig, limits) -> tuple[np.ndarray, np.ndarray]:
     return np.array(lb), np.array(ub)
 
 
+def rate_limits(cfg: HerbstConfig, limits) -> list[float]:
+    """Largest |rate| of each of ``CONTROLS`` (rad/s): alpha, mu bounds and eq. 4."""
+    return [cfg.alpha_rate_max_dps * DEG, cfg.mu_rate_max_dps * DEG, limits.tv_pitch.rate_rps,
+            limits.tv_yaw.rate_rps]
+
+
 def _bounds(cfg: HerbstConfig, model: PointMassModel, limits) -> dict:
-    tvp, tvy = limits.tv_pitch, limits.tv_yaw
     state_lb, state_ub = state_bounds(cfg, limits)
-    rate_max = [cfg.alpha_rate_max_dps * DEG, cfg.mu_rate_max_dps * DEG, tvp.rate_rps, tvy.rate_rps]
+    # without vector_force the vector rates are 0: the angles stay at their neutral start
+    on = [1.0, 1.0] + [1.0 if cfg.vector_force else 0.0] * 2
+    rate_max = [r * k for r, k in zip(rate_limits(cfg, limits), on)]
     path_lb, path_ub = [cfg.nz_bounds_g[0]], [cfg.nz_bounds_g[1]]
     if cfg.use_trim_constraint:
         path_lb += [0.0, 0.0]
@@ -216,9 +248,11 @@ STATE_SCALE = [100.0, 1.0, 1.0, 1000.0, 1000.0, 1000.0, 1.0, 1.0, 0.3, 0.3]
 def build(cfg: HerbstConfig, model: PointMassModel, limits) -> col.Problem:
     """The collocation problem of ``cfg`` (``limits``: the aircraft's ``Limits`` set)."""
     cfg.validate()
+    if model.stabilator_trim_forces != cfg.stabilator_trim_forces:
+        raise ValueError("model and config disagree on stabilator_trim_forces (use cfg.model)")
     b = _bounds(cfg, model, limits)
     x0 = initial_state(cfg, model)
-    control_scale = [abs(v) for v in b["control_ub"]]
+    control_scale = rate_limits(cfg, limits)
     path = _path(cfg, model)
     rate_cost = lambda x, u: cfg.rate_weight * ca.sumsqr(u / ca.DM(control_scale))
     (v1, g1), (v2, c2) = cfg.stage1_target, cfg.stage2_target

@@ -1,8 +1,10 @@
 """Solve a Herbst problem and turn the solution into the reference table and its record.
 
-``solve_collocation(cfg, af)`` runs the collocation problem of ``herbst_problems``; the checks
-(``constraint_report``) evaluate eq. 3-5, the alpha/mu rate bounds and the pitch-trim condition on
-the dense output table, independent of how the solution was found.
+``solve_collocation(cfg, af)`` runs the collocation problem of ``herbst_problems`` on the model of
+its formulation (``HerbstConfig.model``: with or without the stabilator trim forces), and
+re-simulates it with that same model; the checks (``constraint_report``) evaluate eq. 3-5, the
+alpha/mu rate bounds, the held vector angles and the pitch-trim condition on the dense output
+table, independent of how the solution was found.
 """
 
 from __future__ import annotations
@@ -116,8 +118,12 @@ def constraint_report(cfg: hp.HerbstConfig, model: PointMassModel, limits,
         "mu_rate_rps": over(u[:, 1], -cfg.mu_rate_max_dps * DEG, cfg.mu_rate_max_dps * DEG),
         "alpha_rad": over(x[:, IX["alpha_rad"]], *(a * DEG for a in cfg.alpha_bounds_deg)),
         "max_finite_difference_rates_rps": np.max(np.abs(rates), axis=0).round(4).tolist(),
+        # vector_force false holds both vector angles at 0: their largest |angle|
+        "vector_held_at_zero_rad": None if cfg.vector_force else float(np.max(np.abs(
+            x[:, [IX["tv_pitch_rad"], IX["tv_yaw_rad"]]]))),
         "pitch_trim": {
             "constrained": cfg.use_trim_constraint,
+            "stabilator_trim_forces": cfg.stabilator_trim_forces,
             "stab_limits_deg": [round(np.degrees(lo), 3), round(np.degrees(hi), 3)],
             "stab_trim_deg_range": [round(float(np.degrees(stab.min())), 3),
                                     round(float(np.degrees(stab.max())), 3)],
@@ -146,7 +152,7 @@ def stage_end_states(x_ends: list[np.ndarray], u_ends: list[np.ndarray],
 def solve_collocation(cfg: hp.HerbstConfig, af, dt_s: float = 0.05):
     """Solve ``cfg`` by collocation. Returns (table, meta, solution); raises SolverFailure."""
     start = time.perf_counter()
-    model = PointMassModel.from_airframe(af, cfg.limit_set)
+    model = cfg.model(af)
     limits = af.limit_sets[cfg.limit_set]
     problem = hp.build(cfg, model, limits)
     sol = col.solve(problem)

@@ -257,6 +257,9 @@ def solve_steepest_descent(cfg: hp.HerbstConfig, af, dt_s: float = 0.05,
 
     if cfg.problem != "paper":
         raise SolverFailure("unsupported", "steepest descent solves the paper problem only")
+    if not cfg.vector_force or cfg.stabilator_trim_forces:
+        raise SolverFailure("unsupported", "steepest descent solves the paper's formulation only "
+                            "(vector_force true, stabilator_trim_forces false)")
     model = PointMassModel.from_airframe(af, cfg.limit_set)
     limits = af.limit_sets[cfg.limit_set]
     results, wall = solve_paper(cfg, model, limits, settings)
