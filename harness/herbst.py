@@ -63,9 +63,13 @@ NOTES = (
     "From α 20° to 60° a degree of differential stabilator rolls 2 to 4 times as hard as a degree of aileron, so "
     "the limit takes most of the roll authority there. `[controller] aileron_limit = \"surface\"` binds the aileron surface "
     "alone instead. The unconstrained case has no limit on it.",
-    "- The DI controller tracks α, β and μ; speed and path follow from the forces. The references use the "
-    "pitch vector as a force (down to −25°), which the flown aircraft needs for pitching moment, so the path "
-    "and the heading reached differ from the reference's.",
+    "- The DI controller tracks α, β and μ; speed and path follow from the forces. The paper-problem "
+    "reference uses the thrust vector as a force (pitch vector down to −25°, yaw vector to −20°), as the "
+    "paper's formulation does, and its point-mass model has no stabilator lift: the flown aircraft uses the "
+    "nozzles for moment and trims with the stabilator, so it turns less (about two thirds of the shortfall "
+    "from the nozzles, one third from the stabilator's lift and drag). The minimum-time reference is "
+    "optimised without vector force and with the trimming stabilator's lift and drag (`vector_force = "
+    "false`, `stabilator_trim_forces = true` in its sidecar), and is flown to its heading.",
     "- 'ideal-actuators' removes the rate limits and the lag of every effector (the paper's model has no "
     "actuator dynamics); the allocation then switches between limits from step to step (bang-bang), "
     "visible in the effector figures.",
@@ -151,14 +155,13 @@ def claims(rows: dict[str, dict]) -> list[str]:
     if fast:
         ok, text = tracked(fast)
         out.append(f"Minimum-time Herbst (WLS, roll vectoring): |β| ≤ 1° and n_z within eq. 5: {verdict(ok)} ({text}).")
-    flown = [(case, row) for case, row in rows.items() if row.get("heading_change_deg") is not None]
-    if flown:
-        turned = all(row.get("status") == "completed" and row.get("heading_change_ref_deg") is not None
-                     and abs(row["heading_change_deg"] - row["heading_change_ref_deg"]) <= HEADING_TOLERANCE_DEG
-                     for _, row in flown)
-        out.append(f"The flown manoeuvres reverse the heading as their references do (within "
-                   f"{HEADING_TOLERANCE_DEG:.0f}°; the controller tracks α, β, μ, not the path): {verdict(turned)} ("
-                   + "; ".join(f"{case} {reversal(row)}" for case, row in flown) + ").")
+    for case, row in rows.items():
+        if row.get("heading_change_deg") is None or row.get("heading_change_ref_deg") is None:
+            continue
+        turned = (row.get("status") == "completed"
+                  and abs(row["heading_change_deg"] - row["heading_change_ref_deg"]) <= HEADING_TOLERANCE_DEG)
+        out.append(f"{case} reverses the heading as its reference does (within {HEADING_TOLERANCE_DEG:.0f}°; the "
+                   f"controller tracks α, β, μ, not the path): {verdict(turned)} ({reversal(row)}).")
     return out
 
 

@@ -62,7 +62,7 @@ def test_harv_herbst_runs_the_study_and_writes_the_summary(tmp_path):
     assert set(summary["status"]) <= {"completed", "departed", "failed"}
     text = (out / "summary.md").read_text()
     verdicts = sum(text.count(v) for v in (": HOLDS", ": DOES NOT HOLD", ": CANNOT BE JUDGED"))
-    assert verdicts == 5 * len(VARIANTS)  # every claim stated for every variant, held or not
+    assert verdicts == 8 * len(VARIANTS)  # four tracking claims and a heading claim per case, each variant
     assert "| variant | case |" in text and "## The paper's claims" in text and "| variant | case |" in result.stdout
     for name in ("paper-collocation", "min-time-collocation"):  # references computed afresh
         assert (out / "spec" / "optimise" / f"{name}.csv").is_file() and (out / "spec" / "optimise" / f"{name}.json").is_file()
