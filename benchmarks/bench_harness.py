@@ -5,13 +5,14 @@
     .venv/bin/python benchmarks/bench_harness.py --dask-memory 100 1000
 
 Prints steps per second of (1) bare ``FGFDMExec.run()``, (2) the harness loop with the open-loop
-controller and logging into the preallocated array, (3) the same plus writing ``log.csv``, and the
-ratios harness/bare (goal >= 0.5), and (4) the harness with the DI controller (``controllers.ndi``)
-tracking the paper's reference for 10 s. Best of ``--repeat`` runs each.
+controller and logging into the preallocated array (goal: ratio harness/bare >= 0.5), (3) the same
+plus writing ``log.csv``, and (4) the harness with the DI controller (``controllers.ndi``) tracking
+the paper's reference for 10 s. Best of ``--repeat`` runs each, (1)-(3) interleaved.
 ``--batch N``: throughput of ``harv batch`` (local executor, N runs of 2 s) on 1 and on 2 processes
 (goal >= 1.8x). ``--memory N...``: peak RSS of the batch process and of the largest run process
-after batches of N runs of 1 s (memory should not grow with N); ``--dask-memory N...`` the same
-for one long-lived Dask worker that flies run after run.
+after batches of N runs of 1 s (memory should not grow with N); ``--dask-memory N...`` peak and
+current RSS of one long-lived Dask worker (``harness.batch.local_cluster``) after ``harv batch
+--executor dask`` has flown N runs on it in all (the goal: flat from 100 to 1000 runs).
 """
 
 from __future__ import annotations
@@ -77,17 +78,18 @@ type = "open-loop"
 """
 
 
-def batch(n_runs: int, jobs: int, duration_s: float) -> float:
-    """Runs per second of a local batch of ``n_runs`` identical runs (differing only in seed)."""
+def batch(n_runs: int, jobs: int, duration_s: float, first_seed: int = 0, **executor) -> float:
+    """Runs per second of a batch (``harv batch``, local executor unless ``executor`` says otherwise)
+    of ``n_runs`` identical runs, differing only in seed."""
     from harness.batch import run_batch
     with tempfile.TemporaryDirectory() as tmp:
         folder = Path(tmp)
         (folder / "level.toml").write_text(SCENARIO.format(duration_s=duration_s))
         (folder / "spec.toml").write_text(f'scenarios = ["level.toml"]\n[sweep]\n'
-                                          f'simulation.seed = {list(range(n_runs))}\n')
+                                          f'simulation.seed = {list(range(first_seed, first_seed + n_runs))}\n')
         t0 = time.perf_counter()
         with contextlib.redirect_stdout(io.StringIO()):
-            assert run_batch(folder / "spec.toml", folder / "out", jobs=jobs) == 0
+            assert run_batch(folder / "spec.toml", folder / "out", jobs=jobs, **executor) == 0
         return n_runs / (time.perf_counter() - t0)
 
 
@@ -109,30 +111,25 @@ def harness_ndi(seconds: float) -> float:
     return log.jsbsim_steps / (time.perf_counter() - t0)
 
 
-def _worker_peak_rss_mib() -> float:
-    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+def _worker_rss_mib() -> tuple[float, float]:
+    """(peak, current) RSS of this process, MiB."""
+    import psutil   # a dependency of distributed
+    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024, psutil.Process().memory_info().rss / 2**20
 
 
 def dask_memory(counts: list[int]) -> None:
-    """Peak RSS of one long-lived Dask worker after ``counts`` runs of 1 s (``harness.batch.execute``)."""
-    import logging
+    """RSS of one long-lived Dask worker (``harness.batch.local_cluster``) after ``harv batch`` has
+    flown ``counts`` runs of 1 s on it in all (one batch per count, each adding the difference)."""
+    from distributed import Client
 
-    from distributed import Client, LocalCluster
-
-    from harness.batch import execute
-    with tempfile.TemporaryDirectory() as tmp, \
-            LocalCluster(n_workers=1, threads_per_worker=1, processes=True, dashboard_address=None,
-                         silence_logs=logging.ERROR) as cluster, Client(cluster) as client:
-        (Path(tmp) / "level.toml").write_text(SCENARIO.format(duration_s=1.0))
+    from harness.batch import local_cluster
+    with local_cluster(1) as cluster, Client(cluster) as client:
         done = 0
         for n in counts:
-            futures = [client.submit(execute, {"id": f"{i:05d}", "scenario": str(Path(tmp) / "level.toml"),
-                                               "overrides": {}, "override_base": tmp}, str(Path(tmp) / "out"),
-                                     pure=False) for i in range(done, n)]
-            client.gather(futures)
+            rate = batch(n - done, 1, 1.0, first_seed=done, executor="dask", scheduler=cluster.scheduler_address)
             done = n
-            rss = list(client.run(_worker_peak_rss_mib).values())[0]
-            print(f"dask worker after {n:5d} runs: peak RSS {rss:.1f} MiB")
+            peak, now = list(client.run(_worker_rss_mib).values())[0]
+            print(f"dask worker after {n:5d} runs ({rate:.1f} runs/s): peak RSS {peak:.1f} MiB, now {now:.1f} MiB")
 
 
 def main() -> None:
@@ -160,13 +157,18 @@ def main() -> None:
                   f"largest run process {child:.0f} MiB")
         return
     n = int(args.seconds * RATE_HZ)
-    b = max(bare(n) for _ in range(args.repeat))
-    h = max(harness(args.seconds, False) for _ in range(args.repeat))
-    hw = max(harness(args.seconds, True) for _ in range(args.repeat))
+    # interleaved, so that a slow spell of the (shared) machine hits all three alike
+    runs = [(bare(n), harness(args.seconds, False), harness(args.seconds, True)) for _ in range(args.repeat)]
+    b, h, hw = (max(x) for x in zip(*runs))
+
+    def spread(i: int) -> str:
+        ratios = [r[i] / r[0] for r in runs]
+        return f"(each repeat {min(ratios):.2f}-{max(ratios):.2f})"
+
     print(f"{n} steps of f18harv at {RATE_HZ:g} Hz, best of {args.repeat}")
     print(f"bare JSBSim                 {b:10.0f} steps/s")
-    print(f"harness, open loop + log    {h:10.0f} steps/s   ratio {h / b:.2f}")
-    print(f"  ... and writing log.csv   {hw:10.0f} steps/s   ratio {hw / b:.2f}   (goal >= 0.5)")
+    print(f"harness, open loop + log    {h:10.0f} steps/s   ratio {h / b:.2f}   {spread(1)}   goal >= 0.5")
+    print(f"  ... and writing log.csv   {hw:10.0f} steps/s   ratio {hw / b:.2f}   {spread(2)}   (formats every value, %.9g)")
     d = max(harness_ndi(min(args.seconds, 10.0)) for _ in range(args.repeat))
     print(f"harness, DI controller + log{d:10.0f} steps/s   ratio {d / b:.2f}   (10 s of the Herbst reference)")
 

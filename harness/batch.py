@@ -14,7 +14,8 @@ per finished run, rewritten as runs finish. Executors: ``local`` (one forked pro
 most ``jobs`` at a time) or ``dask`` (a LocalCluster, or an existing scheduler whose workers share
 this file system). A run that crashes is "failed" with its error; a worker that dies marks its
 run "failed"; Ctrl-C stops, keeping finished runs; ``--resume`` runs what is not finished (runs
-without a meta.json, or "failed").
+without a meta.json, or "failed"). The LocalCluster's workers run with ``DASK_CONFIG``; an existing
+cluster's workers keep their own configuration (set the same keys there for flat memory).
 """
 
 from __future__ import annotations
@@ -45,6 +46,18 @@ SPEC_KEYS = ("scenarios", "sweep", "overrides")
 BATCH_FILE = "batch.json"
 SUMMARY_FILE = "summary.csv"
 FINISHED = ("completed", "departed")
+
+# Dask settings of the LocalCluster harv batch starts (keys of distributed.yaml). A dead worker fails
+# its run instead of the run being retried elsewhere. Dask's own bookkeeping is bounded so that a
+# worker's memory stays flat over a long batch (benchmarks/bench_harness.py --dask-memory): the
+# statistical profiler keeps a tree of sampled stacks per second for 1000 s, and the developers'
+# logs (worker transitions, stimuli, messages sent; scheduler transitions, events) 1000 entries each,
+# which a batch fills over its first few hundred runs.
+DASK_CONFIG = {
+    "distributed.scheduler.allowed-failures": 0,
+    "distributed.worker.profile.enabled": False,
+    "distributed.admin.low-level-log-length": 100,
+}
 
 
 def _flatten(table: dict, where: str, prefix: str = "") -> dict:
@@ -181,26 +194,30 @@ def _run_local(todo: list[dict], out_dir: Path, jobs: int, finished) -> None:
             proc.join()
 
 
-def _run_dask(todo: list[dict], out_dir: Path, jobs: int, scheduler: str | None, finished) -> None:
+def local_cluster(n_workers: int):
+    """A Dask LocalCluster of ``n_workers`` single-threaded worker processes, with ``DASK_CONFIG``."""
     import logging
 
     import dask
-    from distributed import Client, LocalCluster, as_completed
+    from distributed import LocalCluster
+
+    with dask.config.set(DASK_CONFIG):    # the scheduler and the workers' nannies take it at start
+        return LocalCluster(n_workers=n_workers, threads_per_worker=1, processes=True,
+                            dashboard_address=None, silence_logs=logging.ERROR)
+
+
+def _run_dask(todo: list[dict], out_dir: Path, jobs: int, scheduler: str | None, finished) -> None:
+    from distributed import Client, as_completed
     from distributed.scheduler import KilledWorker
 
-    if scheduler:
-        client, cluster = Client(scheduler), None
-    else:
-        with dask.config.set({"distributed.scheduler.allowed-failures": 0}):  # a dead worker fails its run
-            cluster = LocalCluster(n_workers=jobs, threads_per_worker=1, processes=True,
-                                   dashboard_address=None, silence_logs=logging.ERROR)
-        client = Client(cluster)
+    cluster = None if scheduler else local_cluster(jobs)
+    client = Client(scheduler or cluster)
     try:
         batch_key = uuid.uuid4().hex[:12]
         futures = {client.submit(execute, run, str(out_dir), key=f"harv-{run['id']}-{batch_key}",
                                  pure=False, retries=0): run for run in todo}
         for future in as_completed(futures):
-            run = futures[future]
+            run = futures.pop(future)       # dropped once read: Dask then frees the run's result
             try:
                 finished(future.result())
             except KilledWorker as err:
