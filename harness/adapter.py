@@ -11,7 +11,6 @@ import contextlib
 import difflib
 import functools
 import math
-import operator
 import os
 import sys
 import dataclasses
@@ -90,7 +89,7 @@ class Sample(NamedTuple):
     tv_roll_rad: float     # differential nozzle pitch
     thrust_lbf: float      # both engines
     on_ground: bool        # a landing-gear contact touches the ground
-    state_values: tuple[float, ...] = ()   # the state's fields in STATE_FIELDS order (what the log stores)
+    logged: tuple[float, ...] = ()   # what the log keeps of this read, in LOGGED_FIELDS order
 
 
 @dataclass(frozen=True)
@@ -189,8 +188,8 @@ class JSBSimAdapter:
         missing = [p for p in _STATE_PROPS + _COMMAND_PROPS + ("fcs/limit-set",) if not pm.hasNode(p)]
         if missing:
             raise RuntimeError(f"aircraft {name!r} lacks JSBSim properties: {', '.join(missing)}")
-        self._getters = tuple(pm.get_node(p, False).get_double_value for p in _STATE_PROPS)
-        self._setters = tuple(pm.get_node(p, False).set_double_value for p in _COMMAND_PROPS)
+        self._state_nodes = tuple(pm.get_node(p, False) for p in _STATE_PROPS)
+        self._command_nodes = tuple(pm.get_node(p, False) for p in _COMMAND_PROPS)
         self._limit_set = LIMIT_SET_INDEX[limit_set]
         self.fdm["fcs/limit-set"] = self._limit_set
         self._properties = dict(properties or {})
@@ -307,24 +306,25 @@ class JSBSimAdapter:
         """The current state as the controller and the log see it."""
         (t, vt_fps, alpha, beta, p, q, r, lat, lon, h_m, phi, theta, psi, qbar_psf, mach,
          thr_l, thr_r, mass_slug, dsl, dsr, da, dr, tvl, tvr, tvy, fz_aero, fz_prop, h_agl_ft,
-         de, dsd, tvp, tvroll, wow) = map(operator.call, self._getters)
+         de, dsd, tvp, tvroll, wow) = map(_get_double, self._state_nodes)
         mu, gamma, chi = kin.wind_angles(phi, theta, psi, alpha, beta)
         x_m = (lat - self._lat0_rad) * self._north_m_per_rad     # flat Earth, see kin.local_radii_m
         y_m = (lon - self._lon0_rad) * self._east_m_per_rad
         mass_kg = mass_slug * SLUG_KG
-        values = (t, vt_fps * FT_M, alpha, beta, mu, gamma, chi, p, q, r, x_m, y_m, h_m,
-                  phi, theta, psi, qbar_psf * PSF_PA, mach, thr_l * LBF_N, thr_r * LBF_N, mass_kg,
-                  dsl, dsr, da, dr, tvl, tvr, tvy)
         nz = kin.load_factor_nz(fz_aero * LBF_N, fz_prop * LBF_N, mass_kg)
-        return _new_sample((_new_state(values), nz, h_agl_ft * FT_M, de, dsd, tvp, tvroll, thr_l + thr_r,
-                            wow != 0.0, values))
+        thrust_lbf = thr_l + thr_r
+        logged = (t, vt_fps * FT_M, alpha, beta, mu, gamma, chi, p, q, r, x_m, y_m, h_m,
+                  phi, theta, psi, qbar_psf * PSF_PA, mach, thr_l * LBF_N, thr_r * LBF_N, mass_kg,
+                  dsl, dsr, da, dr, tvl, tvr, tvy, nz, de, dsd, tvp, tvroll, thrust_lbf)
+        return _new_sample((_new_state(logged), nz, h_agl_ft * FT_M, de, dsd, tvp, tvroll, thrust_lbf,
+                            wow != 0.0, logged))
 
     def write(self, cmd: EffectorCommands) -> None:
         """Send effector commands (rad) and throttle (both engines) to the flight control system."""
-        for setter, value in zip(self._setters, (cmd.stab_left_rad, cmd.stab_right_rad, cmd.aileron_rad,
-                                                 cmd.rudder_rad, cmd.tv_pitch_rad, cmd.tv_yaw_rad,
-                                                 cmd.tv_roll_rad, cmd.throttle, cmd.throttle)):
-            setter(value)
+        for node, value in zip(self._command_nodes, (cmd.stab_left_rad, cmd.stab_right_rad, cmd.aileron_rad,
+                                                     cmd.rudder_rad, cmd.tv_pitch_rad, cmd.tv_yaw_rad,
+                                                     cmd.tv_roll_rad, cmd.throttle, cmd.throttle)):
+            _set_double(node, value)
 
     def step(self, n: int = 1) -> None:
         """Advance JSBSim n fixed steps."""
@@ -334,12 +334,20 @@ class JSBSimAdapter:
 
 
 STATE_FIELDS = tuple(f.name for f in dataclasses.fields(FlightState))
+# Sample.logged: the state's fields, then the Sample's quantities the log keeps.
+LOGGED_FIELDS = (*STATE_FIELDS, "nz_g", "elevator_rad", "stab_diff_rad", "tv_pitch_rad", "tv_roll_rad", "thrust_lbf")
+
+# Property node methods called unbound, ``map(_get_double, nodes)``: a third cheaper than calling
+# each node's bound method.
+_get_double = jsbsim.FGPropertyNode.get_double_value
+_set_double = jsbsim.FGPropertyNode.set_double_value
 
 
 def _new_state(values: tuple[float, ...]) -> FlightState:
-    """FlightState from all its field values in declaration order. Filling ``__dict__`` directly
-    gives the same object as ``FlightState(*values)`` in a third of the time (the frozen
-    dataclass's ``__init__`` costs a third of a JSBSim step); tests check the equality."""
+    """FlightState from its field values in declaration order (the first ``len(STATE_FIELDS)`` of
+    ``values``). Filling ``__dict__`` directly gives the same object as ``FlightState(*values)`` in
+    a third of the time (the frozen dataclass's ``__init__`` costs a third of a JSBSim step); tests
+    check the equality."""
     state = object.__new__(FlightState)
     state.__dict__.update(zip(STATE_FIELDS, values))
     return state

@@ -18,13 +18,12 @@ from typing import Protocol
 import numpy as np
 
 from controllers.types import Controller, EffectorCommands
-from harness.adapter import STATE_FIELDS, JSBSimAdapter, Sample
+from harness.adapter import LOGGED_FIELDS, JSBSimAdapter, Sample
 
 R2D = 180.0 / math.pi
 
 # A stored row: what _row() packs, in this order.
-STORED = (*STATE_FIELDS, "nz_g", "elevator_rad", "stab_diff_rad", "tv_pitch_rad", "tv_roll_rad", "thrust_lbf",
-          "alpha_ref_rad", "beta_ref_rad", "mu_ref_rad", "throttle_cmd")
+STORED = (*LOGGED_FIELDS, "alpha_ref_rad", "beta_ref_rad", "mu_ref_rad", "throttle_cmd")
 
 # (column, stored quantity, factor from the stored unit to the logged one), in column order.
 _LOGGED: tuple[tuple[str, str, float], ...] = (
@@ -109,9 +108,8 @@ def departure_reason(sample: Sample, limits: DepartureLimits) -> str | None:
 
 
 def _row(smp: Sample, ref: tuple[float, float, float], cmd: EffectorCommands) -> tuple[float, ...]:
-    """The stored row (``STORED``)."""
-    return (*smp.state_values, smp.nz_g, smp.elevator_rad, smp.stab_diff_rad, smp.tv_pitch_rad,
-            smp.tv_roll_rad, smp.thrust_lbf, *ref, cmd.throttle)
+    """The stored row (``STORED``); the loop packs the same values straight into the log."""
+    return (*smp.logged, *ref, cmd.throttle)
 
 
 def fly(adapter: JSBSimAdapter, controller: Controller, reference: Reference | None,
@@ -152,7 +150,7 @@ def fly(adapter: JSBSimAdapter, controller: Controller, reference: Reference | N
             adapter.write(cmd)
             written = cmd
         offset = tick * row_bytes
-        pack_base(buffer, offset, *_row(smp, ref, cmd))
+        pack_base(buffer, offset, *smp.logged, *ref, cmd.throttle)     # _row(smp, ref, cmd), without a call
         if extras_keys:
             try:                        # the usual case: the same keys every step
                 pack_extras(buffer, offset + n_base * 8, *map(cmd.extras.__getitem__, extras_keys))

@@ -7,7 +7,7 @@ import pytest
 
 import aircraft
 from controllers.types import EffectorCommands, FlightState
-from harness.adapter import FT_M, InitialCondition, JSBSimAdapter
+from harness.adapter import FT_M, LOGGED_FIELDS, STATE_FIELDS, InitialCondition, JSBSimAdapter
 
 
 @pytest.fixture(scope="module")
@@ -42,6 +42,17 @@ def test_state_is_the_dataclass_built_normally(adapter):
     assert type(s) is FlightState
     assert s == FlightState(**{f.name: getattr(s, f.name) for f in dataclasses.fields(FlightState)})
     assert s.mass_kg == pytest.approx(adapter.fdm["inertia/mass-slugs"] * 14.593902937)
+
+
+def test_logged_values_are_the_state_and_sample_quantities_they_name(adapter):
+    """The log stores ``Sample.logged`` by position: each value is the field LOGGED_FIELDS names."""
+    adapter.set_initial(InitialCondition(v_mps=120.0, h_m=3000.0, alpha_rad=0.2, beta_rad=0.05, p_rps=0.1))
+    adapter.write(EffectorCommands(stab_left_rad=0.05, stab_right_rad=-0.03, tv_pitch_rad=0.1, tv_roll_rad=0.02))
+    adapter.step(30)
+    smp = adapter.read()
+    assert len(smp.logged) == len(LOGGED_FIELDS)
+    for name, value in zip(LOGGED_FIELDS, smp.logged):
+        assert value == getattr(smp.state if name in STATE_FIELDS else smp, name), name
 
 
 def test_position_is_north_east_of_the_start(adapter):
