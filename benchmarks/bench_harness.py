@@ -7,7 +7,8 @@
 Prints steps per second of (1) bare ``FGFDMExec.run()``, (2) the harness loop with the open-loop
 controller and logging into the preallocated array (goal: ratio harness/bare >= 0.5), (3) the same
 plus writing ``log.csv``, and (4) the harness with the DI controller (``controllers.ndi``) tracking
-the paper's reference for 10 s. Best of ``--repeat`` runs each, (1)-(3) interleaved.
+the paper's reference for 10 s. Best of ``--repeat`` runs each, (1)-(3) interleaved; timed in CPU
+time of this process, so that time the shared machine gives to other processes does not count.
 ``--batch N``: throughput of ``harv batch`` (local executor, N runs of 2 s) on 1 and on 2 processes
 (goal >= 1.8x). ``--memory N...``: peak RSS of the batch process and of the largest run process
 after batches of N runs of 1 s (memory should not grow with N); ``--dask-memory N...`` peak and
@@ -45,10 +46,10 @@ def _trimmed() -> JSBSimAdapter:
 def bare(n_steps: int) -> float:
     adapter = _trimmed()
     run = adapter.fdm.run
-    t0 = time.perf_counter()
+    t0 = time.process_time()
     for _ in range(n_steps):
         run()
-    return n_steps / (time.perf_counter() - t0)
+    return n_steps / (time.process_time() - t0)
 
 
 def harness(seconds: float, write: bool) -> float:
@@ -56,12 +57,12 @@ def harness(seconds: float, write: bool) -> float:
     lo, hi = load_airframe().aero.alpha_range_deg
     limits = DepartureLimits(lo / 57.29577951308232, hi / 57.29577951308232, 0.5236, 15.0)
     controller = OpenLoopController(OpenLoopParams({}), adapter.throttle)
-    t0 = time.perf_counter()
+    t0 = time.process_time()
     log = fly(adapter, controller, None, LoopConfig(seconds, 1, limits))
     if write:
         with tempfile.TemporaryDirectory() as tmp:
             runlog.write_log(Path(tmp), log.columns, log.table())
-    elapsed = time.perf_counter() - t0
+    elapsed = time.process_time() - t0
     assert log.status == "completed", log.reason
     return log.jsbsim_steps / elapsed
 
@@ -106,9 +107,9 @@ def harness_ndi(seconds: float) -> float:
     airframe = load_airframe()
     lo, hi = airframe.aero.alpha_range_deg
     limits = DepartureLimits(lo / 57.29577951308232, hi / 57.29577951308232, 0.5236, 15.0)
-    t0 = time.perf_counter()
+    t0 = time.process_time()
     log = fly(adapter, NDIController(params, airframe, reference), reference, LoopConfig(seconds, 1, limits))
-    return log.jsbsim_steps / (time.perf_counter() - t0)
+    return log.jsbsim_steps / (time.process_time() - t0)
 
 
 def _worker_rss_mib() -> tuple[float, float]:
