@@ -113,7 +113,7 @@ def harness_ndi(seconds: float) -> float:
 
 
 def _worker_rss_mib() -> tuple[float, float]:
-    """(peak, current) RSS of this process, MiB."""
+    """(peak, current) RSS of the calling process, MiB."""
     import psutil   # a dependency of distributed
     return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024, psutil.Process().memory_info().rss / 2**20
 
@@ -130,7 +130,9 @@ def dask_memory(counts: list[int]) -> None:
             rate = batch(n - done, 1, 1.0, first_seed=done, executor="dask", scheduler=cluster.scheduler_address)
             done = n
             peak, now = list(client.run(_worker_rss_mib).values())[0]
-            print(f"dask worker after {n:5d} runs ({rate:.1f} runs/s): peak RSS {peak:.1f} MiB, now {now:.1f} MiB")
+            own, _ = _worker_rss_mib()
+            print(f"dask worker after {n:5d} runs ({rate:.1f} runs/s): peak RSS {peak:.1f} MiB, now {now:.1f} MiB; "
+                  f"batch process (client and scheduler) peak RSS {own:.1f} MiB")
 
 
 def main() -> None:
