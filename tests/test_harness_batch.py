@@ -90,6 +90,21 @@ def test_an_existing_dask_scheduler_gives_the_same_logs(tmp_path):
         (tmp_path / "remote" / "0001-level" / "log.csv").read_bytes()
 
 
+def test_the_local_cluster_workers_run_with_the_bounded_dask_settings():
+    """Flat worker memory over a long batch needs DASK_CONFIG in each worker process, not only here."""
+    from distributed import Client
+
+    from harness.batch import DASK_CONFIG, local_cluster
+
+    def settings() -> dict:
+        import dask
+        return {key: dask.config.get(key) for key in DASK_CONFIG}
+
+    with local_cluster(1) as cluster, Client(cluster) as client:
+        assert list(client.run(settings).values()) == [DASK_CONFIG]
+    assert settings() != DASK_CONFIG     # this process keeps Dask's defaults
+
+
 def _children(pid: int) -> list[int]:
     kids = []
     for tid in os.listdir(f"/proc/{pid}/task"):
