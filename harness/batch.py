@@ -214,10 +214,24 @@ def _run_dask(todo: list[dict], out_dir: Path, jobs: int, scheduler: str | None,
     client = Client(scheduler or cluster)
     try:
         batch_key = uuid.uuid4().hex[:12]
-        futures = {client.submit(execute, run, str(out_dir), key=f"harv-{run['id']}-{batch_key}",
-                                 pure=False, retries=0): run for run in todo}
-        for future in as_completed(futures):
+        futures: dict = {}
+
+        def submit(run: dict):
+            future = client.submit(execute, run, str(out_dir), key=f"harv-{run['id']}-{batch_key}",
+                                   pure=False, retries=0)
+            futures[future] = run
+            return future
+
+        # Runs are handed to Dask a few per worker at a time, enough to keep every worker busy, so
+        # that the scheduler holds a handful of tasks however long the batch.
+        queue = iter(todo)
+        in_flight = 2 * max(jobs, sum(client.nthreads().values()))
+        done = as_completed([submit(run) for run in itertools.islice(queue, in_flight)])
+        for future in done:
             run = futures.pop(future)       # dropped once read: Dask then frees the run's result
+            following = next(queue, None)
+            if following is not None:
+                done.add(submit(following))
             try:
                 finished(future.result())
             except KilledWorker as err:
