@@ -20,12 +20,11 @@ from typing import Mapping, NamedTuple
 
 import jsbsim
 
-from aircraft.units import FT_M, LBF_N, PSF_PA, SLUG_KG
+from aircraft.model import LIMIT_SETS
+from aircraft.units import FT_M, LBF_N, PSF_PA, SLUG_KG, wrap_rad
 from controllers.types import EffectorCommands, FlightState
 from harness import kinematics as kin
 
-
-LIMIT_SET_INDEX = {"paper": 0, "aircraft": 1, "paper-free-aileron": 2}
 
 # FlightState fields read straight from JSBSim, in the order of _STATE_PROPS.
 _STATE_PROPS = (
@@ -190,7 +189,7 @@ class JSBSimAdapter:
             raise RuntimeError(f"aircraft {name!r} lacks JSBSim properties: {', '.join(missing)}")
         self._state_nodes = tuple(pm.get_node(p, False) for p in _STATE_PROPS)
         self._command_nodes = tuple(pm.get_node(p, False) for p in _COMMAND_PROPS)
-        self._limit_set = LIMIT_SET_INDEX[limit_set]
+        self._limit_set = LIMIT_SETS.index(limit_set)            # fcs/limit-set's value
         self.fdm["fcs/limit-set"] = self._limit_set
         self._properties = dict(properties or {})
         if self._properties:
@@ -239,7 +238,7 @@ class JSBSimAdapter:
         """Raise ICMismatchError unless the state's fields equal ``wanted`` (relative ``tol``)."""
         s = self.read().state
         wrong = [f"{k}={getattr(s, k):.9g} (wanted {x:.9g})" for k, x in wanted.items()
-                 if abs(_wrap(getattr(s, k) - x) if k.endswith("_rad") else getattr(s, k) - x)
+                 if abs(wrap_rad(getattr(s, k) - x) if k.endswith("_rad") else getattr(s, k) - x)
                  > tol * max(1.0, abs(x))]
         if wrong:
             raise ICMismatchError("JSBSim initial state differs from the request: " + ", ".join(wrong))
@@ -356,7 +355,3 @@ def _new_state(values: tuple[float, ...]) -> FlightState:
 def _new_sample(fields: tuple) -> Sample:
     """Sample(*fields) without the NamedTuple's Python-level ``__new__`` (half its cost)."""
     return tuple.__new__(Sample, fields)
-
-
-def _wrap(angle_rad: float) -> float:
-    return (angle_rad + math.pi) % (2.0 * math.pi) - math.pi
