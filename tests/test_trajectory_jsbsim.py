@@ -19,10 +19,13 @@ def model():
     return PointMassModel.from_airframe(load_airframe())
 
 
-def _jsbsim_at(alpha_deg, v_mps, h_m):
+def _jsbsim_at(alpha_deg, v_mps, h_m, stab_rad=0.0):
+    """f18harv after run_ic at alpha (wings level, theta = alpha) with both stabilators at stab_rad."""
     fdm = jsbsim.FGFDMExec(str(jsbsim_root()))
     fdm.set_debug_level(0)
     assert fdm.load_model("f18harv")
+    fdm["fcs/stab-left-cmd-rad"] = stab_rad
+    fdm["fcs/stab-right-cmd-rad"] = stab_rad
     a = math.radians(alpha_deg)
     fdm["ic/u-fps"] = v_mps / FT * math.cos(a)
     fdm["ic/w-fps"] = v_mps / FT * math.sin(a)
@@ -68,15 +71,7 @@ def test_trim_stabilator_balances_jsbsims_aero_moment(model):
     m0, m1 = float(m_at(x, 0.0)), float(m_at(x, math.radians(1.0)))
     stab_rad = -m0 / (m1 - m0) * math.radians(1.0)
     clean = _jsbsim_at(alpha_deg, v, h)
-    fdm = jsbsim.FGFDMExec(str(jsbsim_root()))
-    fdm.set_debug_level(0)
-    assert fdm.load_model("f18harv")
-    fdm["fcs/stab-left-cmd-rad"] = stab_rad
-    fdm["fcs/stab-right-cmd-rad"] = stab_rad
-    a = math.radians(alpha_deg)
-    fdm["ic/u-fps"], fdm["ic/w-fps"] = v / FT * math.cos(a), v / FT * math.sin(a)
-    fdm["ic/theta-rad"], fdm["ic/h-sl-ft"] = a, h / FT
-    assert fdm.run_ic()
+    fdm = _jsbsim_at(alpha_deg, v, h, stab_rad)
     assert fdm["fcs/stab-left-pos-rad"] == pytest.approx(stab_rad, abs=1e-6)
     assert abs(fdm["moments/m-aero-lbsft"]) < 0.02 * abs(clean["moments/m-aero-lbsft"])
 
@@ -96,15 +91,7 @@ def test_trim_force_model_matches_jsbsim_at_its_trim_stabilator(alpha_deg):
     fn = ca.Function("f", [xs], [f["lift"], f["drag"], f["thrust"], model.trim_stab_rad(xs)])
     lift, drag, thrust, stab_rad = (float(v_) for v_ in fn(x))
     assert math.radians(-24.0) < stab_rad < 0.0
-    fdm = jsbsim.FGFDMExec(str(jsbsim_root()))
-    fdm.set_debug_level(0)
-    assert fdm.load_model("f18harv")
-    fdm["fcs/stab-left-cmd-rad"] = stab_rad
-    fdm["fcs/stab-right-cmd-rad"] = stab_rad
-    a = math.radians(alpha_deg)
-    fdm["ic/u-fps"], fdm["ic/w-fps"] = v / FT * math.cos(a), v / FT * math.sin(a)
-    fdm["ic/theta-rad"], fdm["ic/h-sl-ft"] = a, h / FT
-    assert fdm.run_ic()
+    fdm = _jsbsim_at(alpha_deg, v, h, stab_rad)
     assert fdm["fcs/stab-left-pos-rad"] == pytest.approx(stab_rad, abs=1e-6)
     assert lift == pytest.approx(fdm["forces/fwz-aero-lbs"] * LBF, rel=1e-3)
     assert drag == pytest.approx(fdm["forces/fwx-aero-lbs"] * LBF, rel=1e-3)
