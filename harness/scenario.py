@@ -185,6 +185,8 @@ def describe_schema() -> str:
         lines.append(f"[{section}]")
         for key, spec in keys.items():
             default = "optional" if spec.default is None else f"default {spec.default!r}"
+            if (section, key) == ("simulation", "duration_s"):
+                default = f"default the [reference]'s duration, else {DEFAULT_DURATION_S!r}"
             lines.append(f"  {key:18s} {spec.expected()}; {default}")
         if section == "controller":
             lines.append("  ...                the controller's own keys (open-loop: table, <effector>_deg, throttle)")
