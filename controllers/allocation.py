@@ -103,14 +103,22 @@ def equivalent_aileron_limit(surface_roll_per_rad, lower_rad: float, upper_rad: 
     ``Cl_dsl dsl + Cl_dsr dsr + Cl_da da``, divided by the aileron's own ``Cl_da`` (the paper's
     section 4.1: "calculated by adding the aerodynamic contribution of aileron to the aerodynamic
     contribution of da"); ``surface_roll_per_rad`` is dCl/d(stab_left, stab_right, aileron) per rad
-    at the current alpha. It needs Cl_da > 0 (the HARV's tables: alpha -14 to 80 deg); where
-    Cl_da <= 0 the aileron has no roll authority to be equivalent to, and the limit holds the
-    surfaces' rolling moment at zero.
+    at the current alpha. It needs an aileron with roll authority (``aileron_rolls``; the HARV's
+    tables: alpha -14 to 80 deg); without it there is nothing to be equivalent to, and the limit
+    holds the stabilators' rolling moment at zero (the aileron, which makes none, is free of it).
     """
     cl_dsl, cl_dsr, cl_da = surface_roll_per_rad
-    if cl_da > 0.0:
+    if aileron_rolls(surface_roll_per_rad):
         return RowLimit((cl_dsl / cl_da, cl_dsr / cl_da, 1.0, 0.0, 0.0, 0.0, 0.0), lower_rad, upper_rad)
-    return RowLimit((cl_dsl, cl_dsr, cl_da, 0.0, 0.0, 0.0, 0.0), 0.0, 0.0)
+    return RowLimit((cl_dsl, cl_dsr, 0.0, 0.0, 0.0, 0.0, 0.0), 0.0, 0.0)
+
+
+def aileron_rolls(surface_roll_per_rad) -> bool:
+    """Whether the aileron has roll authority to define a total equivalent aileron by: Cl_da
+    positive and above 1e-6 of the stabilators' (the HARV's tables store -7e-23 from 86 deg up;
+    just above a zero crossing the equivalent angle grows as 1 / Cl_da)."""
+    cl_dsl, cl_dsr, cl_da = surface_roll_per_rad
+    return cl_da > 1e-6 * max(abs(cl_dsl), abs(cl_dsr), 1e-300)
 
 
 @dataclass(frozen=True)

@@ -19,8 +19,8 @@ import numpy as np
 from aircraft.errors import InputError
 from aircraft.model import LIMIT_SETS, read_aero
 from controllers import inner, outer
-from controllers.allocation import (ALLOCATORS, allocate, equivalent_aileron_limit, position_bounds, rate_bounds,
-                                    rate_limits)
+from controllers.allocation import (ALLOCATORS, aileron_rolls, allocate, equivalent_aileron_limit, position_bounds,
+                                    rate_bounds, rate_limits)
 from controllers.onboard import OnboardModel, evaluate, positions
 from controllers.types import EffectorCommands, FlightState
 
@@ -47,8 +47,9 @@ class NDIParams:
     "total-equivalent" (the paper's delta_a, section 4.1: the aileron and the differential
     stabilator together, by their rolling moment, see
     ``controllers.allocation.equivalent_aileron_limit``) or "surface" (the aileron surface alone,
-    leaving the differential stabilator free). The field defaults are the "unconstrained" preset. ``model_aero`` (a path, relative to the scenario file's folder in
-    a mapping) makes the on-board model read another aerodynamics file than the plant flies.
+    leaving the differential stabilator free); unconstrained, it has no effect. The field defaults
+    are the "unconstrained" preset. ``model_aero`` (a path, relative to the scenario file's folder
+    in a mapping) makes the on-board model read another aerodynamics file than the plant flies.
     """
 
     k_p: float = 30.0
@@ -154,7 +155,8 @@ class NDIController:
     around the position would hold them to a fraction of their rate limit.
     Extras: commanded rates, required and achieved (model) moments, the reference, every
     command in degrees (``<effector>_cmd_deg``), the total equivalent aileron of the command
-    (``aileron_equiv_cmd_deg``, the paper's delta_a) and saturation flags, 1.0 when an effector is
+    (``aileron_equiv_cmd_deg``, the paper's delta_a; NaN where the aileron has no roll authority,
+    ``controllers.allocation.aileron_rolls``) and saturation flags, 1.0 when an effector is
     commanded to a position limit (``sat_aileron``: the surface or, when it is limited, the total
     equivalent aileron; ``sat_tv_pitch``: either nozzle; ``sat_tv_roll``: either nozzle with roll
     vectoring on).
@@ -191,8 +193,8 @@ class NDIController:
         omega = (state.p_rps, state.q_rps, state.r_rps)
         moment_req = inner.required_moments(self.model.inertia_rows, omega, rates_cmd, self._inner_gains)
 
-        equivalent = equivalent_aileron_limit(point_now.surface_derivatives[3, :3].tolist(),
-                                              self.limits.aileron.min_rad, self.limits.aileron.max_rad)
+        surface_roll = point_now.surface_derivatives[3, :3].tolist()
+        equivalent = equivalent_aileron_limit(surface_roll, self.limits.aileron.min_rad, self.limits.aileron.max_rad)
         limit = equivalent if self._limit_equivalent_aileron else None
         bounds, active = self._position_bounds, None
         if self._previous is not None:
@@ -209,8 +211,8 @@ class NDIController:
         sl, sr, ail, rud, nl, nr, yaw = self._position_bounds.at_bound(u).tolist()
         extras = dict(zip(_EXTRA_KEYS, (*map(math.degrees, rates_cmd), *moment_req, *result.moment_nm,
                                         *map(math.degrees, command), *map(math.degrees, commanded),
-                                        math.degrees(equivalent.value(u)))))
-        ail = ail or (limit is not None and limit.at_bound(u))
+                                        math.degrees(equivalent.value(u)) if aileron_rolls(surface_roll) else math.nan)))
+        ail = ail or (limit is not None and aileron_rolls(surface_roll) and limit.at_bound(u))
         extras.update(sat_stab=float(sl or sr), sat_aileron=float(ail), sat_rudder=float(rud),
                       sat_tv_pitch=float(nl or nr), sat_tv_yaw=float(yaw),
                       sat_tv_roll=float(self.params.roll_vectoring and (nl or nr)))

@@ -304,15 +304,21 @@ def load_scenario(path: str | Path, overrides: Mapping[str, Any] | None = None,
             out.setdefault(key, spec.default)
         resolved[section] = out
 
+    def via(section: str, key: str) -> str:
+        """Where a key came from when not the file: '--set ' or the batch run's name."""
+        return origin[(section, key)] + " " if (section, key) in origin else ""
+
     ini = resolved["initial"]
     given = set(raw.get("initial", {}))
     if ini["trim"]:
         clash = [k for k in TRIM_SETS if k in given]
         if clash:
-            raise InputError(f"{path}: [initial] {clash[0]}: set by the trim; remove it or set trim = false")
+            raise InputError(f"{path}: {via('initial', clash[0])}[initial] {clash[0]}: set by the trim; remove it "
+                             f"or set trim = false")
         for key in TRIM_SETS:
             ini[key] = None
     ref_file = resolved["reference"]["file"]
+    reference = _read_reference(ref_file) if ref_file is not None else None
     if ini["from_reference"]:
         if ini["trim"]:
             raise InputError(f"{path}: [initial] from_reference: not with trim = true; choose one")
@@ -320,12 +326,12 @@ def load_scenario(path: str | Path, overrides: Mapping[str, Any] | None = None,
             raise InputError(f"{path}: [initial] from_reference: needs a [reference] file")
         clash = [k for k in REFERENCE_SETS if k in given]
         if clash:
-            raise InputError(f"{path}: [initial] {clash[0]}: set by the reference's first row; remove it "
-                             f"or set from_reference = false")
-        ini.update(_reference_start(ref_file))
+            raise InputError(f"{path}: {via('initial', clash[0])}[initial] {clash[0]}: set by the reference's "
+                             f"first row; remove it or set from_reference = false")
+        ini.update(_reference_start(reference))
     sim = resolved["simulation"]
-    if sim["duration_s"] is None:
-        sim["duration_s"] = _reference_duration_s(ref_file) if ref_file is not None else DEFAULT_DURATION_S
+    if sim["duration_s"] is None:       # the flight starts at t = 0 and the table's times are absolute
+        sim["duration_s"] = float(reference.data["time_s"][-1]) if reference is not None else DEFAULT_DURATION_S
     if (ini["v_mps"] is None) == (ini["mach"] is None):
         raise InputError(f"{path}: [initial] v_mps: expected exactly one of v_mps or mach")
     if ini["h_m"] < sim["ground_h_m"]:
@@ -340,11 +346,12 @@ def load_scenario(path: str | Path, overrides: Mapping[str, Any] | None = None,
     if ctype == "ndi" and resolved["reference"]["file"] is None:
         raise InputError(f"{path}: [reference] file: the ndi controller needs a reference trajectory file")
     params = parse_controller_params(ctype, ctrl, path)
-    uncertainty = Uncertainty.from_mapping(resolved["uncertainty"], str(path))
+    uncertainty = Uncertainty.from_mapping(resolved["uncertainty"], str(path),
+                                           {key: via("uncertainty", key) for key in resolved["uncertainty"]})
     if uncertainty.active and ctype != "ndi":
-        key = next(iter(resolved["uncertainty"]))
-        raise InputError(f"{path}: [uncertainty] {key}: the {ctype} controller has no on-board model or "
-                         f"measurements to make uncertain")
+        key = next(k for k, v in resolved["uncertainty"].items() if v)
+        raise InputError(f"{path}: {via('uncertainty', key)}[uncertainty] {key}: the {ctype} controller has no "
+                         f"on-board model or measurements to make uncertain")
     if ctype == "ndi":      # the plant flies with the limits the controller allocates within
         wanted = params.resolved_limit_set
         if "limit_set" in raw.get("aircraft", {}) and resolved["aircraft"]["limit_set"] != wanted:
@@ -372,19 +379,17 @@ def load_scenario(path: str | Path, overrides: Mapping[str, Any] | None = None,
     )
 
 
-def _reference_start(path: Path) -> dict[str, float]:
-    """The REFERENCE_SETS keys from a reference table's first row (InputError if unreadable)."""
+def _read_reference(path: Path):
+    """The reference table (``trajectory.reference``); InputError naming the file if unusable."""
     from trajectory.reference import read_reference
-    data = read_reference(path).data
+    return read_reference(path)
+
+
+def _reference_start(reference) -> dict[str, float]:
+    """The REFERENCE_SETS keys from a reference table's first row."""
+    data = reference.data
     return {"v_mps": float(data["v_mps"][0]), "mach": None, "h_m": float(data["h_m"][0]),
             **{k: float(data[k][0]) for k in ("alpha_deg", "beta_deg", "mu_deg", "gamma_deg", "chi_deg")}}
-
-
-def _reference_duration_s(path: Path) -> float:
-    """How long a reference table lasts (s)."""
-    from trajectory.reference import read_reference
-    time_s = read_reference(path).data["time_s"]
-    return float(time_s[-1] - time_s[0])
 
 
 def parse_controller_params(ctype: str, mapping: dict, source: Path):

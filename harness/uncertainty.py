@@ -60,12 +60,14 @@ class Uncertainty:
         return bool(self.model_sd) or self.noisy
 
     @classmethod
-    def from_mapping(cls, mapping: Mapping[str, object], source: str) -> "Uncertainty":
-        """From a scenario's ``[uncertainty]`` keys; bad input raises one-line ``InputError``."""
+    def from_mapping(cls, mapping: Mapping[str, object], source: str,
+                     via: Mapping[str, str] | None = None) -> "Uncertainty":
+        """From a scenario's ``[uncertainty]`` keys; bad input raises one-line ``InputError``
+        naming ``source`` and, for a key given elsewhere, ``via[key]`` (such as '--set ')."""
         from harness.scenario import nearest_hint
         values: dict[str, float] = {}
         for key, value in mapping.items():
-            where = f"{source}: [uncertainty] {key}"
+            where = f"{source}: {(via or {}).get(key, '')}[uncertainty] {key}"
             if key not in KEYS:
                 raise InputError(f"{where}: unknown key{nearest_hint(key, KEYS)}; expected a group "
                                  f"({', '.join(GROUPS)}), a noise ({', '.join(NOISE_KEYS)}) or <coefficient>_sd "

@@ -293,3 +293,28 @@ def test_daisy_chain_holds_the_total_equivalent_aileron_at_its_limit(harv, roll_
         # four equations (three moments and the held row) in the four surfaces, of which the row
         # takes the surfaces' roll: the rudder's own roll is all that is left, so least squares
         assert held[4] == held[5] and (B @ held)[0] < v[0]    # the roll deficit the paper reports
+
+
+@pytest.mark.parametrize("alpha_deg", [86.0, 88.0, 90.0])
+def test_wls_where_the_aileron_has_no_roll_authority_is_the_optimum(harv, alpha_deg):
+    """The tables hold Cl_da at -7e-23 from 86 deg up: the limit then holds the stabilators'
+    roll at zero and leaves the aileron out of the row; warm and cold starts agree with the
+    enumerated optimum."""
+    model, state, u0, point = _setup(harv, v_mps=60.0, alpha_deg=alpha_deg)
+    limits = harv.limit_sets["paper"]
+    surface_roll = point.surface_derivatives[3, :3].tolist()
+    limit = _equivalent_aileron(model, state, point, limits)
+    assert limit.row[2] == 0.0 and (limit.lower, limit.upper) == (0.0, 0.0)
+    bounds = rate_bounds(position_bounds(limits), rate_limits(limits), u0, 1.0 / 10.0)
+    B = point.effectiveness
+    v = B @ np.radians([-6.0, 4.0, 10.0, 8.0, 3.0, -2.0, 4.0])
+    w_u, w_v, gamma = np.ones(7), 1.0 / np.diag(harv.inertia_kgm2), 1e6
+    A = np.vstack([math.sqrt(gamma) * w_v[:, None] * B, np.diag(w_u)])
+    b = np.concatenate([math.sqrt(gamma) * w_v * v, np.zeros(7)])
+    narrowed = limit.within(bounds)
+    oracle = _row_wls_oracle(A, b, np.array(bounds.lower), np.array(bounds.upper), np.array(narrowed.row),
+                             narrowed.lower, narrowed.upper)
+    for warm in (np.zeros(8, dtype=int), np.array([1, -1, 1, 0, 1, 0, -1, 1])):
+        u, _ = wls_active_set(B, v, bounds.lower, bounds.upper, w_u, w_v, gamma, np.zeros(7), u0, warm, limit=limit)
+        np.testing.assert_allclose(u, oracle, rtol=0, atol=1e-8)
+    assert abs(surface_roll[2]) < 1e-12

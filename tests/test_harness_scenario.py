@@ -169,3 +169,15 @@ def test_from_reference_needs_a_reference(tmp_path):
         load_scenario(path)
     path.write_text("[initial]\nv_mps = 100.0\n")
     assert load_scenario(path).simulation.duration_s == 10.0          # no reference: the default
+
+
+def test_the_default_duration_reaches_the_end_of_a_reference_that_starts_later(tmp_path):
+    # the flight starts at t = 0 and the reference's times are absolute
+    import pandas as pd
+    table = pd.read_csv(REFERENCE)
+    table["time_s"] += 2.0
+    shifted = tmp_path / "shifted.csv"
+    table.to_csv(shifted, index=False)
+    path = tmp_path / "s.toml"
+    path.write_text(f'[initial]\nv_mps = 100.0\n[controller]\ntype = "ndi"\n[reference]\nfile = "{shifted}"\n')
+    assert load_scenario(path).simulation.duration_s == pytest.approx(table["time_s"].iloc[-1])

@@ -129,3 +129,15 @@ def test_the_shipped_monte_carlo_spec_expands_to_one_run_per_seed():
     runs = expand_spec(REPO / "runs" / "herbst" / "montecarlo.toml")
     assert [r["overrides"]["simulation.seed"] for r in runs] == list(range(1, 9))
     assert all(r["overrides"]["uncertainty.control_sd"] == 0.2 for r in runs)
+
+
+def test_a_bad_uncertainty_key_from_set_or_a_batch_names_where_it_came_from(tmp_path, capsys):
+    assert main(["run", str(CASE), "--out", str(tmp_path / "out"), "--set", "uncertainty.control_sdd=0.2"]) == 2
+    assert "paper-roll-vectoring.toml: --set [uncertainty] control_sdd: unknown key (did you mean 'control_sd'?)" \
+        in capsys.readouterr().err
+    spec = tmp_path / "spec.toml"
+    spec.write_text(f'scenarios = ["{CASE}"]\n[[overrides]]\nuncertainty.control_sd = 2.0\n')
+    assert main(["batch", str(spec), "--out", str(tmp_path / "batch")]) == 2
+    err = capsys.readouterr().err
+    assert "spec.toml run 0001-paper-roll-vectoring [uncertainty] control_sd: expected a standard deviation" in err
+    assert not (tmp_path / "out").exists() and not (tmp_path / "batch").exists()
