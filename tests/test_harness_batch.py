@@ -106,10 +106,14 @@ def test_the_local_cluster_workers_run_with_the_bounded_dask_settings():
 
 
 def _children(pid: int) -> list[int]:
+    """The child processes of ``pid`` now (threads and children may end while they are read)."""
     kids = []
     for tid in os.listdir(f"/proc/{pid}/task"):
-        with open(f"/proc/{pid}/task/{tid}/children") as fh:
-            kids += [int(k) for k in fh.read().split()]
+        try:
+            with open(f"/proc/{pid}/task/{tid}/children") as fh:
+                kids += [int(k) for k in fh.read().split()]
+        except OSError:
+            pass
     return kids
 
 
@@ -191,8 +195,11 @@ def test_bad_spec_is_refused_and_nothing_is_written(tmp_path, capsys, spec, expe
 
 def _dask_workers(pid: int) -> list[int]:
     def cmdline(k: int) -> str:
-        with open(f"/proc/{k}/cmdline", "rb") as fh:
-            return fh.read().decode(errors="replace")
+        try:
+            with open(f"/proc/{k}/cmdline", "rb") as fh:
+                return fh.read().decode(errors="replace")
+        except OSError:           # the process ended after it was listed
+            return ""
     return [k for k in _children(pid) if "spawn_main" in cmdline(k)]
 
 
