@@ -20,6 +20,7 @@ cluster's workers keep their own configuration (set the same keys there for flat
 
 from __future__ import annotations
 
+import contextlib
 import csv
 import io
 import itertools
@@ -163,7 +164,20 @@ def write_summary(out_dir: Path, runs: list[dict], rows: dict[str, dict]) -> Non
 
 def _child(run: dict, out_dir: str) -> None:
     signal.signal(signal.SIGINT, signal.SIG_DFL)   # Ctrl-C ends an unfinished run without a meta.json
+    signal.pthread_sigmask(signal.SIG_UNBLOCK, {signal.SIGINT})     # held by _sigint_held in the parent
     execute(run, out_dir)
+
+
+@contextlib.contextmanager
+def _sigint_held():
+    """SIGINT blocked inside: a Ctrl-C that lands during a fork would otherwise raise
+    KeyboardInterrupt inside an at-fork hook (logging's), where Python prints and drops it, and the
+    batch would go on. Held, it is raised on leaving, once the new run is in the books."""
+    held = signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT})
+    try:
+        yield
+    finally:
+        signal.pthread_sigmask(signal.SIG_SETMASK, held)
 
 
 def _exit_reason(code: int) -> str:
@@ -181,8 +195,9 @@ def _run_local(todo: list[dict], out_dir: Path, jobs: int, finished) -> None:
             while pending and len(running) < jobs:
                 run = pending.pop()
                 proc = ctx.Process(target=_child, args=(run, str(out_dir)), name=f"harv-{run['id']}")
-                proc.start()
-                running[proc.sentinel] = (proc, run)
+                with _sigint_held():
+                    proc.start()
+                    running[proc.sentinel] = (proc, run)
             for sentinel in multiprocessing.connection.wait(list(running)):
                 proc, run = running.pop(sentinel)
                 proc.join()

@@ -105,6 +105,12 @@ def test_the_local_cluster_workers_run_with_the_bounded_dask_settings():
     assert settings() != DASK_CONFIG     # this process keeps Dask's defaults
 
 
+# Simulated seconds of the runs a test kills or interrupts: a few seconds of wall time (open loop at
+# about 65,000 steps/s), so that the kill or the interrupt lands while a run flies, on a slow or
+# busy machine too.
+LONG_S = 1500.0
+
+
 def _children(pid: int) -> list[int]:
     """The child processes of ``pid`` now (threads and children may end while they are read)."""
     kids = []
@@ -137,8 +143,7 @@ def _wait_for(condition, timeout_s: float = 60.0) -> None:
 
 
 def test_a_killed_worker_marks_its_run_failed(tmp_path):
-    # runs of 300 s simulated take a few seconds of wall time: long enough to be killed
-    spec = write(tmp_path, 'scenarios = ["level.toml"]\n[sweep]\ninitial.h_m = [3000.0, 4000.0]\n', 300.0)
+    spec = write(tmp_path, 'scenarios = ["level.toml"]\n[sweep]\ninitial.h_m = [3000.0, 4000.0]\n', LONG_S)
     proc = _start_batch(spec, tmp_path / "out", "--jobs", "2")
     _wait_for(lambda: _children(proc.pid))
     os.kill(_children(proc.pid)[0], signal.SIGKILL)
@@ -152,7 +157,7 @@ def test_a_killed_worker_marks_its_run_failed(tmp_path):
 
 
 def test_ctrl_c_keeps_finished_runs_and_resume_completes_the_rest(tmp_path):
-    spec = write(tmp_path, 'scenarios = ["level.toml"]\n[sweep]\ninitial.h_m = [3000.0, 4000.0, 5000.0]\n', 200.0)
+    spec = write(tmp_path, 'scenarios = ["level.toml"]\n[sweep]\ninitial.h_m = [3000.0, 4000.0, 5000.0]\n', LONG_S / 2)
     out = tmp_path / "out"
     proc = _start_batch(spec, out, "--jobs", "1")
     _wait_for(lambda: (out / "0001-level" / "meta.json").exists())
@@ -215,7 +220,7 @@ def _flying(pids: list[int]) -> list[int]:
 
 
 def test_a_killed_dask_worker_marks_its_run_failed(tmp_path):
-    spec = write(tmp_path, 'scenarios = ["level.toml"]\n[sweep]\ninitial.h_m = [3000.0, 4000.0]\n', 300.0)
+    spec = write(tmp_path, 'scenarios = ["level.toml"]\n[sweep]\ninitial.h_m = [3000.0, 4000.0]\n', LONG_S)
     proc = _start_batch(spec, tmp_path / "out", "--jobs", "2", "--executor", "dask")
     _wait_for(lambda: _flying(_dask_workers(proc.pid)))
     os.kill(_flying(_dask_workers(proc.pid))[0], signal.SIGKILL)
