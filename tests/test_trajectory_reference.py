@@ -65,6 +65,7 @@ def test_reader_reports_a_missing_file(tmp_path):
     ["--intervals", "1"],
     ["--problem", "min-time", "--trim-constraint", "off"],       # its trim forces need it
     ["--method", "steepest-descent", "--no-vector-force"],        # the paper's formulation only
+    ["--method", "steepest-descent", "--trim-constraint", "on"],  # it would only report it
 ])
 def test_cli_bad_input_exits_2_and_writes_nothing(tmp_path, capsys, argv):
     out = tmp_path / "ref.csv"

@@ -104,6 +104,9 @@ def _herbst(args: argparse.Namespace) -> int:
     if args.method == "steepest-descent" and (not cfg.vector_force or cfg.stabilator_trim_forces):
         raise InputError("harv optimise herbst: --method steepest-descent solves the paper's "
                          "formulation only (--vector-force, --no-trim-forces)")
+    if args.method == "steepest-descent" and cfg.use_trim_constraint:
+        raise InputError("harv optimise herbst: --method steepest-descent does not enforce the pitch-trim "
+                         "constraint (it reports it); use --trim-constraint off or the collocation")
     if not 4 <= args.sd_intervals <= 2000:
         raise InputError(f"harv optimise herbst: --sd-intervals {args.sd_intervals}: expected 4..2000")
     try:
