@@ -194,6 +194,7 @@ class NDIController:
         moment_req = inner.required_moments(self.model.inertia_rows, omega, rates_cmd, self._inner_gains)
 
         surface_roll = point_now.surface_derivatives[3, :3].tolist()
+        rolls = aileron_rolls(surface_roll)
         equivalent = equivalent_aileron_limit(surface_roll, self.limits.aileron.min_rad, self.limits.aileron.max_rad)
         limit = equivalent if self._limit_equivalent_aileron else None
         bounds, active = self._position_bounds, None
@@ -211,8 +212,8 @@ class NDIController:
         sl, sr, ail, rud, nl, nr, yaw = self._position_bounds.at_bound(u).tolist()
         extras = dict(zip(_EXTRA_KEYS, (*map(math.degrees, rates_cmd), *moment_req, *result.moment_nm,
                                         *map(math.degrees, command), *map(math.degrees, commanded),
-                                        math.degrees(equivalent.value(u)) if aileron_rolls(surface_roll) else math.nan)))
-        ail = ail or (limit is not None and aileron_rolls(surface_roll) and limit.at_bound(u))
+                                        math.degrees(equivalent.value(u)) if rolls else math.nan)))
+        ail = ail or (limit is not None and rolls and limit.at_bound(u))
         extras.update(sat_stab=float(sl or sr), sat_aileron=float(ail), sat_rudder=float(rud),
                       sat_tv_pitch=float(nl or nr), sat_tv_yaw=float(yaw),
                       sat_tv_roll=float(self.params.roll_vectoring and (nl or nr)))

@@ -33,17 +33,6 @@ def _load_airframe(sc: Scenario):
     return root, with_property_overrides(airframe, sc.properties)  # what the plant flies, the controller knows
 
 
-def load_reference(sc: Scenario):
-    """The ``[reference]`` trajectory (``trajectory.reference``), or None."""
-    if sc.reference.file is None:
-        return None
-    try:
-        from trajectory.reference import read_reference
-    except ImportError as err:
-        raise InputError(f"{sc.source}: [reference] file: cannot read reference tables ({err})") from None
-    return read_reference(sc.reference.file)
-
-
 def make_controller(sc: Scenario, airframe, reference, initial_throttle: float, model_factors=None):
     """The ``[controller]`` of the scenario, ready for ``reset``: with ``model_factors`` (drawn by
     ``harness.uncertainty``) in its on-board model and the scenario's measurement noise."""
@@ -109,7 +98,7 @@ def run_scenario(sc: Scenario, out_dir: str | Path, plots: bool | None = None) -
     if out_dir.exists() and not out_dir.is_dir():
         raise InputError(f"{out_dir}: --out names a file, not a folder")
     root, airframe = _load_airframe(sc)
-    reference = load_reference(sc)
+    reference = sc.reference.table            # read and checked with the scenario
     sim = sc.simulation
     with tempfile.TemporaryDirectory(prefix="harv-aero-") as work:
         jsb_root = root

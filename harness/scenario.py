@@ -156,6 +156,7 @@ class ControllerConfig:
 @dataclass(frozen=True)
 class ReferenceConfig:
     file: Path | None
+    table: Any = field(default=None, repr=False, compare=False)   # the file read (trajectory.reference)
 
 
 @dataclass(frozen=True)
@@ -271,6 +272,10 @@ def load_scenario(path: str | Path, overrides: Mapping[str, Any] | None = None,
         table[key] = value
         origin[(section, key)] = override_origin
 
+    def via(section: str, key: str) -> str:
+        """Where a key came from when not the file: '--set ' or the batch run's name."""
+        return origin[(section, key)] + " " if (section, key) in origin else ""
+
     resolved: dict[str, dict[str, Any]] = {}
     for section, table in raw.items():
         if section not in SCHEMA:
@@ -294,19 +299,14 @@ def load_scenario(path: str | Path, overrides: Mapping[str, Any] | None = None,
                         raise InputError(f"{path}: [properties] {key}: expected a number, got {value!r}")
                     out[key] = float(value)
                     continue
-                via = origin[(section, key)] + " " if (section, key) in origin else ""
-                raise InputError(f"{path}: {via}unknown key [{section}] {key}{nearest_hint(key, keys)}; "
+                raise InputError(f"{path}: {via(section, key)}unknown key [{section}] {key}{nearest_hint(key, keys)}; "
                                  f"expected one of {', '.join(keys)}")
-            where = f"{path}: {origin[(section, key)] + ' ' if (section, key) in origin else ''}[{section}] {key}"
+            where = f"{path}: {via(section, key)}[{section}] {key}"
             key_base = override_base if (section, key) in origin else base
             out[key] = _check_value(where, keys[key], value, key_base)
         for key, spec in keys.items():
             out.setdefault(key, spec.default)
         resolved[section] = out
-
-    def via(section: str, key: str) -> str:
-        """Where a key came from when not the file: '--set ' or the batch run's name."""
-        return origin[(section, key)] + " " if (section, key) in origin else ""
 
     ini = resolved["initial"]
     given = set(raw.get("initial", {}))
@@ -370,7 +370,7 @@ def load_scenario(path: str | Path, overrides: Mapping[str, Any] | None = None,
         initial=InitialConfig(**ini),
         simulation=SimulationConfig(**sim),
         controller=ControllerConfig(ctype, params),
-        reference=ReferenceConfig(**resolved["reference"]),
+        reference=ReferenceConfig(ref_file, reference),
         output=OutputConfig(**resolved["output"]),
         properties=dict(resolved["properties"]),
         uncertainty=uncertainty,
@@ -387,9 +387,7 @@ def _read_reference(path: Path):
 
 def _reference_start(reference) -> dict[str, float]:
     """The REFERENCE_SETS keys from a reference table's first row."""
-    data = reference.data
-    return {"v_mps": float(data["v_mps"][0]), "mach": None, "h_m": float(data["h_m"][0]),
-            **{k: float(data[k][0]) for k in ("alpha_deg", "beta_deg", "mu_deg", "gamma_deg", "chi_deg")}}
+    return {k: None if k == "mach" else float(reference.data[k][0]) for k in REFERENCE_SETS}
 
 
 def parse_controller_params(ctype: str, mapping: dict, source: Path):

@@ -109,7 +109,7 @@ class NoisyMeasurements:
                                             uncertainty.mu_noise_sd_deg, uncertainty.rate_noise_sd_dps,
                                             uncertainty.rate_noise_sd_dps, uncertainty.rate_noise_sd_dps)))
         self._seed = seed
-        self._rng = _streams(seed)[1]
+        self._rng: np.random.Generator | None = None     # drawn afresh at every reset
 
     def reset(self, initial_state: FlightState) -> None:
         self._rng = _streams(self._seed)[1]
