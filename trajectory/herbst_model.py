@@ -44,8 +44,9 @@ must lie within its limits (moment from Cm, Cm_dsl + Cm_dsr about the aero refer
 transferred to the CG with r x F, plus the thrust of both nozzles r_n x T).
 
 Stabilator trim forces (``stabilator_trim_forces``, off by default: the paper keeps the surfaces
-fixed, assumption 3, and its point mass has no control forces). On, the symmetric stabilator that trims the pitching moment,
-delta_e(x) in degrees, adds its lift and drag to the point-mass forces,
+fixed, assumption 3, and its point mass has no control forces). On, the symmetric stabilator
+that trims the pitching moment, delta_e(x) in degrees, adds its lift and drag to the point-mass
+forces,
 
     L = q S (CL + (CL_dsl + CL_dsr) delta_e),   D = q S (CD0 + (CD_dsl + CD_dsr) delta_e),
 
