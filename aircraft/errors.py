@@ -1,6 +1,16 @@
-"""The one error type for bad user input, shared by every package of the project."""
+"""The one error type for bad user input, shared by every package of the project, and the one
+"did you mean" suggestion its messages give."""
+
+import difflib
 
 
 class InputError(ValueError):
     """A user's file, key or value is wrong. The message is one line naming the file and the key
     (or line) and what was expected; the CLI prints it and exits with status 2."""
+
+
+def did_you_mean(word: str, options, cutoff: float = 0.5) -> str:
+    """' (did you mean 'x'?)' for the option closest to ``word``, or '' when none is close: the
+    one suggestion every input error of the project gives."""
+    close = difflib.get_close_matches(word, list(options), n=1, cutoff=cutoff)
+    return f" (did you mean {close[0]!r}?)" if close else ""

@@ -14,6 +14,8 @@ LBF_N = LBM_KG * G0_MPS2               # pound force (N), 4.4482216152605
 SLUG_KG = LBF_N / FT_M                 # slug (kg), 14.593902937206362
 SLUGFT2_KGM2 = SLUG_KG * FT_M**2       # slug ft^2 (kg m^2)
 PSF_PA = LBF_N / FT_M**2               # lbf/ft^2 (Pa), 47.880258980335840
+RAD_PER_DEG = math.pi / 180.0          # x_rad = x_deg * RAD_PER_DEG
+DEG_PER_RAD = 180.0 / math.pi          # x_deg = x_rad * DEG_PER_RAD
 
 
 def wrap_rad(angle_rad):
