@@ -25,12 +25,12 @@ import numpy as np
 
 from aircraft import DEFAULT_AIRCRAFT, aircraft_dir
 from aircraft.aerobuild import ALPHA_FIT_PROPERTY, COEFFICIENT_PREFIX, COEFFICIENTS
+from aircraft.effectors import EffectorTable, effector_table_path, read_effectors
 from aircraft.errors import InputError
-from aircraft.units import FT_M, INCH_M, LBF_N, LBM_KG, SLUGFT2_KGM2
+from aircraft.units import FT_M, INCH_M, LBF_N, LBM_KG, RAD_PER_DEG, SLUGFT2_KGM2
 
-DEG = math.pi / 180.0
+DEG = RAD_PER_DEG
 
-EFFECTORS = ("stab", "aileron", "rudder", "tv_pitch", "tv_yaw")
 # The limit sets of Systems/limits.xml in fcs/limit-set order (a test checks the XML has these):
 # what a scenario may choose before the aircraft is loaded.
 LIMIT_SETS = ("paper", "aircraft", "paper-free-aileron")
@@ -296,44 +296,108 @@ class EffectorLimits:
 
 @dataclass(frozen=True)
 class Limits:
-    """One named limit set: stabilator (each half), aileron, rudder, pitch vector (each nozzle), yaw vector."""
+    """One named limit set: the limits of each limit key of the effector table (the HARV's: stab
+    (each half), aileron, rudder, tv_pitch (each nozzle), tv_yaw), as ``limits["stab"]`` or
+    ``limits.stab``."""
 
     index: int
-    stab: EffectorLimits
-    aileron: EffectorLimits
-    rudder: EffectorLimits
-    tv_pitch: EffectorLimits
-    tv_yaw: EffectorLimits
+    by_key: Mapping[str, EffectorLimits]
+
+    def __getitem__(self, key: str) -> EffectorLimits:
+        return self.by_key[key]
+
+    def __getattr__(self, key: str) -> EffectorLimits:
+        try:
+            return self.__dict__["by_key"][key]
+        except KeyError:
+            raise AttributeError(key) from None
 
 
-def _read_limits(paths: list[Path]) -> dict[str, Limits]:
+def _limit_property(key: str) -> str:
+    return key.replace("_", "-")
+
+
+def _read_limits(paths: list[Path], keys: tuple[str, ...]) -> dict[str, Limits]:
+    """The limit sets of the systems files for the effector table's limit ``keys``: the sets are
+    the cases of the switch ``fcs/limits/<first key>-min-deg`` on ``fcs/limit-set``; no switch,
+    no limit sets."""
     declared: dict[str, float] = {}
     switch: ET.Element | None = None
+    switch_name = f"fcs/limits/{_limit_property(keys[0])}-min-deg" if keys else None
     for path in paths:
         root = _parse(path)
         for prop in root.iter("property"):
             if prop.get("value") is not None:
                 declared[prop.text.strip()] = float(prop.get("value"))
         for sw in root.iter("switch"):
-            if sw.get("name") == "fcs/limits/stab-min-deg":
+            if sw.get("name") == switch_name:
                 switch = sw
     if switch is None:
-        raise InputError(f"{paths}: no limit-set switch fcs/limits/stab-min-deg in the systems files")
+        return {}
     order = [switch.find("default").get("value")] + [t.get("value") for t in switch.findall("test")]
     sets = {}
     for index, prop in enumerate(order):
         name = prop.split("/")[2]
         effs = {}
-        for eff in EFFECTORS:
-            e = eff.replace("_", "-")
+        for key in keys:
+            e = _limit_property(key)
             try:
-                effs[eff] = EffectorLimits(declared[f"fcs/limits/{name}/{e}-min-deg"] * DEG,
+                effs[key] = EffectorLimits(declared[f"fcs/limits/{name}/{e}-min-deg"] * DEG,
                                            declared[f"fcs/limits/{name}/{e}-max-deg"] * DEG,
                                            declared[f"fcs/limits/{e}-rate-dps"] * DEG)
             except KeyError as err:
                 raise InputError(f"systems files: limit set {name!r} lacks property {err.args[0]}") from None
-        sets[name] = Limits(index, **effs)
+        sets[name] = Limits(index, effs)
     return sets
+
+
+@dataclass(frozen=True)
+class Plant:
+    """What the harness needs of any JSBSim aircraft: its effector table, its engine count and its
+    limit sets (empty when its systems declare none)."""
+
+    name: str
+    folder: Path
+    effectors: EffectorTable
+    n_engines: int
+    limit_sets: dict[str, Limits]
+    files: dict[str, str]           # SHA-256 of each file the aircraft is made of
+
+
+def _engines(doc: ET.Element) -> list[ET.Element]:
+    propulsion = doc.find("propulsion")
+    return propulsion.findall("engine") if propulsion is not None else []
+
+
+def _system_files(folder: Path, doc: ET.Element) -> list[Path]:
+    return [_xml_path(folder / "Systems", s.get("file")) for s in doc.findall("system") if s.get("file") is not None]
+
+
+def _aircraft_files(folder: Path, doc: ET.Element, aero_file: Path | None, table_file: Path) -> dict[str, str]:
+    """SHA-256 of the main file, its aerodynamics file (when it has one), engines, thrusters,
+    systems and the effector table."""
+    main = folder / f"{folder.name}.xml"
+    engines = _engines(doc)
+    engine_files = {_xml_path(folder / "Engines", e.get("file")) for e in engines}
+    thrusters = {_xml_path(folder / "Engines", t.get("file")) for e in engines for t in e.findall("thruster")}
+    files = [main, *([aero_file] if aero_file is not None else []), *sorted(engine_files), *sorted(thrusters),
+             *_system_files(folder, doc), table_file]
+    return {str(p): _sha256(p) for p in files if p.is_file()}
+
+
+def load_plant(root: str | os.PathLike | None = None, name: str = DEFAULT_AIRCRAFT,
+               effectors_file: str | os.PathLike | None = None) -> Plant:
+    """Aircraft ``name`` under JSBSim ``root`` as the harness flies it: engines from its XML, the
+    effector table beside it (or ``effectors_file``), limit sets from its systems files."""
+    folder = aircraft_dir(name, root)
+    main = folder / f"{name}.xml"
+    doc = _parse(main)
+    table_file = Path(effectors_file) if effectors_file is not None else effector_table_path(folder)
+    table = read_effectors(table_file)
+    aero = doc.find("aerodynamics")
+    aero_file = aero_path(main) if aero is not None and aero.get("file") is not None else None
+    return Plant(name, folder, table, len(_engines(doc)), _read_limits(_system_files(folder, doc), table.limit_keys),
+                 _aircraft_files(folder, doc, aero_file, table_file))
 
 
 @dataclass(frozen=True)
@@ -356,6 +420,7 @@ class Airframe:
     engine: EngineModel
     limit_sets: dict[str, Limits]
     files: dict[str, str]
+    effectors: EffectorTable
 
     @property
     def wing_area_ft2(self) -> float:
@@ -411,7 +476,7 @@ def load_airframe(root: str | os.PathLike | None = None, name: str = DEFAULT_AIR
     total = _value(mass.find("emptywt"), main, "emptywt", "LBS")
     total += sum(_value(pm.find("weight"), main, "pointmass/weight", "LBS") for pm in mass.findall("pointmass"))
     propulsion = doc.find("propulsion")
-    engines = propulsion.findall("engine") if propulsion is not None else []
+    engines = _engines(doc)
     if len(engines) != 2:
         raise InputError(f"{main}: expected two <engine> elements, found {len(engines)}")
     total += sum(_value(t.find("contents"), main, "tank/contents", "LBS") for t in propulsion.findall("tank"))
@@ -421,10 +486,9 @@ def load_airframe(root: str | os.PathLike | None = None, name: str = DEFAULT_AIR
     if len(engine_files) != 1:
         raise InputError(f"{main}: both engines must use the same engine file")
     engine_file = engine_files.pop()
-    system_files = [_xml_path(folder / "Systems", s.get("file")) for s in doc.findall("system")]
     aero_file = Path(aero_file) if aero_file is not None else aero_path(main)
-    thruster_files = {_xml_path(folder / "Engines", e.find("thruster").get("file")) for e in engines}
-    files = [main, aero_file, engine_file, *sorted(thruster_files), *system_files]
+    table_file = effector_table_path(folder)
+    effectors = read_effectors(table_file)
     return Airframe(
         name=name,
         wing_area_m2=_value(metrics.find("wingarea"), main, "wingarea", "FT2"),
@@ -437,12 +501,13 @@ def load_airframe(root: str | os.PathLike | None = None, name: str = DEFAULT_AIR
         nozzle_right_from_cg_m=right,
         aero=read_aero(aero_file),
         engine=_read_engine(engine_file, len(engines)),
-        limit_sets=_read_limits(system_files),
-        files={str(p): _sha256(p) for p in files},
+        limit_sets=_read_limits(_system_files(folder, doc), effectors.limit_keys),
+        files=_aircraft_files(folder, doc, aero_file, table_file),
+        effectors=effectors,
     )
 
 
-def with_property_overrides(af: Airframe, properties: dict[str, float]) -> Airframe:
+def with_property_overrides(af: Airframe | Plant, properties: dict[str, float]) -> Airframe | Plant:
     """``af`` with the limit properties among ``properties`` (JSBSim names, as a scenario sets them
     on the plant) applied to its limit sets: ``fcs/limits/<effector>-rate-dps`` (every set) and
     ``fcs/limits/<set>/<effector>-min-deg`` / ``-max-deg``. Other properties leave it unchanged."""
@@ -452,12 +517,12 @@ def with_property_overrides(af: Airframe, properties: dict[str, float]) -> Airfr
     sets = {}
     for set_name, limits in af.limit_sets.items():
         changed = {}
-        for eff in EFFECTORS:
-            e, lim = eff.replace("_", "-"), getattr(limits, eff)
-            changed[eff] = EffectorLimits(pick(f"fcs/limits/{set_name}/{e}-min-deg", lim.min_rad),
+        for key, lim in limits.by_key.items():
+            e = _limit_property(key)
+            changed[key] = EffectorLimits(pick(f"fcs/limits/{set_name}/{e}-min-deg", lim.min_rad),
                                           pick(f"fcs/limits/{set_name}/{e}-max-deg", lim.max_rad),
                                           pick(f"fcs/limits/{e}-rate-dps", lim.rate_rps))
-        sets[set_name] = replace(limits, **changed)
+        sets[set_name] = Limits(limits.index, changed)
     return replace(af, limit_sets=sets)
 
 

@@ -21,17 +21,18 @@ from __future__ import annotations
 
 import functools
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
 from scipy.linalg.lapack import dgels
 
+from aircraft.effectors import EffectorTable
+from aircraft.model import Limits
 from controllers.onboard import EFFECTORS, ModelPoint, OnboardModel, evaluate
 from controllers.smallmat import dot, floats, solve
 from controllers.types import FlightState
 
-ALLOCATORS = ("daisy-chain", "wls")
-_LIMIT_OF = ("stab", "stab", "aileron", "rudder", "tv_pitch", "tv_pitch", "tv_yaw")  # per EFFECTORS
 _AT_BOUND_RAD = 1e-9
 
 
@@ -48,15 +49,15 @@ class Bounds:
                          for x, lo, hi in zip(u, self.lower, self.upper)])
 
 
-def position_bounds(limits) -> Bounds:
-    """Position limits of a limit set (``af.limit_sets[name]``) as a box."""
-    return Bounds(tuple(float(getattr(limits, k).min_rad) for k in _LIMIT_OF),
-                  tuple(float(getattr(limits, k).max_rad) for k in _LIMIT_OF))
+def position_bounds(limits: Limits, effectors: EffectorTable) -> Bounds:
+    """Position limits of a limit set (``af.limit_sets[name]``) as a box over the effectors."""
+    return Bounds(tuple(float(limits[e.limit].min_rad) for e in effectors.effectors),
+                  tuple(float(limits[e.limit].max_rad) for e in effectors.effectors))
 
 
-def rate_limits(limits) -> tuple[float, ...]:
-    """Rate limits of a limit set per effector (rad/s), EFFECTORS order."""
-    return tuple(float(getattr(limits, k).rate_rps) for k in _LIMIT_OF)
+def rate_limits(limits: Limits, effectors: EffectorTable) -> tuple[float, ...]:
+    """Rate limits of a limit set per effector (rad/s), in effector order."""
+    return tuple(float(limits[e.limit].rate_rps) for e in effectors.effectors)
 
 
 def rate_bounds(position: Bounds, rates_rps, u_now, dt_s: float) -> Bounds:
@@ -395,13 +396,10 @@ def allocate(model: OnboardModel, state: FlightState, moment_req_nm: np.ndarray,
         effectiveness = point.effectiveness.tolist()
         moment = point.moment_nm.tolist()
         v = [m_req - m + dot(row, u_lin) for m_req, m, row in zip(moment_req_nm, moment, effectiveness)]
-        if method == "wls":
-            u, active = _wls(point.effectiveness, v, bounds, roll_vectoring, u_lin, active, w_v, weights, limit)
-        elif method == "daisy-chain":
-            u = daisy_chain([[w * e for e in row] for w, row in zip(w_v, effectiveness)],
-                            [w * x for w, x in zip(w_v, v)], bounds, roll_vectoring, limit)
-        else:
-            raise ValueError(f"allocator {method!r}: expected one of {ALLOCATORS}")
+        if method not in ALLOCATORS:
+            raise ValueError(f"allocator {method!r}: expected one of {tuple(ALLOCATORS)}")
+        u, active = ALLOCATORS[method].solve(AllocationProblem(point.effectiveness, effectiveness, v, w_v, bounds,
+                                                               roll_vectoring, u_lin, active, weights, limit))
     du = [a - b for a, b in zip(u.tolist(), u_lin)]
     return Allocation(u=u, active=np.zeros(0, dtype=int) if active is None else active,
                       moment_nm=tuple(m + dot(row, du) for m, row in zip(moment, effectiveness)))
@@ -424,6 +422,52 @@ def _wls(effectiveness: np.ndarray, v, bounds: Bounds, roll_vectoring: bool, u_l
                                weights.gamma, np.zeros(n), z_start, np.zeros(n, dtype=int) if active is None else active,
                                limit=limit)
     return (z if roll_vectoring else _GANG @ z), active
+
+
+@dataclass(frozen=True)
+class AllocationProblem:
+    """One linearised allocation ``B u = v`` as an allocator receives it: the effectiveness (array
+    and rows), ``v``, the row weights ``w_v`` (1 / I_ii), the box, whether the nozzles pitch
+    apart, the linearisation point, the previous working set, the WLS weights and the row limit."""
+
+    effectiveness: np.ndarray
+    rows: list
+    v: list
+    w_v: tuple
+    bounds: Bounds
+    roll_vectoring: bool
+    u_lin: list
+    active: np.ndarray | None
+    weights: WLSWeights
+    limit: RowLimit | None
+
+
+def _solve_daisy_chain(p: AllocationProblem) -> tuple[np.ndarray, np.ndarray | None]:
+    u = daisy_chain([[w * e for e in row] for w, row in zip(p.w_v, p.rows)], [w * x for w, x in zip(p.w_v, p.v)],
+                    p.bounds, p.roll_vectoring, p.limit)
+    return u, p.active
+
+
+def _solve_wls(p: AllocationProblem) -> tuple[np.ndarray, np.ndarray]:
+    return _wls(p.effectiveness, p.v, p.bounds, p.roll_vectoring, p.u_lin, p.active, p.w_v, p.weights, p.limit)
+
+
+@dataclass(frozen=True)
+class Allocator:
+    """A registered allocator: ``solve(problem) -> (u, working set)``; ``rate_box``: the
+    controller narrows its position box to what the rate limits allow in one period (an
+    allocator that warm-starts and moves from the previous command; the daisy chain re-solves from
+    the box alone)."""
+
+    solve: Callable[[AllocationProblem], tuple[np.ndarray, np.ndarray | None]]
+    rate_box: bool
+
+
+# The allocators a controller can name, in one place.
+ALLOCATORS: dict[str, Allocator] = {
+    "daisy-chain": Allocator(_solve_daisy_chain, rate_box=False),
+    "wls": Allocator(_solve_wls, rate_box=True),
+}
 
 
 @functools.lru_cache(maxsize=None)

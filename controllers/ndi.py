@@ -2,26 +2,30 @@
 
 Outer loop (``controllers.outer``): alpha, beta, mu -> commanded body rates (eq. 27-28).
 Inner loop (``controllers.inner``): body rates -> required moments (eq. 20-24).
-Allocation (``controllers.allocation``): moments -> effector positions (eq. 25), daisy chain or WLS.
-Throttle stays at maximum afterburner (the paper's assumption 4).
+Allocation (``controllers.allocation``): moments -> effector positions (eq. 25), by a registered
+allocator (``controllers.allocation.ALLOCATORS``). The commands (alpha, mu, and beta and throttle
+when the reference gives them) come from the reference at each step; without them beta_c = 0 (the
+Herbst manoeuvre) and the throttle is ``throttle`` (1, maximum afterburner: the paper's
+assumption 4).
 """
 
 from __future__ import annotations
 
-import difflib
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass, fields, replace
 from pathlib import Path
-from typing import Mapping, Protocol
 
 import numpy as np
 
-from aircraft.errors import InputError
-from aircraft.model import LIMIT_SETS, read_aero
+from aircraft.effectors import EffectorTable
+from aircraft.errors import InputError, did_you_mean
+from aircraft.model import LIMIT_SETS, Airframe, read_aero
 from controllers import inner, outer
 from controllers.allocation import (ALLOCATORS, aileron_rolls, allocate, equivalent_aileron_limit, position_bounds,
                                     rate_bounds, rate_limits)
 from controllers.onboard import OnboardModel, evaluate, positions
+from controllers.registry import ControllerContext, ControllerType
 from controllers.types import EffectorCommands, FlightState
 
 AILERON_MODES = ("unconstrained", "constrained")
@@ -29,12 +33,6 @@ AILERON_LIMITS = ("total-equivalent", "surface")
 _GAIN_KEYS = ("k_p", "k_q", "k_r", "k_alpha", "k_beta", "k_mu")
 _MAX_GAIN_PER_S = 1000.0
 _RATE_CLIP_KEYS = ("alpha_dot_max_dps", "mu_dot_max_dps")
-
-
-class Reference(Protocol):
-    """Anything that gives the commanded (alpha, beta, mu) in rad at time ``t_s``."""
-
-    def at(self, t_s: float) -> tuple[float, float, float]: ...
 
 
 @dataclass(frozen=True)
@@ -66,6 +64,7 @@ class NDIParams:
     aileron_limit: str = "total-equivalent"
     limit_set: str | None = None
     model_aero: str | None = None   # aero XML for the on-board model instead of the plant's (mismatch)
+    throttle: float = 1.0           # unless the reference gives it (the paper's assumption 4)
 
     @property
     def resolved_limit_set(self) -> str:
@@ -79,7 +78,8 @@ class NDIParams:
         return PRESETS[name]
 
     @classmethod
-    def from_mapping(cls, mapping: Mapping[str, object], source: str) -> "NDIParams":
+    def from_mapping(cls, mapping: Mapping[str, object], source: str,
+                     effectors: EffectorTable | None = None) -> NDIParams:
         """Parameters from a scenario's ``[controller]`` keys (other than ``type``), starting from
         the preset of its ``aileron`` mode. Bad input raises ``InputError`` naming ``source`` and
         the key."""
@@ -87,9 +87,8 @@ class NDIParams:
         known = {f.name for f in fields(cls)}
         for key in mapping:
             if key not in known:
-                near = difflib.get_close_matches(key, sorted(known), n=1)
-                hint = f" (did you mean {near[0]!r}?)" if near else ""
-                raise InputError(f"{where} unknown key {key!r}{hint}; expected one of {', '.join(sorted(known))}")
+                raise InputError(f"{where} unknown key {key!r}{did_you_mean(key, sorted(known), cutoff=0.6)}; "
+                                 f"expected one of {', '.join(sorted(known))}")
         aileron = _choice(mapping, "aileron", AILERON_MODES, where, PRESETS["unconstrained"].aileron)
         values: dict[str, object] = {"aileron": aileron}
         for key in _GAIN_KEYS:
@@ -98,8 +97,13 @@ class NDIParams:
         for key in _RATE_CLIP_KEYS:
             if key in mapping:
                 values[key] = _positive(mapping[key], key, where, math.inf, "deg/s")
+        if "throttle" in mapping:
+            value = mapping["throttle"]
+            if isinstance(value, bool) or not isinstance(value, (int, float)) or not 0.0 <= value <= 1.0:
+                raise InputError(f"{where} throttle must be a number in [0, 1], got {value!r}")
+            values["throttle"] = float(value)
         if "allocator" in mapping:
-            values["allocator"] = _choice(mapping, "allocator", ALLOCATORS, where, None)
+            values["allocator"] = _choice(mapping, "allocator", tuple(ALLOCATORS), where, None)
         if "aileron_limit" in mapping:
             values["aileron_limit"] = _choice(mapping, "aileron_limit", AILERON_LIMITS, where, None)
         if "limit_set" in mapping:
@@ -117,6 +121,27 @@ class NDIParams:
                 raise InputError(f"{where} model_aero: file not found: {path}")
             values["model_aero"] = str(path.resolve())
         return replace(PRESETS[aileron], **values)
+
+    @staticmethod
+    def describe() -> list[str]:
+        """One help line per key: what it expects and its default."""
+        u, c = PRESETS["unconstrained"], PRESETS["constrained"]
+        lines = [f"aileron            one of {', '.join(map(repr, AILERON_MODES))} (the paper's presets); "
+                 f"default {u.aileron!r}"]
+        for key in _GAIN_KEYS:
+            lines.append(f"{key:18s} a gain in (0, {_MAX_GAIN_PER_S:g}] 1/s; default {getattr(u, key):g} "
+                         f"(constrained: {getattr(c, key):g})")
+        for key in _RATE_CLIP_KEYS:
+            lines.append(f"{key:18s} a clip in (0, inf] deg/s of the desired rate; default inf (none)")
+        lines += [f"allocator          one of {', '.join(map(repr, ALLOCATORS))}; default {u.allocator!r}",
+                  f"roll_vectoring     true or false (differential nozzle pitch); default {u.roll_vectoring}",
+                  f"aileron_limit      one of {', '.join(map(repr, AILERON_LIMITS))} (what a constrained aileron "
+                  f"limits); default {u.aileron_limit!r}",
+                  f"limit_set          one of {', '.join(map(repr, LIMIT_SETS))}; default 'paper-free-aileron' "
+                  f"(unconstrained), 'paper' (constrained)",
+                  "model_aero         an aero XML for the on-board model (model mismatch); default the plant's",
+                  f"throttle           a number in [0, 1] unless the reference gives it; default {u.throttle:g}"]
+        return lines
 
 
 def _positive(value: object, key: str, where: str, upper: float, unit: str) -> float:
@@ -140,10 +165,8 @@ PRESETS = {
     "constrained": NDIParams(k_alpha=5.0, k_beta=5.0, k_mu=5.0, aileron="constrained"),
 }
 
-_COMMANDED = ("stab_left", "stab_right", "aileron", "rudder", "tv_pitch", "tv_yaw", "tv_roll")
-_EXTRA_KEYS = (("p_cmd_dps", "q_cmd_dps", "r_cmd_dps", "l_req_nm", "m_req_nm", "n_req_nm",
-                "l_ach_nm", "m_ach_nm", "n_ach_nm", "alpha_ref_deg", "beta_ref_deg", "mu_ref_deg")
-               + tuple(f"{name}_cmd_deg" for name in _COMMANDED) + ("aileron_equiv_cmd_deg",))
+_EXTRA_KEYS = ("p_cmd_dps", "q_cmd_dps", "r_cmd_dps", "l_req_nm", "m_req_nm", "n_req_nm",
+               "l_ach_nm", "m_ach_nm", "n_ach_nm", "alpha_ref_deg", "beta_ref_deg", "mu_ref_deg")
 
 
 class NDIController:
@@ -162,8 +185,7 @@ class NDIController:
     vectoring on).
     """
 
-    def __init__(self, params: NDIParams, airframe, reference: Reference,
-                 aero_scale: Mapping[str, float] | None = None):
+    def __init__(self, params: NDIParams, airframe: Airframe, aero_scale: Mapping[str, float] | None = None):
         """``aero_scale`` ({coefficient: factor}) multiplies the on-board model's coefficients:
         its errors, in an uncertainty study; the plant is not changed."""
         self.params = params
@@ -171,10 +193,13 @@ class NDIController:
         if aero_scale:
             aero = aero.scaled(aero_scale)
         self.model = OnboardModel.from_airframe(airframe, aero)
-        self.reference = reference
+        self.effectors = airframe.effectors
+        self._extra_keys = (*_EXTRA_KEYS, *(f"{c.name}_cmd_deg" for c in self.effectors.channels),
+                            "aileron_equiv_cmd_deg")
+        self._allocator = ALLOCATORS[params.allocator]
         self.limits = airframe.limit_sets[params.resolved_limit_set]
-        self._position_bounds = position_bounds(self.limits)
-        self._rates = rate_limits(self.limits)
+        self._position_bounds = position_bounds(self.limits, self.effectors)
+        self._rates = rate_limits(self.limits, self.effectors)
         self._limit_equivalent_aileron = params.aileron == "constrained" and params.aileron_limit == "total-equivalent"
         self._outer_gains = (params.k_alpha, params.k_beta, params.k_mu)
         self._inner_gains = (params.k_p, params.k_q, params.k_r)
@@ -184,9 +209,8 @@ class NDIController:
     def reset(self, initial_state: FlightState) -> None:
         self._previous = None
 
-    def step(self, t_s: float, state: FlightState) -> EffectorCommands:
-        alpha_c, _, mu_c = self.reference.at(t_s)
-        command = (alpha_c, 0.0, mu_c)                              # beta_c = 0 (Herbst manoeuvre)
+    def step(self, t_s: float, state: FlightState, reference: Mapping[str, float]) -> EffectorCommands:
+        command = (reference["alpha_rad"], reference.get("beta_rad", 0.0), reference["mu_rad"])
         u_now = positions(state)
         point_now = evaluate(self.model, state, u_now)
         rates_cmd = outer.commanded_rates(state, point_now, command, self._outer_gains, self._max_wind_rates)
@@ -200,23 +224,29 @@ class NDIController:
         bounds, active = self._position_bounds, None
         if self._previous is not None:
             t_prev, active, u_prev = self._previous
-            if self.params.allocator == "wls" and t_s > t_prev:
+            if self._allocator.rate_box and t_s > t_prev:
                 bounds = rate_bounds(bounds, self._rates, u_prev, t_s - t_prev)
         result = allocate(self.model, state, moment_req, bounds, self.params.allocator,
                           self.params.roll_vectoring, u_now, point_now, active, limit=limit)
         u = result.u.tolist()
         self._previous = (t_s, result.active, u)
 
-        pitch, roll = 0.5 * (u[4] + u[5]), 0.5 * (u[5] - u[4])
-        commanded = (u[0], u[1], u[2], u[3], pitch, u[6], roll)           # _COMMANDED order
+        commanded = self.effectors.channels_from_positions(u)
         sl, sr, ail, rud, nl, nr, yaw = self._position_bounds.at_bound(u).tolist()
-        extras = dict(zip(_EXTRA_KEYS, (*map(math.degrees, rates_cmd), *moment_req, *result.moment_nm,
+        extras = dict(zip(self._extra_keys, (*map(math.degrees, rates_cmd), *moment_req, *result.moment_nm,
                                         *map(math.degrees, command), *map(math.degrees, commanded),
                                         math.degrees(equivalent.value(u)) if rolls else math.nan)))
         ail = ail or (limit is not None and rolls and limit.at_bound(u))
         extras.update(sat_stab=float(sl or sr), sat_aileron=float(ail), sat_rudder=float(rud),
                       sat_tv_pitch=float(nl or nr), sat_tv_yaw=float(yaw),
                       sat_tv_roll=float(self.params.roll_vectoring and (nl or nr)))
-        return EffectorCommands(
-            stab_left_rad=u[0], stab_right_rad=u[1], aileron_rad=u[2], rudder_rad=u[3],
-            tv_pitch_rad=pitch, tv_yaw_rad=u[6], tv_roll_rad=roll, throttle=1.0, extras=extras)
+        return EffectorCommands(commanded, reference.get("throttle", self.params.throttle), extras)
+
+
+def _build(params: NDIParams, context: ControllerContext) -> NDIController:
+    return NDIController(params, context.airframe(), aero_scale=context.model_factors)
+
+
+CONTROLLER_TYPE = ControllerType("ndi", NDIParams, _build, needs_reference=True,
+                                 limit_set=lambda params: params.resolved_limit_set, uncertain=True,
+                                 summary="the paper's two-time-scale dynamic inversion with allocation")

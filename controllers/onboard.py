@@ -22,20 +22,18 @@ from typing import NamedTuple
 
 import numpy as np
 
+from aircraft.units import DEG_PER_RAD
 from controllers.smallmat import cross, floats
 from controllers.types import FlightState
 
-EFFECTORS = (
-    "stab_left", "stab_right", "aileron", "rudder",
-    "nozzle_pitch_left", "nozzle_pitch_right", "tv_yaw",
-)
+EFFECTORS = ("stab_left", "stab_right", "aileron", "rudder", "tv_pitch_left", "tv_pitch_right", "tv_yaw")
 
 # Coefficient names are "<axis>[_<variable>]" (CD0 is the static drag), as in the data README.
 AXES = ("CL", "CD", "CY", "Cl", "Cm", "Cn")
 VARIABLES = ("", "beta", "p", "q", "r", "dsl", "dsr", "da", "dr")
 # VARIABLES[5:9] are the surfaces in EFFECTORS order, VARIABLES[2:5] the rates p, q, r
 
-_DEG = 180.0 / math.pi
+_DEG = DEG_PER_RAD
 
 
 def _parse_names(names: tuple[str, ...]) -> tuple[np.ndarray, np.ndarray]:
@@ -89,6 +87,9 @@ class OnboardModel:
     @classmethod
     def from_airframe(cls, airframe, aero=None) -> "OnboardModel":
         """The model of ``airframe``; ``aero`` (an AeroModel) replaces its aerodynamics."""
+        if airframe.effectors.names != EFFECTORS:
+            raise ValueError(f"{airframe.effectors.source}: the on-board model is the HARV's and needs the "
+                             f"effectors {EFFECTORS} in this order, the table has {airframe.effectors.names}")
         aero = airframe.aero if aero is None else aero
         r_ref = np.asarray(airframe.aero_ref_from_cg_m, dtype=float)
         nozzles = np.array([airframe.nozzle_left_from_cg_m, airframe.nozzle_right_from_cg_m], dtype=float)
@@ -136,9 +137,7 @@ def body_from_wind(alpha_rad: float, beta_rad: float) -> tuple[tuple[float, floa
 
 def positions(state: FlightState) -> np.ndarray:
     """The effector vector ``u`` (EFFECTORS order, rad) the actuators hold in ``state``."""
-    return np.array([state.stab_left_rad, state.stab_right_rad, state.aileron_rad,
-                     state.rudder_rad, state.tv_pitch_left_rad, state.tv_pitch_right_rad,
-                     state.tv_yaw_rad])
+    return np.array(state.effectors_rad)
 
 
 def _nozzle(thrust_n: float, pitch_rad: float, cos_yaw: float, sin_yaw: float, arm_m):
@@ -191,8 +190,8 @@ def evaluate(model: OnboardModel, state: FlightState, u) -> ModelPoint:
 
     cos_yaw, sin_yaw = math.cos(u6), math.sin(u6)
     arm_left, arm_right = model.nozzle_arms
-    f_left, m_left, dp_left, dy_left = _nozzle(state.thrust_left_n, u4, cos_yaw, sin_yaw, arm_left)
-    f_right, m_right, dp_right, dy_right = _nozzle(state.thrust_right_n, u5, cos_yaw, sin_yaw, arm_right)
+    f_left, m_left, dp_left, dy_left = _nozzle(state.thrust_n[0], u4, cos_yaw, sin_yaw, arm_left)
+    f_right, m_right, dp_right, dy_right = _nozzle(state.thrust_n[1], u5, cos_yaw, sin_yaw, arm_right)
     # columns: moment, d/d left pitch, d/d right pitch, d/d yaw (both nozzles)
     nozzle = np.array([[a + b for a, b in zip(m_left, m_right)], dp_left, dp_right,
                        [a + b for a, b in zip(dy_left, dy_right)]]).T

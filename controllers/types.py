@@ -1,19 +1,19 @@
 """The typed state a controller sees and the effector commands it returns.
 
 These are the only types shared between the harness (which fills them from JSBSim) and the
-controllers (which never import the harness). SI units and radians throughout, as the names say.
+controllers (which never import the harness), with the protocols of a controller and a reference. SI units and radians throughout, as the names say.
 Angles follow the paper's definitions: v, chi, gamma, alpha, beta, mu of eq. set 1.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Protocol
+from typing import Mapping, Protocol
 
 
 @dataclass(frozen=True)
 class FlightState:
-    """Aircraft state at one instant (flat Earth, x north, y east, h up)."""
+    """Aircraft state at one instant (flat Earth, x north, y east, h up), as the controller sees it."""
 
     t_s: float
     v_mps: float          # true airspeed
@@ -33,60 +33,57 @@ class FlightState:
     psi_rad: float
     qbar_pa: float
     mach: float
-    thrust_left_n: float
-    thrust_right_n: float
     mass_kg: float
-    # Effector positions as the actuators hold them now (rad); paper signs, see EffectorCommands.
-    stab_left_rad: float = 0.0
-    stab_right_rad: float = 0.0
-    aileron_rad: float = 0.0
-    rudder_rad: float = 0.0
-    tv_pitch_left_rad: float = 0.0
-    tv_pitch_right_rad: float = 0.0
-    tv_yaw_rad: float = 0.0
+    pdot_rps2: float = 0.0          # body angular accelerations (JSBSim's accelerations/pdot-rad_sec2, ...)
+    qdot_rps2: float = 0.0
+    rdot_rps2: float = 0.0
+    thrust_n: tuple[float, ...] = ()        # per engine, in the aircraft's engine order
+    effectors_rad: tuple[float, ...] = ()   # where the actuators are, in its effector table's order
 
     @property
-    def thrust_n(self) -> float:
-        """Total thrust of both engines (N)."""
-        return self.thrust_left_n + self.thrust_right_n
-
-    @property
-    def tv_pitch_rad(self) -> float:
-        """Symmetric nozzle pitch, the mean of the two (rad; EffectorCommands.tv_pitch_rad)."""
-        return 0.5 * (self.tv_pitch_left_rad + self.tv_pitch_right_rad)
-
-    @property
-    def tv_roll_rad(self) -> float:
-        """Differential nozzle pitch, half right minus left (rad; EffectorCommands.tv_roll_rad)."""
-        return 0.5 * (self.tv_pitch_right_rad - self.tv_pitch_left_rad)
+    def thrust_total_n(self) -> float:
+        """Total thrust of all engines (N)."""
+        return sum(self.thrust_n)
 
 
 @dataclass(frozen=True)
 class EffectorCommands:
-    """Commanded effector positions (rad) and throttle.
+    """Commanded values of the aircraft's command channels and the throttle.
 
-    Signs: stabilator and aileron trailing edge down positive (eq. 16: de = (dsl+dsr)/2,
-    da = (dsl-dsr)/2); rudder positive trailing edge left (nose-left yaw); tv_pitch positive puts
-    thrust along +z body (down), a nose-up moment (paper's delta_pv, eq. 2); tv_yaw positive puts
-    thrust along +y body (right), a nose-left moment; tv_roll is the differential nozzle pitch
-    (left nozzle tv_pitch - tv_roll, right nozzle tv_pitch + tv_roll), positive rolls right.
-    ``throttle`` is 0..1 for both engines, 1 = maximum afterburner. ``extras`` are logged as columns.
+    ``commands`` are in the order of the aircraft's ``EffectorTable.channels`` (rad for a ``-rad``
+    channel, -1..1 for a ``-norm`` one); empty means every channel at zero. The HARV's channels
+    (``aircraft/f18harv/effectors.toml``), paper signs: stabilator and aileron trailing edge down
+    positive (eq. 16: de = (dsl+dsr)/2, da = (dsl-dsr)/2); rudder positive trailing edge left
+    (nose-left yaw); tv_pitch positive puts thrust along +z body (down), a nose-up moment (the
+    paper's delta_pv, eq. 2); tv_yaw positive puts thrust along +y body (right), a nose-left moment;
+    tv_roll is the differential nozzle pitch (left nozzle tv_pitch - tv_roll, right nozzle
+    tv_pitch + tv_roll), positive rolls right. ``throttle`` is 0..1 for every engine, 1 = maximum
+    afterburner. ``extras`` are logged as columns.
     """
 
-    stab_left_rad: float = 0.0
-    stab_right_rad: float = 0.0
-    aileron_rad: float = 0.0
-    rudder_rad: float = 0.0
-    tv_pitch_rad: float = 0.0
-    tv_yaw_rad: float = 0.0
-    tv_roll_rad: float = 0.0
+    commands: tuple[float, ...] = ()
     throttle: float = 1.0
     extras: dict[str, float] = field(default_factory=dict)
 
 
+class Reference(Protocol):
+    """A reference trajectory: ``at(t_s)`` gives the values of ``channels`` at that time.
+
+    Channel names carry their units as state names do: any of ``alpha_rad``, ``beta_rad``,
+    ``mu_rad``, ``gamma_rad``, ``chi_rad``, ``v_mps``, ``throttle``, ``tv_pitch_rad``,
+    ``tv_yaw_rad``; the log records each as ``<quantity>_ref_<unit>`` (``alpha_ref_deg``).
+    """
+
+    channels: tuple[str, ...]
+    duration_s: float
+
+    def at(self, t_s: float) -> tuple[float, ...]: ...
+
+
 class Controller(Protocol):
-    """What the harness loop calls: ``reset`` once, then ``step`` every controller period."""
+    """What the simulation calls: ``reset`` once, then ``step`` every controller period with the
+    state and the reference's values at that time (``{channel: value}``, empty without one)."""
 
     def reset(self, initial_state: FlightState) -> None: ...
 
-    def step(self, t_s: float, state: FlightState) -> EffectorCommands: ...
+    def step(self, t_s: float, state: FlightState, reference: Mapping[str, float]) -> EffectorCommands: ...

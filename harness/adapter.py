@@ -8,7 +8,6 @@ lon 0): x north, y east, h above sea level.
 from __future__ import annotations
 
 import contextlib
-import difflib
 import functools
 import math
 import os
@@ -20,60 +19,48 @@ from typing import Mapping, NamedTuple
 
 import jsbsim
 
+from aircraft.effectors import EffectorTable
+from aircraft.errors import did_you_mean
 from aircraft.model import LIMIT_SETS
 from aircraft.units import FT_M, LBF_N, PSF_PA, SLUG_KG, wrap_rad
 from controllers.types import EffectorCommands, FlightState
 from harness import kinematics as kin
 
 
-# FlightState fields read straight from JSBSim, in the order of _STATE_PROPS.
-_STATE_PROPS = (
-    "simulation/sim-time-sec",
-    "velocities/vt-fps",
-    "aero/alpha-rad",
-    "aero/beta-rad",
-    "velocities/p-rad_sec",
-    "velocities/q-rad_sec",
-    "velocities/r-rad_sec",
-    "position/lat-geod-rad",
-    "position/long-gc-rad",
-    "position/h-sl-meters",
-    "attitude/phi-rad",
-    "attitude/theta-rad",
-    "attitude/psi-rad",
-    "aero/qbar-psf",
-    "velocities/mach",
-    "propulsion/engine[0]/thrust-lbs",
-    "propulsion/engine[1]/thrust-lbs",
-    "inertia/mass-slugs",
-    "fcs/stab-left-pos-rad",
-    "fcs/stab-right-pos-rad",
-    "fcs/aileron-pos-rad",
-    "fcs/rudder-pos-rad",
-    "fcs/tv-pitch-left-pos-rad",
-    "fcs/tv-pitch-right-pos-rad",
-    "fcs/tv-yaw-pos-rad",
-    "forces/fbz-aero-lbs",
-    "forces/fbz-prop-lbs",
-    "position/h-agl-ft",
-    "fcs/elevator-pos-rad",
-    "fcs/stab-diff-pos-rad",
-    "fcs/tv-pitch-pos-rad",
-    "fcs/tv-roll-pos-rad",
-    "gear/wow",
-)
+class _Core(NamedTuple):
+    """The JSBSim properties every aircraft has that the harness reads each step, by name: the
+    field is the quantity in JSBSim's unit, its default the property. ``_CORE_PROPS`` lists them."""
 
-_COMMAND_PROPS = (
-    "fcs/stab-left-cmd-rad",
-    "fcs/stab-right-cmd-rad",
-    "fcs/aileron-cmd-rad",
-    "fcs/rudder-cmd-rad",
-    "fcs/tv-pitch-cmd-rad",
-    "fcs/tv-yaw-cmd-rad",
-    "fcs/tv-roll-cmd-rad",
-    "fcs/throttle-cmd-norm[0]",
-    "fcs/throttle-cmd-norm[1]",
-)
+    t_s: str = "simulation/sim-time-sec"
+    vt_fps: str = "velocities/vt-fps"
+    alpha_rad: str = "aero/alpha-rad"
+    beta_rad: str = "aero/beta-rad"
+    p_rps: str = "velocities/p-rad_sec"
+    q_rps: str = "velocities/q-rad_sec"
+    r_rps: str = "velocities/r-rad_sec"
+    lat_rad: str = "position/lat-geod-rad"
+    lon_rad: str = "position/long-gc-rad"
+    h_m: str = "position/h-sl-meters"
+    phi_rad: str = "attitude/phi-rad"
+    theta_rad: str = "attitude/theta-rad"
+    psi_rad: str = "attitude/psi-rad"
+    qbar_psf: str = "aero/qbar-psf"
+    mach: str = "velocities/mach"
+    mass_slug: str = "inertia/mass-slugs"
+    pdot_rps2: str = "accelerations/pdot-rad_sec2"
+    qdot_rps2: str = "accelerations/qdot-rad_sec2"
+    rdot_rps2: str = "accelerations/rdot-rad_sec2"
+    fz_aero_lbf: str = "forces/fbz-aero-lbs"
+    fz_prop_lbf: str = "forces/fbz-prop-lbs"
+    h_agl_ft: str = "position/h-agl-ft"
+    wow: str = "gear/wow"
+
+
+_CORE_PROPS = tuple(_Core())
+_make_core = _Core._make
+THRUST_PROP = "propulsion/engine[{}]/thrust-lbs"
+THROTTLE_PROP = "fcs/throttle-cmd-norm[{}]"
+LIMIT_SET_PROP = "fcs/limit-set"
 
 
 class Sample(NamedTuple):
@@ -82,13 +69,9 @@ class Sample(NamedTuple):
     state: FlightState
     nz_g: float            # eq. 5
     h_agl_m: float
-    elevator_rad: float    # (dsl + dsr)/2, eq. 16
-    stab_diff_rad: float   # (dsl - dsr)/2, eq. 16
-    tv_pitch_rad: float    # mean nozzle pitch
-    tv_roll_rad: float     # differential nozzle pitch
-    thrust_lbf: float      # both engines
+    thrust_lbf: float      # all engines
     on_ground: bool        # a landing-gear contact touches the ground
-    logged: tuple[float, ...] = ()   # what the log keeps of this read, in LOGGED_FIELDS order
+    logged: tuple[float, ...] = ()   # what the log keeps of this read, in JSBSimAdapter.logged_fields order
 
 
 @dataclass(frozen=True)
@@ -109,8 +92,8 @@ class InitialCondition:
 
 
 TRIM_ALPHA_GUESSES_DEG = (0.0, 6.0, 12.0, 20.0)
-_PILOT_ZERO = tuple((p, 0.0) for p in ("fcs/elevator-cmd-norm", "fcs/pitch-trim-cmd-norm",
-                                       "fcs/aileron-cmd-norm", "fcs/rudder-cmd-norm"))
+# JSBSim's pilot inputs, which its trim moves (every aircraft has them)
+PILOT_INPUTS = ("fcs/elevator-cmd-norm", "fcs/pitch-trim-cmd-norm", "fcs/aileron-cmd-norm", "fcs/rudder-cmd-norm")
 
 
 _DONT_RUN_IC = 2   # FGFDMExec::ResetToInitialConditions flag: reset the models, no run_ic yet
@@ -144,7 +127,8 @@ def _stdout_silenced():
 
 
 class UnknownPropertyError(KeyError):
-    """A property to set that the loaded aircraft does not have: ``args = (name, nearest or None)``."""
+    """A property to set that the loaded aircraft does not have: ``args = (name, hint)``, the hint
+    naming the nearest property it has (``aircraft.errors.did_you_mean``), or ''."""
 
 
 @functools.lru_cache(maxsize=4)
@@ -167,15 +151,21 @@ def check_properties(root: str | os.PathLike, name: str, properties: Mapping[str
     for prop in properties:
         if not pm.hasNode(prop):
             catalog = [line.rsplit(" (", 1)[0].strip() for line in fdm.query_property_catalog("").splitlines()]
-            near = difflib.get_close_matches(prop, catalog, n=1, cutoff=0.6)
-            raise UnknownPropertyError(prop, near[0] if near else None)
+            raise UnknownPropertyError(prop, did_you_mean(prop, catalog, cutoff=0.6))
 
 
 class JSBSimAdapter:
-    """A loaded JSBSim aircraft stepped at a fixed rate, seen through typed state and commands."""
+    """A loaded JSBSim aircraft stepped at a fixed rate, seen through typed state and commands.
 
-    def __init__(self, root: str | os.PathLike, name: str, rate_hz: float, limit_set: str = "paper",
-                 ground_h_m: float = 0.0, properties: Mapping[str, float] | None = None):
+    ``effectors`` (the aircraft's ``EffectorTable``) says which positions to read and which
+    command channels to write; the engines are those of the XML. ``limit_set`` (a name of
+    ``aircraft.model.LIMIT_SETS``) is set on ``fcs/limit-set`` for an aircraft that has limit sets;
+    None leaves the aircraft as it is.
+    """
+
+    def __init__(self, root: str | os.PathLike, name: str, rate_hz: float, effectors: EffectorTable,
+                 limit_set: str | None = "paper", ground_h_m: float = 0.0,
+                 properties: Mapping[str, float] | None = None):
         _silence_jsbsim()
         self.fdm = jsbsim.FGFDMExec(str(Path(root)), None)
         self.fdm.set_debug_level(0)
@@ -183,14 +173,31 @@ class JSBSimAdapter:
             raise RuntimeError(f"{root}: JSBSim could not load aircraft {name!r}")
         self.dt_s = 1.0 / rate_hz
         self.fdm.set_dt(self.dt_s)
+        self.effectors = effectors
+        self.n_engines = self.fdm.get_propulsion().get_num_engines()
+        thrust = tuple(THRUST_PROP.format(i) for i in range(self.n_engines))
+        throttle = tuple(THROTTLE_PROP.format(i) for i in range(self.n_engines))
+        positions = tuple(e.position for e in effectors.effectors)
+        commands = tuple(c.command for c in effectors.channels)
+        signals = tuple(prop for _, prop in effectors.signals)
+        read = (*_CORE_PROPS, *thrust, *positions, *signals)
         pm = self.fdm.get_property_manager()
-        missing = [p for p in _STATE_PROPS + _COMMAND_PROPS + ("fcs/limit-set",) if not pm.hasNode(p)]
+        missing = [p for p in (*read, *commands, *throttle) if not pm.hasNode(p)]
+        if limit_set is not None and not pm.hasNode(LIMIT_SET_PROP):
+            missing.append(LIMIT_SET_PROP)
         if missing:
-            raise RuntimeError(f"aircraft {name!r} lacks JSBSim properties: {', '.join(missing)}")
-        self._state_nodes = tuple(pm.get_node(p, False) for p in _STATE_PROPS)
-        self._command_nodes = tuple(pm.get_node(p, False) for p in _COMMAND_PROPS)
-        self._limit_set = LIMIT_SETS.index(limit_set)            # fcs/limit-set's value
-        self.fdm["fcs/limit-set"] = self._limit_set
+            raise RuntimeError(f"aircraft {name!r} lacks JSBSim properties: {', '.join(missing)} "
+                               f"(effector table {effectors.source})")
+        self._core_nodes = tuple(pm.get_node(p, False) for p in _CORE_PROPS)
+        self._other_nodes = tuple(pm.get_node(p, False) for p in (*thrust, *positions, *signals))
+        self._command_nodes = tuple(pm.get_node(p, False) for p in (*commands, *throttle))
+        self._n_effectors = len(positions)
+        self._zero_commands = (0.0,) * len(commands)
+        # the trim's pilot inputs fold into the channels when these command absolute positions (rad)
+        self._fold_trim = all(c.unit == "rad" for c in effectors.channels)
+        self._pilot_zero = tuple((p, 0.0) for p in PILOT_INPUTS if p not in commands)
+        self._limit_set = LIMIT_SETS.index(limit_set) if limit_set is not None else None
+        self._set_limit_set()
         self._properties = dict(properties or {})
         if self._properties:
             check_properties(root, name, self._properties, self.fdm)
@@ -198,6 +205,15 @@ class JSBSimAdapter:
         self._lon0_rad = 0.0
         self._ground_h_m = ground_h_m
         self._place(max(0.0, ground_h_m))
+        # what Sample.logged holds, in order: the state's scalars, thrust per engine, effector
+        # positions, then n_z, the total thrust and the aircraft's own signals
+        self.logged_fields = (*STATE_SCALARS, *(f"thrust_{i}_n" for i in range(self.n_engines)),
+                              *(f"{e.name}_rad" for e in effectors.effectors), "nz_g", "thrust_lbf",
+                              *(column for column, _ in effectors.signals))
+
+    def _set_limit_set(self) -> None:
+        if self._limit_set is not None:
+            self.fdm[LIMIT_SET_PROP] = self._limit_set
 
     # --- initial conditions ---------------------------------------------------------------
 
@@ -275,18 +291,19 @@ class JSBSimAdapter:
         """JSBSim's trim sets the pilot inputs (``fcs/pitch-trim-cmd-norm``, ...); move what they
         hold into the effector commands and zero them, so that every command is an absolute
         position, as a controller means it, and no trim offset eats into an effector's range."""
+        if not self._fold_trim:      # the channels are the pilot inputs: the trim's values stay there
+            return
         s = self.read().state
-        for prop, value in _PILOT_ZERO:
+        for prop, value in self._pilot_zero:
             self.fdm[prop] = value
-        self.write(EffectorCommands(s.stab_left_rad, s.stab_right_rad, s.aileron_rad, s.rudder_rad,
-                                    s.tv_pitch_rad, s.tv_yaw_rad, s.tv_roll_rad, self.throttle))
+        self.write(EffectorCommands(self.effectors.channels_from_positions(s.effectors_rad), self.throttle))
 
     def _start(self, throttle: float) -> None:
         """Reset every model (time 0, full tanks, filters and actuators at rest), then run_ic with
         the engines running at steady state, so each start is independent of earlier flights."""
         self.fdm.reset_to_initial_conditions(_DONT_RUN_IC)
-        self.fdm["fcs/limit-set"] = self._limit_set
-        for prop, value in (*self._properties.items(), *_PILOT_ZERO):
+        self._set_limit_set()
+        for prop, value in (*self._properties.items(), *self._pilot_zero):
             self.fdm[prop] = value
         self.fdm["propulsion/set-running"] = -1
         self.write(EffectorCommands(throttle=throttle))
@@ -296,33 +313,45 @@ class JSBSimAdapter:
 
     @property
     def throttle(self) -> float:
-        """Throttle command of the left engine (trim sets both alike)."""
-        return self.fdm["fcs/throttle-cmd-norm[0]"]
+        """Throttle command of the first engine (trim sets all alike)."""
+        return self.fdm[THROTTLE_PROP.format(0)]
+
+    def commands(self) -> EffectorCommands:
+        """The commands the channels and the throttle hold now (after a trim: the trim's)."""
+        return EffectorCommands(tuple(map(_get_double, self._command_nodes[:len(self._zero_commands)])),
+                                self.throttle)
 
     # --- stepping ---------------------------------------------------------------------------
 
     def read(self) -> Sample:
         """The current state as the controller and the log see it."""
-        (t, vt_fps, alpha, beta, p, q, r, lat, lon, h_m, phi, theta, psi, qbar_psf, mach,
-         thr_l, thr_r, mass_slug, dsl, dsr, da, dr, tvl, tvr, tvy, fz_aero, fz_prop, h_agl_ft,
-         de, dsd, tvp, tvroll, wow) = map(_get_double, self._state_nodes)
+        c = _make_core(map(_get_double, self._core_nodes))
+        other = tuple(map(_get_double, self._other_nodes))
+        n_engines, n_eff = self.n_engines, self._n_effectors
+        thrust_lbf_each, positions = other[:n_engines], other[n_engines:n_engines + n_eff]
+        alpha, beta, phi, theta, psi = c.alpha_rad, c.beta_rad, c.phi_rad, c.theta_rad, c.psi_rad
         mu, gamma, chi = kin.wind_angles(phi, theta, psi, alpha, beta)
-        x_m = (lat - self._lat0_rad) * self._north_m_per_rad     # flat Earth, see kin.local_radii_m
-        y_m = (lon - self._lon0_rad) * self._east_m_per_rad
-        mass_kg = mass_slug * SLUG_KG
-        nz = kin.load_factor_nz(fz_aero * LBF_N, fz_prop * LBF_N, mass_kg)
-        thrust_lbf = thr_l + thr_r
-        logged = (t, vt_fps * FT_M, alpha, beta, mu, gamma, chi, p, q, r, x_m, y_m, h_m,
-                  phi, theta, psi, qbar_psf * PSF_PA, mach, thr_l * LBF_N, thr_r * LBF_N, mass_kg,
-                  dsl, dsr, da, dr, tvl, tvr, tvy, nz, de, dsd, tvp, tvroll, thrust_lbf)
-        return _new_sample((_new_state(logged), nz, h_agl_ft * FT_M, de, dsd, tvp, tvroll, thrust_lbf,
-                            wow != 0.0, logged))
+        x_m = (c.lat_rad - self._lat0_rad) * self._north_m_per_rad     # flat Earth, see kin.local_radii_m
+        y_m = (c.lon_rad - self._lon0_rad) * self._east_m_per_rad
+        mass_kg = c.mass_slug * SLUG_KG
+        nz = kin.load_factor_nz(c.fz_aero_lbf * LBF_N, c.fz_prop_lbf * LBF_N, mass_kg)
+        thrust_lbf = sum(thrust_lbf_each)
+        thrust_n = tuple(x * LBF_N for x in thrust_lbf_each)
+        scalars = (c.t_s, c.vt_fps * FT_M, alpha, beta, mu, gamma, chi, c.p_rps, c.q_rps, c.r_rps, x_m, y_m,
+                   c.h_m, phi, theta, psi, c.qbar_psf * PSF_PA, c.mach, mass_kg, c.pdot_rps2, c.qdot_rps2,
+                   c.rdot_rps2)
+        # FlightState(*scalars, thrust_n, positions) without the frozen dataclass's __init__ (a third
+        # of a JSBSim step): the same object, a test checks
+        state = object.__new__(FlightState)
+        state.__dict__.update(zip(STATE_SCALARS, scalars), thrust_n=thrust_n, effectors_rad=positions)
+        logged = (*scalars, *thrust_n, *positions, nz, thrust_lbf, *other[n_engines + n_eff:])
+        return _new_sample((state, nz, c.h_agl_ft * FT_M, thrust_lbf, c.wow != 0.0, logged))
 
     def write(self, cmd: EffectorCommands) -> None:
-        """Send effector commands (rad) and throttle (both engines) to the flight control system."""
-        for node, value in zip(self._command_nodes, (cmd.stab_left_rad, cmd.stab_right_rad, cmd.aileron_rad,
-                                                     cmd.rudder_rad, cmd.tv_pitch_rad, cmd.tv_yaw_rad,
-                                                     cmd.tv_roll_rad, cmd.throttle, cmd.throttle)):
+        """Send the channels' commands (``cmd.commands``; none: all zero) and the throttle (every
+        engine) to the flight control system."""
+        values = (*(cmd.commands or self._zero_commands), *(cmd.throttle,) * self.n_engines)
+        for node, value in zip(self._command_nodes, values):
             _set_double(node, value)
 
     def step(self, n: int = 1) -> None:
@@ -333,23 +362,12 @@ class JSBSimAdapter:
 
 
 STATE_FIELDS = tuple(f.name for f in dataclasses.fields(FlightState))
-# Sample.logged: the state's fields, then the Sample's quantities the log keeps.
-LOGGED_FIELDS = (*STATE_FIELDS, "nz_g", "elevator_rad", "stab_diff_rad", "tv_pitch_rad", "tv_roll_rad", "thrust_lbf")
+STATE_SCALARS = STATE_FIELDS[:-2]           # all but thrust_n and effectors_rad, the tuples
 
 # Property node methods called unbound, ``map(_get_double, nodes)``: a third cheaper than calling
 # each node's bound method.
 _get_double = jsbsim.FGPropertyNode.get_double_value
 _set_double = jsbsim.FGPropertyNode.set_double_value
-
-
-def _new_state(values: tuple[float, ...]) -> FlightState:
-    """FlightState from its field values in declaration order (the first ``len(STATE_FIELDS)`` of
-    ``values``). Filling ``__dict__`` directly gives the same object as ``FlightState(*values)`` in
-    a third of the time (the frozen dataclass's ``__init__`` costs a third of a JSBSim step); tests
-    check the equality."""
-    state = object.__new__(FlightState)
-    state.__dict__.update(zip(STATE_FIELDS, values))
-    return state
 
 
 def _new_sample(fields: tuple) -> Sample:

@@ -41,7 +41,8 @@ from aircraft.files import atomic_write
 from harness import runlog
 from harness.metrics import METRIC_NAMES
 from harness.run import check_scenario_properties, run_scenario
-from harness.scenario import load_scenario, nearest_hint
+from aircraft.errors import did_you_mean
+from harness.scenario import load_scenario
 
 SPEC_KEYS = ("scenarios", "sweep", "overrides")
 BATCH_FILE = "batch.json"
@@ -85,7 +86,7 @@ def expand_spec(spec_path: Path) -> list[dict]:
         raise InputError(f"{spec_path}: not valid TOML: {err}") from None
     for key in spec:
         if key not in SPEC_KEYS:
-            raise InputError(f"{spec_path}: unknown key {key}{nearest_hint(key, SPEC_KEYS)}; "
+            raise InputError(f"{spec_path}: unknown key {key}{did_you_mean(key, SPEC_KEYS)}; "
                              f"expected one of {', '.join(SPEC_KEYS)}")
     scenarios = spec.get("scenarios")
     if not isinstance(scenarios, list) or not scenarios or not all(isinstance(s, str) for s in scenarios):

@@ -6,20 +6,22 @@ import math
 
 import numpy as np
 
+from aircraft.effectors import EffectorTable
+from aircraft.model import Limits
 from aircraft.units import wrap_deg
 
-# Effector → log columns holding its position(s), for the saturation times.
-EFFECTOR_COLUMNS = {
-    "stab": ("stab_left_deg", "stab_right_deg"),
-    "aileron": ("da_deg",),
-    "rudder": ("dr_deg",),
-    "tv_pitch": ("tv_pitch_left_deg", "tv_pitch_right_deg"),
-    "tv_yaw": ("tv_yaw_deg",),
-}
 SATURATION_TOL_DEG = 0.01   # an actuator clipped at its limit sits exactly on it; this is float slack
+# The metrics of every flight; the saturation times follow, one per limit key of the aircraft's
+# effectors (saturation_names).
 METRIC_NAMES = ("duration_s", "max_abs_beta_deg", "rms_alpha_error_deg", "max_alpha_error_deg",
                 "rms_mu_error_deg", "max_mu_error_deg", "nz_min_g", "nz_max_g", "heading_change_deg",
-                "final_speed_mps", "altitude_change_m") + tuple(f"saturated_{e}_s" for e in EFFECTOR_COLUMNS)
+                "final_speed_mps", "altitude_change_m")
+
+
+def saturation_names(effectors: EffectorTable) -> tuple[str, ...]:
+    """``saturated_<limit key>_s`` per limit key of the effector table (the HARV's: stab, aileron,
+    rudder, tv_pitch, tv_yaw)."""
+    return tuple(f"saturated_{key}_s" for key in effectors.limit_keys)
 
 
 def _finite_or_none(x: float) -> float | None:
@@ -36,20 +38,23 @@ def _max_abs(err: np.ndarray) -> float | None:
     return float(np.max(np.abs(err))) if err.size else None
 
 
-def summarise(columns: tuple[str, ...], table: np.ndarray, period_s: float, limits) -> dict:
-    """max |β|, RMS and largest α and μ tracking errors (deg; None without a reference), n_z range,
-    heading change (deg, unwrapped), final speed (m/s), altitude change (m) and the time (s) each
-    effector spent at a position limit. ``limits`` is an ``aircraft.model`` Limits
-    (``limits.stab.min_rad``, ...), or None to skip saturation."""
+def summarise(columns: tuple[str, ...], table: np.ndarray, period_s: float, limits: Limits | None,
+              effectors: EffectorTable) -> dict:
+    """max |β|, RMS and largest α and μ tracking errors (deg; None without a reference that gives
+    them), n_z range, heading change (deg, unwrapped), final speed (m/s), altitude change (m) and
+    the time (s) the effectors of each limit key spent at a position limit (``limits``: a limit set
+    of ``aircraft.model``; None skips saturation)."""
     col = {name: table[:, i] for i, name in enumerate(columns)}
-    mu_err = wrap_deg(col["mu_deg"] - col["mu_ref_deg"])
+    missing = np.full(len(table), np.nan)
+    alpha_ref, mu_ref = col.get("alpha_ref_deg", missing), col.get("mu_ref_deg", missing)
+    mu_err = wrap_deg(col["mu_deg"] - mu_ref)
     nz = col["nz_g"][np.isfinite(col["nz_g"])]
     beta = np.abs(col["beta_deg"][np.isfinite(col["beta_deg"])])
     out = {
         "duration_s": _finite_or_none(float(col["time_s"][-1])) if len(table) else None,
         "max_abs_beta_deg": _finite_or_none(float(beta.max())) if beta.size else None,
-        "rms_alpha_error_deg": _rms(col["alpha_deg"] - col["alpha_ref_deg"]),
-        "max_alpha_error_deg": _max_abs(col["alpha_deg"] - col["alpha_ref_deg"]),
+        "rms_alpha_error_deg": _rms(col["alpha_deg"] - alpha_ref),
+        "max_alpha_error_deg": _max_abs(col["alpha_deg"] - alpha_ref),
         "rms_mu_error_deg": _rms(mu_err),
         "max_mu_error_deg": _max_abs(mu_err),
         "nz_min_g": _finite_or_none(float(nz.min())) if nz.size else None,
@@ -62,12 +67,13 @@ def summarise(columns: tuple[str, ...], table: np.ndarray, period_s: float, limi
                    final_speed_mps=_finite_or_none(float(col["v_mps"][-1])),
                    altitude_change_m=_finite_or_none(float(col["h_m"][-1] - col["h_m"][0])))
     if limits is not None:
-        for effector, names in EFFECTOR_COLUMNS.items():
-            lim = getattr(limits, effector)
+        for key, name in zip(effectors.limit_keys, saturation_names(effectors)):
+            lim = limits[key]
             lo, hi = math.degrees(lim.min_rad), math.degrees(lim.max_rad)
             at_limit = np.zeros(len(table), dtype=bool)
-            for name in names:
-                x = col[name]
-                at_limit |= (x <= lo + SATURATION_TOL_DEG) | (x >= hi - SATURATION_TOL_DEG)
-            out[f"saturated_{effector}_s"] = float(np.count_nonzero(at_limit) * period_s)
+            for effector in effectors.effectors:
+                if effector.limit == key:
+                    x = col[effector.column]
+                    at_limit |= (x <= lo + SATURATION_TOL_DEG) | (x >= hi - SATURATION_TOL_DEG)
+            out[name] = float(np.count_nonzero(at_limit) * period_s)
     return out

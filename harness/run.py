@@ -4,6 +4,7 @@ flight is over, so a bad input leaves the output folder untouched."""
 
 from __future__ import annotations
 
+import functools
 import hashlib
 import math
 import tempfile
@@ -12,61 +13,74 @@ from pathlib import Path
 
 import aircraft
 from aircraft.errors import InputError
+from aircraft.model import Plant, load_airframe, load_plant, with_property_overrides
+from aircraft.swap import aero_override_root
+from controllers import registry
+from controllers.types import Controller, EffectorCommands
 from harness import runlog
 from harness.adapter import (ICMismatchError, InitialCondition, JSBSimAdapter, TrimError, UnknownPropertyError,
                              check_properties)
-from harness.loop import DepartureLimits, LoopConfig, fly
 from harness.metrics import summarise
-from harness.openloop import OpenLoopController
 from harness.scenario import Scenario
+from harness.simulation import DepartureLimits, Simulation, SimulationConfig
 from harness.uncertainty import NOISE_KEYS, NoisyMeasurements, draw_model_factors
 
+# Departure bounds on alpha for an aircraft whose aero tables the on-board model cannot read
+ALPHA_RANGE_UNKNOWN_DEG = (-90.0, 90.0)
 
-def _load_airframe(sc: Scenario):
-    from aircraft.model import load_airframe, with_property_overrides
+
+def _root(sc: Scenario) -> Path:
     try:
         root = aircraft.jsbsim_root(sc.aircraft.root)
         aircraft.aircraft_dir(sc.aircraft.name, root)
     except FileNotFoundError as err:
         raise InputError(f"{sc.source}: [aircraft] name: {err}") from None
-    airframe = load_airframe(root=root, name=sc.aircraft.name, aero_file=sc.aircraft.aero)
-    return root, with_property_overrides(airframe, sc.properties)  # what the plant flies, the controller knows
+    return root
 
 
-def make_controller(sc: Scenario, airframe, reference, initial_throttle: float, model_factors=None):
-    """The ``[controller]`` of the scenario, ready for ``reset``: with ``model_factors`` (drawn by
-    ``harness.uncertainty``) in its on-board model and the scenario's measurement noise."""
-    if sc.controller.type == "open-loop":
-        return OpenLoopController(sc.controller.params, initial_throttle)
-    from controllers.ndi import NDIController
-    controller = NDIController(sc.controller.params, airframe, reference, aero_scale=model_factors)
+def _load_plant(sc: Scenario, root: Path) -> Plant:
+    """What the harness flies (effectors, engines, limit sets), with the scenario's limit properties."""
+    plant = load_plant(root, sc.aircraft.name, sc.aircraft.effectors)
+    if not plant.limit_sets and sc.aircraft.limit_set is not None:
+        raise InputError(f"{sc.source}: [aircraft] limit_set: aircraft {sc.aircraft.name!r} has no limit sets")
+    return with_property_overrides(plant, sc.properties)
+
+
+def limit_set(sc: Scenario, plant: Plant) -> str | None:
+    """The limit set flown: the scenario's, else the aircraft's first; None without limit sets."""
+    return sc.aircraft.limit_set or next(iter(plant.limit_sets), None)
+
+
+def make_controller(sc: Scenario, context: registry.ControllerContext) -> Controller:
+    """The ``[controller]`` of the scenario, ready for ``reset``, seeing the state through the
+    scenario's measurement noise."""
+    controller = registry.get(sc.controller.type, sc.source).build(sc.controller.params, context)
     if sc.uncertainty.noisy:
         return NoisyMeasurements(controller, sc.uncertainty, sc.simulation.seed)
     return controller
 
 
-def unknown_property_message(sc: Scenario, err: UnknownPropertyError, where: str) -> str:
-    """One line for a ``[properties]`` key the aircraft does not have, with the nearest one."""
-    prop, near = err.args
-    hint = f" (did you mean {near!r}?)" if near else ""
-    return f"{where}: [properties] {prop}: aircraft {sc.aircraft.name!r} has no such JSBSim property{hint}"
+def unknown_property_message(sc: Scenario, err: UnknownPropertyError, where: str, section: str = "[properties]") -> str:
+    """One line for a property key the aircraft does not have, with the nearest one."""
+    prop, hint = err.args
+    return f"{where}: {section} {prop}: aircraft {sc.aircraft.name!r} has no such JSBSim property{hint}"
 
 
 def check_scenario_properties(sc: Scenario, where: str) -> None:
-    """InputError unless the scenario's aircraft has every ``[properties]`` key (loads it once)."""
-    if sc.properties:
-        try:
-            root = aircraft.jsbsim_root(sc.aircraft.root)
-            aircraft.aircraft_dir(sc.aircraft.name, root)
-        except FileNotFoundError as err:
-            raise InputError(f"{where}: [aircraft]: {err}") from None
-        try:
-            check_properties(root, sc.aircraft.name, sc.properties)
-        except UnknownPropertyError as err:
-            raise InputError(unknown_property_message(sc, err, where)) from None
+    """InputError unless the scenario's aircraft has every ``[properties]`` and event key (loads it once)."""
+    checks = [("[properties]", sc.properties)] + [(f"[[events]] #{n}", e.properties)
+                                                   for n, e in enumerate(sc.events, start=1)]
+    if any(props for _, props in checks):
+        root = _root(sc)
+        for section, props in checks:
+            try:
+                check_properties(root, sc.aircraft.name, props)
+            except UnknownPropertyError as err:
+                raise InputError(unknown_property_message(sc, err, where, section)) from None
 
 
-def _initialise(adapter: JSBSimAdapter, sc: Scenario) -> None:
+def _initialise(sc: Scenario, adapter: JSBSimAdapter) -> None:
+    """Put the aircraft at the scenario's initial condition (or trim it there)."""
     ini = sc.initial
     v_mps = ini.v_mps if ini.v_mps is not None else ini.mach * adapter.speed_of_sound_mps(ini.h_m)
     if ini.trim:
@@ -86,9 +100,43 @@ def _initialise(adapter: JSBSimAdapter, sc: Scenario) -> None:
 
 def _input_file_hashes(resolved: dict) -> dict[str, str]:
     """SHA-256 of every file the resolved scenario names (aero, reference, command table, ...)."""
-    paths = sorted({v for section in resolved.values() for v in section.values()
+    paths = sorted({v for section in resolved.values() if isinstance(section, dict) for v in section.values()
                     if isinstance(v, str) and Path(v).is_file()})
     return {p: hashlib.sha256(Path(p).read_bytes()).hexdigest() for p in paths}
+
+
+def _departure_limits(sc: Scenario, plant: Plant, airframe) -> DepartureLimits:
+    """The flight's bounds: alpha within the aero tables (when the on-board model reads them)."""
+    a_lo, a_hi = airframe().aero.alpha_range_deg if plant.limit_sets else ALPHA_RANGE_UNKNOWN_DEG
+    sim = sc.simulation
+    return DepartureLimits(math.radians(a_lo), math.radians(a_hi), math.radians(sim.beta_max_deg), sim.v_min_mps)
+
+
+def build_simulation(sc: Scenario, root: Path, jsb_root: Path, plant: Plant) -> tuple[Simulation, dict]:
+    """The scenario's Simulation (not yet reset) on the aircraft under ``jsb_root``, and the drawn
+    on-board model factors."""
+    sim = sc.simulation
+    try:
+        adapter = JSBSimAdapter(jsb_root, sc.aircraft.name, sim.rate_hz, plant.effectors, limit_set(sc, plant),
+                                sim.ground_h_m, sc.properties)
+    except UnknownPropertyError as err:
+        raise InputError(unknown_property_message(sc, err, str(sc.source))) from None
+    for n, event in enumerate(sc.events, start=1):
+        try:
+            check_properties(jsb_root, sc.aircraft.name, event.properties, adapter.fdm)
+        except UnknownPropertyError as err:
+            raise InputError(unknown_property_message(sc, err, str(sc.source), f"[[events]] #{n} properties")) from None
+    _initialise(sc, adapter)             # once here: the commands at the start build the controller
+    airframe = functools.cache(lambda: with_property_overrides(
+        load_airframe(root=root, name=sc.aircraft.name, aero_file=sc.aircraft.aero), sc.properties))
+    model_factors = draw_model_factors(sc.uncertainty, sim.seed)
+    context = registry.ControllerContext(sc.aircraft.name, plant.effectors, airframe, adapter.commands(),
+                                         sim.controller_every / sim.rate_hz, model_factors)
+    controller = make_controller(sc, context)
+    config = SimulationConfig(sim.duration_s, sim.controller_every, _departure_limits(sc, plant, airframe))
+    simulation = Simulation(adapter, controller, sc.reference.table, config,
+                            functools.partial(_initialise, sc), sc.events, initialised=True)
+    return simulation, model_factors
 
 
 def run_scenario(sc: Scenario, out_dir: str | Path, plots: bool | None = None) -> dict:
@@ -97,32 +145,23 @@ def run_scenario(sc: Scenario, out_dir: str | Path, plots: bool | None = None) -
     out_dir = Path(out_dir)
     if out_dir.exists() and not out_dir.is_dir():
         raise InputError(f"{out_dir}: --out names a file, not a folder")
-    root, airframe = _load_airframe(sc)
-    reference = sc.reference.table            # read and checked with the scenario
+    root = _root(sc)
+    plant = _load_plant(sc, root)
     sim = sc.simulation
     with tempfile.TemporaryDirectory(prefix="harv-aero-") as work:
         jsb_root = root
         if sc.aircraft.aero is not None:
-            from aircraft.swap import aero_override_root
             jsb_root = aero_override_root(sc.aircraft.aero, Path(work), name=sc.aircraft.name, root=root)
-        try:
-            adapter = JSBSimAdapter(jsb_root, sc.aircraft.name, sim.rate_hz, sc.aircraft.limit_set, sim.ground_h_m,
-                                    sc.properties)
-        except UnknownPropertyError as err:
-            raise InputError(unknown_property_message(sc, err, str(sc.source))) from None
-        _initialise(adapter, sc)
-        initial_throttle = adapter.throttle
-        model_factors = draw_model_factors(sc.uncertainty, sim.seed)
-        controller = make_controller(sc, airframe, reference, initial_throttle, model_factors)
-        a_lo, a_hi = airframe.aero.alpha_range_deg
-        limits = DepartureLimits(math.radians(a_lo), math.radians(a_hi), math.radians(sim.beta_max_deg),
-                                 sim.v_min_mps)
-        initial = adapter.read().state
+        simulation, model_factors = build_simulation(sc, root, jsb_root, plant)
+        initial = simulation.reset(sim.seed).state
+        initial_throttle = simulation.adapter.throttle
         fly0 = time.perf_counter()
-        log = fly(adapter, controller, reference, LoopConfig(sim.duration_s, sim.controller_every, limits))
+        log = simulation.run()
         fly_s = time.perf_counter() - fly0
     table = log.table()
     period_s = sim.controller_every / sim.rate_hz
+    flown = limit_set(sc, plant)
+    limits = plant.limit_sets[flown] if flown is not None else None
     meta = {
         "status": log.status,
         "reason": log.reason,
@@ -132,7 +171,9 @@ def run_scenario(sc: Scenario, out_dir: str | Path, plots: bool | None = None) -
         "input_files_sha256": _input_file_hashes(sc.resolved),
         "aircraft": {"name": sc.aircraft.name, "root": str(root),
                      "aero_file": str(sc.aircraft.aero) if sc.aircraft.aero else None,
-                     "files_sha256": dict(airframe.files)},
+                     "effectors_file": str(plant.effectors.source),
+                     "engines": plant.n_engines,
+                     "limit_set": flown, "files_sha256": plant.files},
         "versions": runlog.versions(),
         "git": runlog.git_commit(),
         "seed": sim.seed,
@@ -145,15 +186,16 @@ def run_scenario(sc: Scenario, out_dir: str | Path, plots: bool | None = None) -
                     "beta_deg": math.degrees(initial.beta_rad), "mu_deg": math.degrees(initial.mu_rad),
                     "gamma_deg": math.degrees(initial.gamma_rad), "chi_deg": math.degrees(initial.chi_rad),
                     "throttle": initial_throttle},
+        "events": log.events,
         "jsbsim_steps": log.jsbsim_steps,
         "log_rows": log.n_rows,
         "flight_wall_s": fly_s,
-        "metrics": summarise(log.columns, table, period_s, airframe.limit_sets[sc.aircraft.limit_set]),
+        "metrics": summarise(log.columns, table, period_s, limits, plant.effectors),
     }
     runlog.write_log(out_dir, log.columns, table)
     meta["wall_time_s"] = time.perf_counter() - wall0
     runlog.write_meta(out_dir, meta)
     if sc.output.plots if plots is None else plots:
-        from harness.plots import plot_run
+        from harness.plots import plot_run      # matplotlib loads only for a run that draws
         plot_run(out_dir)
     return meta

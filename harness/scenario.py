@@ -1,11 +1,11 @@
 """A scenario file (TOML) read into dataclasses, validated at the edge.
 
-Sections: ``[aircraft]`` (root, name, aero, limit_set), ``[initial]`` (flight condition or
-``trim = true``), ``[simulation]`` (duration_s, rate_hz, controller_every, seed, departure limits
-and the ground's altitude),
-``[controller]`` (``type`` and that controller's parameters), ``[reference]`` (file),
-``[properties]`` (JSBSim properties), ``[uncertainty]`` (``harness.uncertainty``), ``[output]``
-(plots). Every problem is one ``InputError`` line naming the file, the key and what
+Sections: ``[aircraft]`` (root, name, aero, effectors, limit_set), ``[initial]`` (flight condition
+or ``trim = true``), ``[simulation]`` (duration_s, rate_hz, controller_every, seed, departure
+limits and the ground's altitude), ``[controller]`` (``type``, a name of ``controllers.registry``,
+and that type's parameters), ``[reference]`` (file and the channels it gives), ``[properties]``
+(JSBSim properties set at the start), ``[[events]]`` (JSBSim properties set at a time, ``at_s``),
+``[uncertainty]`` (``harness.uncertainty``), ``[output]`` (plots). Every problem is one ``InputError`` line naming the file, the key and what
 was expected. Relative paths are relative to the scenario file (to the working folder for
 ``--set`` overrides of schema keys; a controller's own path keys, such as the open-loop ``table``,
 are always relative to the scenario file).
@@ -13,24 +13,32 @@ are always relative to the scenario file).
 
 from __future__ import annotations
 
-import difflib
 import math
 import tomllib
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Mapping
+from typing import Any
 
-from aircraft.errors import InputError
+import jsbsim
+
+import aircraft
+from aircraft.effectors import EffectorTable, effector_table_path, read_effectors
+from aircraft.errors import InputError, did_you_mean
 from aircraft.model import LIMIT_SETS
+from controllers import registry
+from harness.simulation import Event
 from harness.uncertainty import Uncertainty
+from trajectory.reference import REFERENCE_CHANNELS, read_reference
 
-CONTROLLER_TYPES = ("open-loop", "ndi")
+JSBSIM_ROOT = "jsbsim"      # [aircraft] root = "jsbsim": the aircraft that ship with the jsbsim package
 
 
 @dataclass(frozen=True)
 class Key:
-    """One allowed key: its kind ("float", "int", "bool", "str", "file", "dir", "choice"), default,
-    inclusive range and choices. ``default=None`` means optional."""
+    """One allowed key: its kind ("float", "int", "bool", "str", "file", "dir", "root", "choice",
+    "choices": a list of choices), default, inclusive range and choices. ``default=None`` means
+    optional."""
 
     kind: str
     default: Any = None
@@ -41,8 +49,12 @@ class Key:
     def expected(self) -> str:
         if self.kind == "choice":
             return "one of " + ", ".join(repr(c) for c in self.choices)
+        if self.kind == "choices":
+            return "a list of " + ", ".join(repr(c) for c in self.choices)
         if self.kind in ("file", "dir"):
             return f"an existing {self.kind} path (string)"
+        if self.kind == "root":
+            return f"an existing dir path (string), or {JSBSIM_ROOT!r} for the jsbsim package's aircraft"
         if self.kind in ("float", "int"):
             name = "a number" if self.kind == "float" else "an integer"
             if math.isinf(self.lo) and math.isinf(self.hi):
@@ -51,12 +63,16 @@ class Key:
         return {"bool": "true or false", "str": "a string"}[self.kind]
 
 
+DEFAULT_REFERENCE_CHANNELS = ("alpha_rad", "beta_rad", "mu_rad")
+EVENT_KEYS = ("at_s", "properties")
+
 SCHEMA: dict[str, dict[str, Key]] = {
     "aircraft": {
-        "root": Key("dir"),
+        "root": Key("root"),
         "name": Key("str", "f18harv"),
         "aero": Key("file"),
-        "limit_set": Key("choice", "paper", choices=LIMIT_SETS),
+        "effectors": Key("file"),           # default: effectors.toml beside the aircraft's XML
+        "limit_set": Key("choice", choices=LIMIT_SETS),     # default: the aircraft's first (the HARV's 'paper')
     },
     "initial": {
         "trim": Key("bool", False),
@@ -84,14 +100,17 @@ SCHEMA: dict[str, dict[str, Key]] = {
         "ground_h_m": Key("float", 0.0, lo=-5000.0, hi=20000.0),
     },
     "controller": {
-        "type": Key("choice", "open-loop", choices=CONTROLLER_TYPES),
+        "type": Key("str", "open-loop"),    # a name of controllers.registry
     },
     "reference": {
         "file": Key("file"),
+        "channels": Key("choices", DEFAULT_REFERENCE_CHANNELS, choices=tuple(REFERENCE_CHANNELS)),
     },
     # JSBSim properties (numbers) set on the aircraft before the start, e.g. actuator rate limits
     # ("fcs/limits/stab-rate-dps") or bandwidths; any key that the loaded aircraft has.
     "properties": {},
+    # [[events]]: JSBSim properties set at a time in the flight (checked like [properties])
+    "events": {},
     # on-board model errors and measurement noise (standard deviations), see harness.uncertainty
     "uncertainty": {},
     "output": {
@@ -111,7 +130,9 @@ class AircraftConfig:
     root: Path | None
     name: str
     aero: Path | None
-    limit_set: str
+    effectors: Path | None
+    limit_set: str | None         # None: the aircraft has no limit sets
+    table: EffectorTable = field(repr=False, compare=False, default=None)   # the effectors file read
 
 
 @dataclass(frozen=True)
@@ -156,6 +177,7 @@ class ControllerConfig:
 @dataclass(frozen=True)
 class ReferenceConfig:
     file: Path | None
+    channels: tuple[str, ...]
     table: Any = field(default=None, repr=False, compare=False)   # the file read (trajectory.reference)
 
 
@@ -175,6 +197,7 @@ class Scenario:
     output: OutputConfig
     properties: dict[str, float]
     uncertainty: Uncertainty
+    events: tuple[Event, ...]
     resolved: dict = field(repr=False, compare=False)   # every key with its value, paths absolute
     overrides: dict = field(default_factory=dict, compare=False)
 
@@ -183,14 +206,22 @@ def describe_schema() -> str:
     """Every section and key with its default and what it expects (for ``harv run --help``)."""
     lines = []
     for section, keys in SCHEMA.items():
-        lines.append(f"[{section}]")
+        lines.append("[[events]]" if section == "events" else f"[{section}]")
         for key, spec in keys.items():
             default = "optional" if spec.default is None else f"default {spec.default!r}"
             if (section, key) == ("simulation", "duration_s"):
                 default = f"default the [reference]'s duration, else {DEFAULT_DURATION_S!r}"
+            if (section, key) == ("controller", "type"):
+                lines.append(f"  type               one of {', '.join(map(repr, registry.types()))}; {default}")
+                continue
             lines.append(f"  {key:18s} {spec.expected()}; {default}")
         if section == "controller":
-            lines.append("  ...                the controller's own keys (open-loop: table, <effector>_deg, throttle)")
+            for name, ctype in registry.types().items():
+                lines.append(f"  type = {name!r}: {ctype.summary}")
+                lines += [f"    {line}" for line in ctype.params.describe()]
+        if section == "events":
+            lines.append("  at_s               the time (s) in [0, duration_s], rounded to the nearest step")
+            lines.append('  properties         a table of "<jsbsim/property>" = number, set at that step')
         if section == "uncertainty":
             lines.append("  control_sd, damping_sd, stability_sd, <coefficient>_sd   relative errors of the on-board model")
             lines.append("  alpha_noise_sd_deg, beta_noise_sd_deg, mu_noise_sd_deg, rate_noise_sd_dps   measurement noise")
@@ -211,12 +242,6 @@ def parse_override(text: str) -> tuple[str, Any]:
     return dotted.strip(), value
 
 
-def nearest_hint(word: str, options) -> str:
-    """' (did you mean 'x'?)' for the closest of ``options``, or ''."""
-    close = difflib.get_close_matches(word, list(options), n=1, cutoff=0.5)
-    return f" (did you mean {close[0]!r}?)" if close else ""
-
-
 def _check_value(where: str, spec: Key, value: Any, base: Path) -> Any:
     def bad() -> InputError:
         return InputError(f"{where}: expected {spec.expected()}, got {value!r}")
@@ -233,10 +258,23 @@ def _check_value(where: str, spec: Key, value: Any, base: Path) -> Any:
         if not isinstance(value, bool):
             raise bad()
         return value
+    if spec.kind == "choices":
+        if not isinstance(value, list) or not value or not all(isinstance(v, str) for v in value):
+            raise bad()
+        for v in value:
+            if v not in spec.choices:
+                raise InputError(f"{where}: expected {spec.expected()}, got {v!r}{did_you_mean(v, spec.choices)}")
+        if len(set(value)) != len(value):
+            raise InputError(f"{where}: each channel once, got {value!r}")
+        return tuple(value)
     if not isinstance(value, str):
         raise bad()
+    if spec.kind == "root":
+        if value == JSBSIM_ROOT:
+            return Path(jsbsim.get_default_root_dir()).resolve()
+        spec = Key("dir")
     if spec.kind == "choice" and value not in spec.choices:
-        raise InputError(f"{where}: expected {spec.expected()}, got {value!r}{nearest_hint(value, spec.choices)}")
+        raise InputError(f"{where}: expected {spec.expected()}, got {value!r}{did_you_mean(value, spec.choices)}")
     if spec.kind in ("file", "dir"):
         path = (base / value).resolve()
         if not (path.is_file() if spec.kind == "file" else path.is_dir()):
@@ -251,8 +289,10 @@ def _read_toml(path: Path) -> dict:
             return tomllib.load(fh)
     except FileNotFoundError:
         raise InputError(f"{path}: scenario file not found") from None
-    except tomllib.TOMLDecodeError as err:
+    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as err:
         raise InputError(f"{path}: not valid TOML: {err}") from None
+    except IsADirectoryError:
+        raise InputError(f"{path}: a folder, not a scenario file") from None
 
 
 def load_scenario(path: str | Path, overrides: Mapping[str, Any] | None = None,
@@ -279,11 +319,16 @@ def load_scenario(path: str | Path, overrides: Mapping[str, Any] | None = None,
     resolved: dict[str, dict[str, Any]] = {}
     for section, table in raw.items():
         if section not in SCHEMA:
-            raise InputError(f"{path}: unknown section [{section}]{nearest_hint(section, SCHEMA)}; "
+            raise InputError(f"{path}: unknown section [{section}]{did_you_mean(section, SCHEMA)}; "
                              f"expected one of {', '.join(SCHEMA)}")
-        if not isinstance(table, dict):
+        if section == "events":
+            if not isinstance(table, list):
+                raise InputError(f"{path}: events: expected [[events]] entries, got {table!r}")
+        elif not isinstance(table, dict):
             raise InputError(f"{path}: {section}: expected a [{section}] section, got {table!r}")
     for section, keys in SCHEMA.items():
+        if section == "events":
+            continue
         table = raw.get(section, {})
         out: dict[str, Any] = {}
         for key, value in table.items():
@@ -292,14 +337,9 @@ def load_scenario(path: str | Path, overrides: Mapping[str, Any] | None = None,
                     out[key] = value        # the controller's own parameter, or checked by Uncertainty
                     continue
                 if section == "properties":  # checked against the aircraft when it is loaded
-                    if key == "fcs/limit-set":
-                        raise InputError(f"{path}: [properties] fcs/limit-set: choose the limit set with "
-                                         f"[aircraft] limit_set (the controller and the metrics follow it)")
-                    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
-                        raise InputError(f"{path}: [properties] {key}: expected a number, got {value!r}")
-                    out[key] = float(value)
+                    out[key] = _property_value(f"{path}: [properties]", key, value)
                     continue
-                raise InputError(f"{path}: {via(section, key)}unknown key [{section}] {key}{nearest_hint(key, keys)}; "
+                raise InputError(f"{path}: {via(section, key)}unknown key [{section}] {key}{did_you_mean(key, keys)}; "
                                  f"expected one of {', '.join(keys)}")
             where = f"{path}: {via(section, key)}[{section}] {key}"
             key_base = override_base if (section, key) in origin else base
@@ -318,7 +358,7 @@ def load_scenario(path: str | Path, overrides: Mapping[str, Any] | None = None,
         for key in TRIM_SETS:
             ini[key] = None
     ref_file = resolved["reference"]["file"]
-    reference = _read_reference(ref_file) if ref_file is not None else None
+    reference = read_reference(ref_file, resolved["reference"]["channels"]) if ref_file is not None else None
     if ini["from_reference"]:
         if ini["trim"]:
             raise InputError(f"{path}: [initial] from_reference: not with trim = true; choose one")
@@ -341,62 +381,96 @@ def load_scenario(path: str | Path, overrides: Mapping[str, Any] | None = None,
         raise InputError(f"{path}: [simulation] controller_every: expected a controller period "
                          f"no longer than duration_s")
 
+    air = resolved["aircraft"]
+    table = _effector_table(path, air)
+    events, resolved["events"] = _events(path, raw.get("events", []), sim["duration_s"])
     ctrl = dict(resolved["controller"])
-    ctype = ctrl.pop("type")
-    if ctype == "ndi" and resolved["reference"]["file"] is None:
-        raise InputError(f"{path}: [reference] file: the ndi controller needs a reference trajectory file")
-    params = parse_controller_params(ctype, ctrl, path)
+    ctype = registry.get(ctrl.pop("type"), f"{path}: {via('controller', 'type')}")
+    if ctype.needs_reference and ref_file is None:
+        raise InputError(f"{path}: [reference] file: the {ctype.name} controller needs a reference trajectory file")
+    params = ctype.params.from_mapping(ctrl, path, table)
     uncertainty = Uncertainty.from_mapping(resolved["uncertainty"], str(path),
                                            {key: via("uncertainty", key) for key in resolved["uncertainty"]})
-    if uncertainty.active and ctype != "ndi":
+    if uncertainty.active and not ctype.uncertain:
         key = next(k for k, v in resolved["uncertainty"].items() if v)
-        raise InputError(f"{path}: {via('uncertainty', key)}[uncertainty] {key}: the {ctype} controller has no "
+        raise InputError(f"{path}: {via('uncertainty', key)}[uncertainty] {key}: the {ctype.name} controller has no "
                          f"on-board model or measurements to make uncertain")
-    if ctype == "ndi":      # the plant flies with the limits the controller allocates within
-        wanted = params.resolved_limit_set
-        if "limit_set" in raw.get("aircraft", {}) and resolved["aircraft"]["limit_set"] != wanted:
-            raise InputError(f"{path}: [aircraft] limit_set: {resolved['aircraft']['limit_set']!r} differs from "
-                             f"the ndi controller's {wanted!r}; set [controller] limit_set or aileron to match")
-        resolved["aircraft"]["limit_set"] = wanted
+    wanted = ctype.limit_set(params) if ctype.limit_set is not None else None
+    if wanted is not None:      # the plant flies with the limits the controller allocates within
+        if "limit_set" in raw.get("aircraft", {}) and air["limit_set"] != wanted:
+            raise InputError(f"{path}: [aircraft] limit_set: {air['limit_set']!r} differs from "
+                             f"the {ctype.name} controller's {wanted!r}; set [controller] limit_set or aileron to match")
+        air["limit_set"] = wanted
     if getattr(params, "table_file", None) is not None:
         resolved["controller"]["table"] = params.table_file
 
     def paths_as_str(section: dict) -> dict:
         return {k: (str(v) if isinstance(v, Path) else v) for k, v in section.items()}
 
+    resolved["controller"]["type"] = ctype.name
     return Scenario(
         source=path,
-        aircraft=AircraftConfig(**resolved["aircraft"]),
+        aircraft=AircraftConfig(**air, table=table),
         initial=InitialConfig(**ini),
         simulation=SimulationConfig(**sim),
-        controller=ControllerConfig(ctype, params),
-        reference=ReferenceConfig(ref_file, reference),
+        controller=ControllerConfig(ctype.name, params),
+        reference=ReferenceConfig(ref_file, resolved["reference"]["channels"], reference),
         output=OutputConfig(**resolved["output"]),
         properties=dict(resolved["properties"]),
         uncertainty=uncertainty,
-        resolved={s: paths_as_str(v) for s, v in resolved.items()},
+        events=events,
+        resolved={s: (paths_as_str(v) if isinstance(v, dict) else v) for s, v in resolved.items()},
         overrides=overrides,
     )
 
 
-def _read_reference(path: Path):
-    """The reference table (``trajectory.reference``); InputError naming the file if unusable."""
-    from trajectory.reference import read_reference
-    return read_reference(path)
+def _property_value(where: str, key: str, value: Any) -> float:
+    """A ``[properties]`` or event value: a finite number; ``fcs/limit-set`` is the scenario's to choose."""
+    if key == "fcs/limit-set":
+        raise InputError(f"{where} fcs/limit-set: choose the limit set with "
+                         f"[aircraft] limit_set (the controller and the metrics follow it)")
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+        raise InputError(f"{where} {key}: expected a number, got {value!r}")
+    return float(value)
+
+
+def _events(path: Path, entries: list, duration_s: float) -> tuple[tuple[Event, ...], list[dict]]:
+    """The ``[[events]]`` entries, checked (``at_s`` within the flight, numbers as properties; the
+    properties themselves are checked against the aircraft when it is loaded), and as resolved."""
+    events, resolved = [], []
+    for n, entry in enumerate(entries, start=1):
+        where = f"{path}: [[events]] #{n}"
+        if not isinstance(entry, dict):
+            raise InputError(f"{where}: expected a table with at_s and properties, got {entry!r}")
+        unknown = [k for k in entry if k not in EVENT_KEYS]
+        if unknown:
+            raise InputError(f"{where}: unknown key {unknown[0]!r}{did_you_mean(unknown[0], EVENT_KEYS)}; "
+                             f"expected at_s and properties")
+        at_s = _check_value(f"{where} at_s", Key("float", lo=0.0, hi=duration_s), entry.get("at_s"), path.parent)
+        props = entry.get("properties")
+        if not isinstance(props, dict) or not props:
+            raise InputError(f"{where} properties: expected a table of \"jsbsim/property\" = number")
+        values = {key: _property_value(f"{where} properties", key, value) for key, value in props.items()}
+        events.append(Event(at_s, values))
+        resolved.append({"at_s": at_s, "properties": values})
+    return tuple(events), resolved
+
+
+def _effector_table(path: Path, air: dict) -> EffectorTable:
+    """The aircraft's effector table: ``[aircraft] effectors``, else the one beside its XML."""
+    if air["effectors"] is not None:
+        return read_effectors(air["effectors"])
+    try:
+        folder = aircraft.aircraft_dir(air["name"], aircraft.jsbsim_root(air["root"]))
+    except FileNotFoundError as err:
+        raise InputError(f"{path}: [aircraft] name: {err}") from None
+    table_path = effector_table_path(folder)
+    if not table_path.is_file():
+        raise InputError(f"{path}: [aircraft] effectors: aircraft {air['name']!r} has no {table_path.name} "
+                         f"beside its XML; name an effector table")
+    return read_effectors(table_path)
 
 
 def _reference_start(reference) -> dict[str, float]:
     """The REFERENCE_SETS keys from a reference table's first row."""
     return {k: None if k == "mach" else float(reference.data[k][0]) for k in REFERENCE_SETS}
-
-
-def parse_controller_params(ctype: str, mapping: dict, source: Path):
-    """The controller's parameter dataclass from the ``[controller]`` keys other than ``type``."""
-    if ctype == "open-loop":
-        from harness.openloop import OpenLoopParams
-        return OpenLoopParams.from_mapping(mapping, source)
-    try:
-        from controllers.ndi import NDIParams
-    except ImportError as err:
-        raise InputError(f"{source}: [controller] type: 'ndi' is not available ({err})") from None
-    return NDIParams.from_mapping(mapping, source)

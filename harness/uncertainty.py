@@ -15,13 +15,13 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, replace
-from typing import Mapping
+from collections.abc import Mapping
 
 import numpy as np
 
 from aircraft.aerobuild import COEFFICIENTS
-from aircraft.errors import InputError
-from controllers.types import EffectorCommands, FlightState
+from aircraft.errors import InputError, did_you_mean
+from controllers.types import Controller, EffectorCommands, FlightState
 
 GROUPS = {
     "control_sd": ("dsl", "dsr", "da", "dr"),
@@ -64,12 +64,11 @@ class Uncertainty:
                      via: Mapping[str, str] | None = None) -> "Uncertainty":
         """From a scenario's ``[uncertainty]`` keys; bad input raises one-line ``InputError``
         naming ``source`` and, for a key given elsewhere, ``via[key]`` (such as '--set ')."""
-        from harness.scenario import nearest_hint
         values: dict[str, float] = {}
         for key, value in mapping.items():
             where = f"{source}: {(via or {}).get(key, '')}[uncertainty] {key}"
             if key not in KEYS:
-                raise InputError(f"{where}: unknown key{nearest_hint(key, KEYS)}; expected a group "
+                raise InputError(f"{where}: unknown key{did_you_mean(key, KEYS)}; expected a group "
                                  f"({', '.join(GROUPS)}), a noise ({', '.join(NOISE_KEYS)}) or <coefficient>_sd "
                                  f"for a coefficient of the aero tables")
             upper = _MAX_SD.get(key, 10.0 if key.endswith("_deg") else 1.0)
@@ -103,7 +102,7 @@ class NoisyMeasurements:
     """A controller that sees the state with measurement noise added (``Controller`` protocol);
     the plant and the log keep the true state."""
 
-    def __init__(self, controller, uncertainty: Uncertainty, seed: int):
+    def __init__(self, controller: Controller, uncertainty: Uncertainty, seed: int):
         self.controller = controller
         self._sd = tuple(map(math.radians, (uncertainty.alpha_noise_sd_deg, uncertainty.beta_noise_sd_deg,
                                             uncertainty.mu_noise_sd_deg, uncertainty.rate_noise_sd_dps,
@@ -111,13 +110,17 @@ class NoisyMeasurements:
         self._seed = seed
         self._rng: np.random.Generator | None = None     # drawn afresh at every reset
 
+    def reseed(self, seed: int) -> None:
+        """Draw from ``seed`` from the next reset on."""
+        self._seed = seed
+
     def reset(self, initial_state: FlightState) -> None:
         self._rng = _streams(self._seed)[1]
         self.controller.reset(initial_state)
 
-    def step(self, t_s: float, state: FlightState) -> EffectorCommands:
+    def step(self, t_s: float, state: FlightState, reference: Mapping[str, float]) -> EffectorCommands:
         da, db, dm, dp, dq, dr = (s * z for s, z in zip(self._sd, self._rng.standard_normal(6).tolist()))
         measured = replace(state, alpha_rad=state.alpha_rad + da, beta_rad=state.beta_rad + db,
                            mu_rad=state.mu_rad + dm, p_rps=state.p_rps + dp, q_rps=state.q_rps + dq,
                            r_rps=state.r_rps + dr)
-        return self.controller.step(t_s, measured)
+        return self.controller.step(t_s, measured, reference)

@@ -23,6 +23,14 @@ from aircraft.units import wrap_rad
 
 COLUMNS = ("time_s", "alpha_deg", "mu_deg", "beta_deg", "v_mps", "gamma_deg", "chi_deg", "x_m",
            "y_m", "h_m", "tv_pitch_deg", "tv_yaw_deg", "nz_g", "stage")
+THROTTLE_COLUMN = "throttle"      # optional: a table may give the throttle (0..1) too
+# What a table can give the controller (``controllers.types.Reference``): channel -> its column.
+REFERENCE_CHANNELS = {
+    "alpha_rad": "alpha_deg", "beta_rad": "beta_deg", "mu_rad": "mu_deg", "gamma_rad": "gamma_deg",
+    "chi_rad": "chi_deg", "v_mps": "v_mps", "throttle": THROTTLE_COLUMN, "tv_pitch_rad": "tv_pitch_deg",
+    "tv_yaw_rad": "tv_yaw_deg",
+}
+_WRAPPED = ("mu_rad", "chi_rad")      # interpolated the short way across +-180 deg
 
 
 def sidecar_path(csv_path: str | os.PathLike) -> Path:
@@ -52,21 +60,28 @@ def _json_default(obj):
 
 @dataclass(frozen=True)
 class ReferenceTable:
-    """A read reference: the columns as arrays (``data[name]``) and the interpolation the
-    controller uses."""
+    """A read reference: the columns as arrays (``data[name]``) and the interpolation of its
+    ``channels`` (``REFERENCE_CHANNELS``) that the controller receives."""
 
     path: Path
     data: dict[str, np.ndarray]
+    channels: tuple[str, ...] = ("alpha_rad", "beta_rad", "mu_rad")
     _times: list = field(init=False, repr=False, compare=False)
-    _rows_rad: list = field(init=False, repr=False, compare=False)
+    _rows: list = field(init=False, repr=False, compare=False)
+    _wrapped: tuple = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
-        # the controller's look-up, once or twice a step: plain lists; a mu crossing +-180 deg is
-        # interpolated the short way round
-        mu = np.degrees(np.unwrap(np.radians(self.data["mu_deg"])))
-        rows = np.radians(np.column_stack([self.data["alpha_deg"], self.data["beta_deg"], mu]))
+        # the controller's look-up, once a step: plain lists, angles in rad; mu and chi crossing
+        # +-180 deg are interpolated the short way round
+        columns = []
+        for channel in self.channels:
+            x = self.data[REFERENCE_CHANNELS[channel]]
+            if channel in _WRAPPED:
+                x = np.degrees(np.unwrap(np.radians(x)))
+            columns.append(np.radians(x) if channel.endswith("_rad") else x)
         object.__setattr__(self, "_times", self.time_s.tolist())
-        object.__setattr__(self, "_rows_rad", rows.tolist())
+        object.__setattr__(self, "_rows", np.column_stack(columns).tolist())
+        object.__setattr__(self, "_wrapped", tuple(i for i, c in enumerate(self.channels) if c in _WRAPPED))
 
     @property
     def time_s(self) -> np.ndarray:
@@ -76,24 +91,29 @@ class ReferenceTable:
     def duration_s(self) -> float:
         return float(self.time_s[-1] - self.time_s[0])
 
-    def at(self, t_s: float) -> tuple[float, float, float]:
-        """(alpha_rad, beta_rad, mu_rad) at ``t_s``: linear interpolation, held at the ends; mu
+    def at(self, t_s: float) -> tuple[float, ...]:
+        """The channels' values at ``t_s``: linear interpolation, held at the ends; mu and chi
         interpolated across +-180 deg the short way and returned within [-pi, pi)."""
-        times, rows = self._times, self._rows_rad
+        times, rows = self._times, self._rows
         i = bisect.bisect_right(times, t_s)
         if i == 0:
-            alpha, beta, mu = rows[0]
+            values = rows[0]
         elif i == len(times):
-            alpha, beta, mu = rows[-1]
+            values = rows[-1]
         else:
             w = (t_s - times[i - 1]) / (times[i] - times[i - 1])
-            (a0, b0, m0), (a1, b1, m1) = rows[i - 1], rows[i]
-            alpha, beta, mu = a0 + w * (a1 - a0), b0 + w * (b1 - b0), m0 + w * (m1 - m0)
-        return alpha, beta, wrap_rad(mu)
+            values = [a + w * (b - a) for a, b in zip(rows[i - 1], rows[i])]
+        if self._wrapped:
+            values = list(values)
+            for j in self._wrapped:
+                values[j] = wrap_rad(values[j])
+        return tuple(values)
 
 
-def read_reference(path: str | os.PathLike) -> ReferenceTable:
-    """Read and validate a reference CSV; InputError (naming the file) if it is unusable."""
+def read_reference(path: str | os.PathLike, channels: tuple[str, ...] = ("alpha_rad", "beta_rad", "mu_rad")
+                   ) -> ReferenceTable:
+    """Read and validate a reference CSV that is to give ``channels``; InputError (naming the file)
+    if it is unusable."""
     path = Path(path)
     try:
         frame = pd.read_csv(path)
@@ -102,10 +122,12 @@ def read_reference(path: str | os.PathLike) -> ReferenceTable:
     except (pd.errors.EmptyDataError, pd.errors.ParserError, UnicodeDecodeError) as err:
         raise InputError(f"{path}: not a readable CSV table ({str(err).splitlines()[0]})") from None
     missing = [c for c in COLUMNS if c not in frame.columns]
+    if THROTTLE_COLUMN in channels and THROTTLE_COLUMN not in frame.columns:
+        missing.append(THROTTLE_COLUMN)
     if missing:
         raise InputError(f"{path}: missing columns {', '.join(missing)}")
     data = {}
-    for name in COLUMNS:
+    for name in (*COLUMNS, *([THROTTLE_COLUMN] if THROTTLE_COLUMN in frame.columns else [])):
         values = pd.to_numeric(frame[name], errors="coerce").to_numpy(dtype=float)
         bad = np.flatnonzero(~np.isfinite(values))
         if bad.size:
@@ -116,4 +138,4 @@ def read_reference(path: str | os.PathLike) -> ReferenceTable:
     if np.any(np.diff(data["time_s"]) <= 0.0):
         line = int(np.flatnonzero(np.diff(data["time_s"]) <= 0.0)[0]) + 3
         raise InputError(f"{path}: line {line}, column time_s: times must increase")
-    return ReferenceTable(path=path, data=data)
+    return ReferenceTable(path=path, data=data, channels=tuple(channels))

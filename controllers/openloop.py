@@ -1,9 +1,11 @@
 """The open-loop controller: effector commands from constants or from a time table (CSV).
 
-Command names are the ``EffectorCommands`` fields in degrees (``stab_left_deg``, ...,
-``tv_roll_deg``) and ``throttle`` (0..1). A table has a ``time_s`` column (strictly increasing)
-and any of those columns; between rows it is linearly interpolated, outside it held. Anything not
-commanded is held where the flight starts (the trim's positions and throttle after a trim).
+Command names are the aircraft's command channels (``aircraft.effectors``): ``<channel>_deg`` for a
+channel in radians (the HARV's ``stab_left_deg``, ..., ``tv_pitch_deg``, ``tv_roll_deg``),
+``<channel>_norm`` for a normalised one, and ``throttle`` (0..1). A table has a ``time_s`` column
+(strictly increasing) and any of those columns; between rows it is linearly interpolated, outside
+it held. Anything not commanded is held at the commands the flight starts with (the trim's after a
+trim).
 """
 
 from __future__ import annotations
@@ -11,22 +13,27 @@ from __future__ import annotations
 import bisect
 import csv
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Mapping
 
-from aircraft.errors import InputError
+from aircraft.effectors import EffectorTable
+from aircraft.errors import InputError, did_you_mean
+from aircraft.units import DEG_PER_RAD, RAD_PER_DEG
+from controllers.registry import ControllerContext, ControllerType
 from controllers.types import EffectorCommands, FlightState
-from harness.scenario import nearest_hint
 
-COMMANDS_DEG = ("stab_left_deg", "stab_right_deg", "aileron_deg", "rudder_deg",
-                "tv_pitch_deg", "tv_yaw_deg", "tv_roll_deg")
-COMMANDS = COMMANDS_DEG + ("throttle",)
+THROTTLE = "throttle"
+
+
+def command_keys(effectors: EffectorTable) -> tuple[str, ...]:
+    """The keys an open-loop command may have for this aircraft: its channels' and ``throttle``."""
+    return (*(c.key for c in effectors.channels), THROTTLE)
 
 
 @dataclass(frozen=True)
 class OpenLoopParams:
-    """Constants (deg, throttle 0..1 or None = initial) and an optional table (columns, rows)."""
+    """Constants (deg or normalised, throttle 0..1) and an optional table (columns, rows)."""
 
     constants: dict[str, float]
     table_file: Path | None = None
@@ -34,7 +41,8 @@ class OpenLoopParams:
     table_rows: tuple[tuple[float, ...], ...] = ()
 
     @classmethod
-    def from_mapping(cls, mapping: Mapping, source: Path) -> "OpenLoopParams":
+    def from_mapping(cls, mapping: Mapping, source: Path, effectors: EffectorTable) -> OpenLoopParams:
+        commands = command_keys(effectors)
         constants: dict[str, float] = {}
         table_file = None
         for key, value in mapping.items():
@@ -43,26 +51,35 @@ class OpenLoopParams:
                     raise InputError(f"{source}: [controller] table: expected a CSV file path, got {value!r}")
                 table_file = (Path(source).parent / value).resolve()
                 continue
-            if key not in COMMANDS:
-                raise InputError(f"{source}: unknown key [controller] {key}{nearest_hint(key, COMMANDS + ('table',))}; "
-                                 f"open-loop expects table, {', '.join(COMMANDS)}")
+            if key not in commands:
+                raise InputError(f"{source}: unknown key [controller] {key}{did_you_mean(key, commands + ('table',))}; "
+                                 f"open-loop expects table, {', '.join(commands)}")
             if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
                 raise InputError(f"{source}: [controller] {key}: expected a number, got {value!r}")
-            if key == "throttle" and not 0.0 <= value <= 1.0:
+            if key == THROTTLE and not 0.0 <= value <= 1.0:
                 raise InputError(f"{source}: [controller] throttle: expected a number in [0, 1], got {value!r}")
             constants[key] = float(value)
         if table_file is None:
             return cls(constants)
-        columns, rows = read_table(table_file)
+        columns, rows = read_table(table_file, commands)
         both = set(columns) & set(constants)
         if both:
             raise InputError(f"{source}: [controller] {sorted(both)[0]}: given both as a constant and "
                              f"as a column of {table_file}")
         return cls(constants, table_file, columns, rows)
 
+    @staticmethod
+    def describe() -> list[str]:
+        return ["table              a CSV command table (time_s, then any command columns); optional",
+                "<channel>_deg      a constant command of a channel in rad (the HARV's stab_left, stab_right, "
+                "aileron, rudder, tv_pitch, tv_roll, tv_yaw); default: held where the flight starts",
+                "<channel>_norm     a constant command of a normalised channel",
+                "throttle           a number in [0, 1]; default: the throttle the flight starts with"]
 
-def read_table(path: Path) -> tuple[tuple[str, ...], tuple[tuple[float, ...], ...]]:
-    """(command columns, rows of (time_s, values...)) from a CSV command table."""
+
+def read_table(path: Path, commands: tuple[str, ...]) -> tuple[tuple[str, ...], tuple[tuple[float, ...], ...]]:
+    """(command columns, rows of (time_s, values...)) from a CSV command table whose columns are
+    among ``commands``."""
     try:
         with open(path, newline="") as fh:
             lines = list(csv.reader(fh))
@@ -72,8 +89,8 @@ def read_table(path: Path) -> tuple[tuple[str, ...], tuple[tuple[float, ...], ..
         raise InputError(f"{path}: line 1: expected a header starting with time_s")
     header = tuple(h.strip() for h in lines[0][1:])
     for name in header:
-        if name not in COMMANDS:
-            raise InputError(f"{path}: line 1: unknown column {name!r}{nearest_hint(name, COMMANDS)}")
+        if name not in commands:
+            raise InputError(f"{path}: line 1: unknown column {name!r}{did_you_mean(name, commands)}")
     rows = []
     for n, line in enumerate(lines[1:], start=2):
         if not line:
@@ -99,36 +116,28 @@ def read_table(path: Path) -> tuple[tuple[str, ...], tuple[tuple[float, ...], ..
 class OpenLoopController:
     """Replays commands; ``step`` is a table look-up, independent of the state."""
 
-    def __init__(self, params: OpenLoopParams, initial_throttle: float = 1.0):
+    def __init__(self, params: OpenLoopParams, effectors: EffectorTable, initial: EffectorCommands):
         self._given = dict(params.constants)
-        self._initial_throttle = initial_throttle
+        # (key, factor from the key's unit to the channel's), in channel order
+        self._keys = tuple((c.key, RAD_PER_DEG if c.unit == "rad" else 1.0) for c in effectors.channels)
+        start = {key: value * (DEG_PER_RAD if f != 1.0 else 1.0)
+                 for (key, f), value in zip(self._keys, initial.commands)}
+        self._start = start | {THROTTLE: initial.throttle}
         self._columns = params.table_columns
         self._times = [row[0] for row in params.table_rows]
         self._values = [row[1:] for row in params.table_rows]
         self._constant: dict[str, float] = {}
         self._fixed: EffectorCommands | None = None
 
-    @staticmethod
-    def _commands(values: Mapping[str, float]) -> EffectorCommands:
-        r = math.pi / 180.0
-        return EffectorCommands(values["stab_left_deg"] * r, values["stab_right_deg"] * r,
-                                values["aileron_deg"] * r, values["rudder_deg"] * r,
-                                values["tv_pitch_deg"] * r, values["tv_yaw_deg"] * r,
-                                values["tv_roll_deg"] * r, values["throttle"])
+    def _commands(self, values: Mapping[str, float]) -> EffectorCommands:
+        return EffectorCommands(tuple(values[key] * f for key, f in self._keys), values[THROTTLE])
 
     def reset(self, initial_state: FlightState) -> None:
-        """Hold what is not commanded at the initial positions (deg) and throttle."""
-        s, d = initial_state, 180.0 / math.pi
-        start = {"stab_left_deg": s.stab_left_rad * d, "stab_right_deg": s.stab_right_rad * d,
-                 "aileron_deg": s.aileron_rad * d, "rudder_deg": s.rudder_rad * d,
-                 "tv_pitch_deg": s.tv_pitch_rad * d,
-                 "tv_yaw_deg": s.tv_yaw_rad * d,
-                 "tv_roll_deg": s.tv_roll_rad * d,
-                 "throttle": self._initial_throttle}
-        self._constant = start | self._given
+        """Hold what is not commanded at the commands the flight starts with."""
+        self._constant = self._start | self._given
         self._fixed = None if self._columns else self._commands(self._constant)
 
-    def step(self, t_s: float, state: FlightState) -> EffectorCommands:
+    def step(self, t_s: float, state: FlightState, reference: Mapping[str, float]) -> EffectorCommands:
         """Commands at time t (s): table interpolated linearly, held beyond its ends."""
         if self._fixed is not None:
             return self._fixed
@@ -144,3 +153,11 @@ class OpenLoopController:
         values = dict(self._constant)
         values.update(zip(self._columns, row))
         return self._commands(values)
+
+
+def _build(params: OpenLoopParams, context: ControllerContext) -> OpenLoopController:
+    return OpenLoopController(params, context.effectors, context.initial)
+
+
+CONTROLLER_TYPE = ControllerType("open-loop", OpenLoopParams, _build,
+                                 summary="commands from constants or a time table")
