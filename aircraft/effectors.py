@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import math
 import tomllib
+from collections.abc import Sequence
 from dataclasses import dataclass
 from fractions import Fraction
 from pathlib import Path
@@ -85,12 +86,12 @@ class EffectorTable:
     def channel_index(self, name: str) -> int:
         return [c.name for c in self.channels].index(name)
 
-    def channels_from_positions(self, positions) -> tuple[float, ...]:
+    def channels_from_positions(self, positions: Sequence[float]) -> tuple[float, ...]:
         """Channel values that put the effectors at ``positions`` (effector order, rad)."""
         return tuple(_mix(terms, positions) for terms in self.channel_mix)
 
 
-def _mix(terms: tuple[tuple[int, float], ...], positions) -> float:
+def _mix(terms: tuple[tuple[int, float], ...], positions: Sequence[float]) -> float:
     if len(terms) == 1 and terms[0][1] == 1.0:
         return positions[terms[0][0]]
     total = 0.0

@@ -2,6 +2,7 @@
 "did you mean" suggestion its messages give."""
 
 import difflib
+from collections.abc import Iterable
 
 
 class InputError(ValueError):
@@ -9,7 +10,7 @@ class InputError(ValueError):
     (or line) and what was expected; the CLI prints it and exits with status 2."""
 
 
-def did_you_mean(word: str, options, cutoff: float = 0.5) -> str:
+def did_you_mean(word: str, options: Iterable[str], cutoff: float = 0.5) -> str:
     """' (did you mean 'x'?)' for the option closest to ``word``, or '' when none is close: the
     one suggestion every input error of the project gives."""
     close = difflib.get_close_matches(word, list(options), n=1, cutoff=cutoff)

@@ -4,7 +4,11 @@ definitions are).
 Names say what they convert: ``x_m = x_ft * FT_M``.
 """
 
+from __future__ import annotations
+
 import math
+
+import numpy as np
 
 G0_MPS2 = 9.80665                      # standard gravity (m/s^2)
 FT_M = 0.3048                          # international foot (m)
@@ -18,11 +22,11 @@ RAD_PER_DEG = math.pi / 180.0          # x_rad = x_deg * RAD_PER_DEG
 DEG_PER_RAD = 180.0 / math.pi          # x_deg = x_rad * DEG_PER_RAD
 
 
-def wrap_rad(angle_rad):
+def wrap_rad(angle_rad: float | np.ndarray) -> float | np.ndarray:
     """Angle (rad; a float or a numpy array) wrapped to [-pi, pi)."""
     return (angle_rad + math.pi) % (2.0 * math.pi) - math.pi
 
 
-def wrap_deg(angle_deg):
+def wrap_deg(angle_deg: float | np.ndarray) -> float | np.ndarray:
     """Angle (deg; a float or a numpy array) wrapped to [-180, 180)."""
     return (angle_deg + 180.0) % 360.0 - 180.0

@@ -21,7 +21,7 @@ from __future__ import annotations
 
 import functools
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -30,7 +30,7 @@ from scipy.linalg.lapack import dgels
 from aircraft.effectors import EffectorTable
 from aircraft.model import Limits
 from controllers.onboard import EFFECTORS, ModelPoint, OnboardModel, evaluate
-from controllers.smallmat import dot, floats, solve
+from controllers.smallmat import Vec, dot, floats, solve
 from controllers.types import FlightState
 
 _AT_BOUND_RAD = 1e-9
@@ -43,7 +43,7 @@ class Bounds:
     lower: tuple[float, ...]
     upper: tuple[float, ...]
 
-    def at_bound(self, u) -> np.ndarray:
+    def at_bound(self, u: Vec) -> np.ndarray:
         """True where ``u`` rests on its lower or upper bound."""
         return np.array([x <= lo + _AT_BOUND_RAD or x >= hi - _AT_BOUND_RAD
                          for x, lo, hi in zip(u, self.lower, self.upper)])
@@ -60,7 +60,7 @@ def rate_limits(limits: Limits, effectors: EffectorTable) -> tuple[float, ...]:
     return tuple(float(limits[e.limit].rate_rps) for e in effectors.effectors)
 
 
-def rate_bounds(position: Bounds, rates_rps, u_now, dt_s: float) -> Bounds:
+def rate_bounds(position: Bounds, rates_rps: Vec, u_now: Vec, dt_s: float) -> Bounds:
     """Position box intersected with what the rate limits allow in ``dt_s`` from ``u_now``:
     u_now -+ rate dt, each clipped into the position box."""
     lower, upper = [], []
@@ -79,10 +79,10 @@ class RowLimit:
     lower: float
     upper: float
 
-    def value(self, u) -> float:
+    def value(self, u: Vec) -> float:
         return dot(self.row, floats(u))
 
-    def at_bound(self, u) -> bool:
+    def at_bound(self, u: Vec) -> bool:
         x = self.value(u)
         return x <= self.lower + _AT_BOUND_RAD or x >= self.upper - _AT_BOUND_RAD
 
@@ -97,7 +97,7 @@ class RowLimit:
         return RowLimit(self.row, lower, upper)
 
 
-def equivalent_aileron_limit(surface_roll_per_rad, lower_rad: float, upper_rad: float) -> RowLimit:
+def equivalent_aileron_limit(surface_roll_per_rad: Vec, lower_rad: float, upper_rad: float) -> RowLimit:
     """``lower_rad <= total equivalent aileron <= upper_rad`` as a RowLimit over EFFECTORS.
 
     The total equivalent aileron is the rolling moment of the stabilator halves and the aileron,
@@ -114,7 +114,7 @@ def equivalent_aileron_limit(surface_roll_per_rad, lower_rad: float, upper_rad: 
     return RowLimit((cl_dsl, cl_dsr, 0.0, 0.0, 0.0, 0.0, 0.0), 0.0, 0.0)
 
 
-def aileron_rolls(surface_roll_per_rad) -> bool:
+def aileron_rolls(surface_roll_per_rad: Vec) -> bool:
     """Whether the aileron has roll authority to define a total equivalent aileron by: Cl_da
     positive and above 1e-6 of the stabilators' (the HARV's tables store -7e-23 from 86 deg up;
     just above a zero crossing the equivalent angle grows as 1 / Cl_da)."""
@@ -141,8 +141,8 @@ class WLSWeights:
         return np.array([self.surface] * 4 + [self.nozzle] * 3)
 
 
-def wls_active_set(B: np.ndarray, v, lower, upper, w_u: np.ndarray, w_v: np.ndarray, gamma: float,
-                   u_pref: np.ndarray, u_start, active_start, max_iterations: int = 100,
+def wls_active_set(B: np.ndarray, v: Vec, lower: Vec, upper: Vec, w_u: np.ndarray, w_v: np.ndarray, gamma: float,
+                   u_pref: np.ndarray, u_start: Vec, active_start: Vec, max_iterations: int = 100,
                    limit: RowLimit | None = None) -> tuple[np.ndarray, np.ndarray]:
     """Box-constrained WLS allocation by the active-set method (Härkegård 2002, ``wls_alloc``).
 
@@ -288,7 +288,7 @@ def _least_norm_on_row(columns: list, b, row: list, value: float) -> list[float]
     return (z0 + null @ y).tolist()
 
 
-def daisy_chain(B, v, bounds: Bounds, roll_vectoring: bool, limit: RowLimit | None = None) -> np.ndarray:
+def daisy_chain(B: Sequence[Vec], v: Vec, bounds: Bounds, roll_vectoring: bool, limit: RowLimit | None = None) -> np.ndarray:
     """The paper's daisy chain (section 4.4) on the linearised problem B u = v.
 
     Minimum-norm solution over the free controls, which are at first the four surfaces with the

@@ -23,7 +23,8 @@ from typing import NamedTuple
 import numpy as np
 
 from aircraft.units import DEG_PER_RAD
-from controllers.smallmat import cross, floats
+from aircraft.model import AeroModel, Airframe
+from controllers.smallmat import Vec, cross, floats
 from controllers.types import FlightState
 
 EFFECTORS = ("stab_left", "stab_right", "aileron", "rudder", "tv_pitch_left", "tv_pitch_right", "tv_yaw")
@@ -77,7 +78,7 @@ class OnboardModel:
     inertia_kgm2: np.ndarray        # 3x3 body-axis tensor, Ixz as in eq. 21-22
     aero_ref_from_cg_m: np.ndarray  # (3,)
     nozzles_from_cg_m: np.ndarray   # (2, 3): left, right nozzle exit
-    aero: object                    # AeroModel: .names, .coefficients(alpha_deg)
+    aero: AeroModel                 # .names, .coefficients(alpha_deg)
     term_map: np.ndarray            # (33, 54) coefficients -> (axis, variable) grid, see _term_map
     derivative_map: np.ndarray      # (9, 8) variables -> (value, 4 surfaces, 3 rates), see evaluate
     inertia_rows: tuple             # inertia_kgm2 as rows of floats
@@ -85,7 +86,7 @@ class OnboardModel:
     nozzle_arms: tuple              # nozzles_from_cg_m as two triples of floats
 
     @classmethod
-    def from_airframe(cls, airframe, aero=None) -> "OnboardModel":
+    def from_airframe(cls, airframe: Airframe, aero: AeroModel | None = None) -> OnboardModel:
         """The model of ``airframe``; ``aero`` (an AeroModel) replaces its aerodynamics."""
         if airframe.effectors.names != EFFECTORS:
             raise ValueError(f"{airframe.effectors.source}: the on-board model is the HARV's and needs the "
@@ -150,7 +151,7 @@ def _nozzle(thrust_n: float, pitch_rad: float, cos_yaw: float, sin_yaw: float, a
     return force, cross(arm_m, force), cross(arm_m, d_pitch), cross(arm_m, d_yaw)
 
 
-def evaluate(model: OnboardModel, state: FlightState, u) -> ModelPoint:
+def evaluate(model: OnboardModel, state: FlightState, u: Vec) -> ModelPoint:
     """Forces, moments and effectiveness at ``state`` with effectors at ``u`` (EFFECTORS order).
 
     Aerodynamics as in eq. 25 generalised to every tabulated term: all 33 coefficients at alpha

@@ -19,6 +19,8 @@ sign of the T_z term; Y is the wind-axis side force, so it enters without cos(be
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+
 import math
 
 import numpy as np
@@ -63,8 +65,8 @@ def wind_angle_dynamics(state: FlightState, point: ModelPoint) -> tuple[np.ndarr
     return np.array(h), np.array(c)
 
 
-def commanded_rates(state: FlightState, point: ModelPoint, command_rad, gains_per_s,
-                    max_rate_rps=None) -> tuple[float, float, float]:
+def commanded_rates(state: FlightState, point: ModelPoint, command_rad: Sequence[float], gains_per_s: Sequence[float],
+                    max_rate_rps: Sequence[float] | None = None) -> tuple[float, float, float]:
     """(p_c, q_c, r_c) (rad/s) from eq. 27 (desired alpha, beta, mu dynamics) inverted by eq. 28.
 
     ``command_rad`` is (alpha_c, beta_c, mu_c); the mu error is taken the short way round. With

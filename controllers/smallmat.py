@@ -16,7 +16,7 @@ import numpy as np
 Vec = Sequence[float]
 
 
-def floats(x) -> list[float]:
+def floats(x: np.ndarray | Vec) -> list[float]:
     """A vector (numpy array or sequence) as a list of Python floats."""
     return x.tolist() if isinstance(x, np.ndarray) else [float(e) for e in x]
 

@@ -1,8 +1,8 @@
 """The typed state a controller sees and the effector commands it returns.
 
 These are the only types shared between the harness (which fills them from JSBSim) and the
-controllers (which never import the harness), with the protocols of a controller and a reference. SI units and radians throughout, as the names say.
-Angles follow the paper's definitions: v, chi, gamma, alpha, beta, mu of eq. set 1.
+controllers (which never import the harness), with the protocols of a controller and a
+reference. SI units and radians throughout, as the names say. Angles follow the paper's definitions: v, chi, gamma, alpha, beta, mu of eq. set 1.
 """
 
 from __future__ import annotations

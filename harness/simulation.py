@@ -24,7 +24,7 @@ import numpy as np
 
 from aircraft.effectors import EffectorTable
 from aircraft.units import DEG_PER_RAD
-from controllers.types import Controller, EffectorCommands, Reference
+from controllers.types import Controller, EffectorCommands, FlightState, Reference
 from harness.adapter import JSBSimAdapter, Sample
 
 # The harness's own columns: (column, logged quantity), in the order a log without an aircraft
@@ -188,7 +188,7 @@ class Simulation:
         self.sample: Sample | None = None
 
     @property
-    def state(self):
+    def state(self) -> FlightState:
         """The FlightState last read."""
         return self.sample.state
 
