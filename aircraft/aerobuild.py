@@ -28,8 +28,7 @@ import numpy as np
 
 from aircraft.errors import InputError
 from aircraft.files import atomic_write
-
-RAD2DEG = 57.29577951308232
+from aircraft.units import DEG_PER_RAD
 
 COEFFICIENTS = (
     "CL", "CL_q", "CL_dsl", "CL_dsr",
@@ -60,13 +59,13 @@ AXES = (
 
 # Derived inputs, each a product of properties and a constant: name -> (properties, factor, text).
 DERIVED_INPUTS = {
-    "aero/harv/p-hat-deg": (("velocities/p-aero-rad_sec", "aero/bi2vel"), RAD2DEG, "p b/2V in degrees"),
-    "aero/harv/q-hat-deg": (("velocities/q-aero-rad_sec", "aero/ci2vel"), RAD2DEG, "q cbar/2V in degrees"),
-    "aero/harv/r-hat-deg": (("velocities/r-aero-rad_sec", "aero/bi2vel"), RAD2DEG, "r b/2V in degrees"),
-    "aero/harv/dsl-deg": (("fcs/stab-left-pos-rad",), RAD2DEG, "left stabilator position in degrees"),
-    "aero/harv/dsr-deg": (("fcs/stab-right-pos-rad",), RAD2DEG, "right stabilator position in degrees"),
-    "aero/harv/da-deg": (("fcs/aileron-pos-rad",), RAD2DEG, "aileron position in degrees"),
-    "aero/harv/dr-deg": (("fcs/rudder-pos-rad",), RAD2DEG, "rudder position in degrees"),
+    "aero/harv/p-hat-deg": (("velocities/p-aero-rad_sec", "aero/bi2vel"), DEG_PER_RAD, "p b/2V in degrees"),
+    "aero/harv/q-hat-deg": (("velocities/q-aero-rad_sec", "aero/ci2vel"), DEG_PER_RAD, "q cbar/2V in degrees"),
+    "aero/harv/r-hat-deg": (("velocities/r-aero-rad_sec", "aero/bi2vel"), DEG_PER_RAD, "r b/2V in degrees"),
+    "aero/harv/dsl-deg": (("fcs/stab-left-pos-rad",), DEG_PER_RAD, "left stabilator position in degrees"),
+    "aero/harv/dsr-deg": (("fcs/stab-right-pos-rad",), DEG_PER_RAD, "right stabilator position in degrees"),
+    "aero/harv/da-deg": (("fcs/aileron-pos-rad",), DEG_PER_RAD, "aileron position in degrees"),
+    "aero/harv/dr-deg": (("fcs/rudder-pos-rad",), DEG_PER_RAD, "rudder position in degrees"),
 }
 
 ALPHA_FIT_PROPERTY = "aero/harv/alpha-fit-rad"

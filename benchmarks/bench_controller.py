@@ -20,6 +20,7 @@ import tempfile
 import time
 import timeit
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 import pandas as pd
@@ -29,7 +30,11 @@ from aircraft.model import load_airframe
 from controllers.ndi import NDIController, NDIParams
 from harness.adapter import JSBSimAdapter
 from harness.loop import DepartureLimits, LoopConfig, fly
-from trajectory.reference import COLUMNS, read_reference, write_reference
+from trajectory.reference import COLUMNS, ReferenceTable, read_reference, write_reference
+
+if TYPE_CHECKING:
+    from aircraft.model import Airframe
+    from controllers.types import Controller, EffectorCommands, FlightState
 
 RATE_HZ = 120.0
 H_M, MACH = 7620.0, 0.4
@@ -40,13 +45,13 @@ GAINS = dict(k_p=10.0, k_q=10.0, k_r=10.0, k_alpha=3.0, k_beta=3.0, k_mu=3.0,
 class TimedController:
     """Wraps a controller and adds up the wall time of its ``step`` calls."""
 
-    def __init__(self, inner):
+    def __init__(self, inner: Controller):
         self.inner, self.seconds, self.calls = inner, 0.0, 0
 
-    def reset(self, initial_state):
+    def reset(self, initial_state: FlightState) -> None:
         self.inner.reset(initial_state)
 
-    def step(self, t_s, state):
+    def step(self, t_s: float, state: FlightState) -> EffectorCommands:
         t0 = time.perf_counter()
         cmd = self.inner.step(t_s, state)
         self.seconds += time.perf_counter() - t0
@@ -77,7 +82,8 @@ def bare(n_steps: int) -> float:
     return n_steps / (time.perf_counter() - t0)
 
 
-def closed_loop(params: NDIParams, reference, seconds: float, airframe, every: int) -> tuple[float, float]:
+def closed_loop(params: NDIParams, reference: ReferenceTable, seconds: float, airframe: Airframe,
+                every: int) -> tuple[float, float]:
     """(JSBSim steps per second of the whole loop, controller microseconds per step)."""
     adapter = _trimmed(params.resolved_limit_set)
     lo, hi = airframe.aero.alpha_range_deg

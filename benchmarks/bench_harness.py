@@ -25,13 +25,18 @@ import resource
 import tempfile
 import time
 from pathlib import Path
+from typing import Any
 
 import aircraft
 from aircraft.model import load_airframe
+from aircraft.units import DEG_PER_RAD
+from controllers.ndi import NDIController, NDIParams
 from harness import runlog
-from harness.adapter import JSBSimAdapter
+from harness.adapter import InitialCondition, JSBSimAdapter
+from harness.batch import local_cluster, run_batch
 from harness.loop import DepartureLimits, LoopConfig, fly
 from harness.openloop import OpenLoopController, OpenLoopParams
+from trajectory.reference import read_reference
 
 RATE_HZ = 120.0
 H_M, MACH = 7620.0, 0.4
@@ -55,7 +60,7 @@ def bare(n_steps: int) -> float:
 def harness(seconds: float, write: bool) -> float:
     adapter = _trimmed()
     lo, hi = load_airframe().aero.alpha_range_deg
-    limits = DepartureLimits(lo / 57.29577951308232, hi / 57.29577951308232, 0.5236, 15.0)
+    limits = DepartureLimits(lo / DEG_PER_RAD, hi / DEG_PER_RAD, 0.5236, 15.0)
     controller = OpenLoopController(OpenLoopParams({}), adapter.throttle)
     t0 = time.process_time()
     log = fly(adapter, controller, None, LoopConfig(seconds, 1, limits))
@@ -79,10 +84,9 @@ type = "open-loop"
 """
 
 
-def batch(n_runs: int, jobs: int, duration_s: float, first_seed: int = 0, **executor) -> float:
+def batch(n_runs: int, jobs: int, duration_s: float, first_seed: int = 0, **executor: Any) -> float:
     """Runs per second of a batch (``harv batch``, local executor unless ``executor`` says otherwise)
     of ``n_runs`` identical runs, differing only in seed."""
-    from harness.batch import run_batch
     with tempfile.TemporaryDirectory() as tmp:
         folder = Path(tmp)
         (folder / "level.toml").write_text(SCENARIO.format(duration_s=duration_s))
@@ -96,9 +100,6 @@ def batch(n_runs: int, jobs: int, duration_s: float, first_seed: int = 0, **exec
 
 def harness_ndi(seconds: float) -> float:
     """The DI controller tracking the paper's collocation reference from its start (v 100 m/s)."""
-    from controllers.ndi import NDIController, NDIParams
-    from harness.adapter import InitialCondition
-    from trajectory.reference import read_reference
     params = NDIParams.from_mapping({}, "benchmark")
     adapter = JSBSimAdapter(aircraft.jsbsim_root(), "f18harv", RATE_HZ, params.resolved_limit_set)
     reference = read_reference(Path(__file__).resolve().parent.parent / "runs" / "optimise" / "paper-collocation.csv")
@@ -106,7 +107,7 @@ def harness_ndi(seconds: float) -> float:
     adapter.set_initial(InitialCondition(v_mps=100.0, h_m=1000.0, alpha_rad=alpha0))
     airframe = load_airframe()
     lo, hi = airframe.aero.alpha_range_deg
-    limits = DepartureLimits(lo / 57.29577951308232, hi / 57.29577951308232, 0.5236, 15.0)
+    limits = DepartureLimits(lo / DEG_PER_RAD, hi / DEG_PER_RAD, 0.5236, 15.0)
     t0 = time.process_time()
     log = fly(adapter, NDIController(params, airframe, reference), reference, LoopConfig(seconds, 1, limits))
     return log.jsbsim_steps / (time.process_time() - t0)
@@ -123,7 +124,6 @@ def dask_memory(counts: list[int]) -> None:
     flown ``counts`` runs of 1 s on it in all (one batch per count, each adding the difference)."""
     from distributed import Client
 
-    from harness.batch import local_cluster
     with local_cluster(1) as cluster, Client(cluster) as client:
         done = 0
         for n in counts:
@@ -171,7 +171,8 @@ def main() -> None:
     print(f"{n} steps of f18harv at {RATE_HZ:g} Hz, best of {args.repeat}")
     print(f"bare JSBSim                 {b:10.0f} steps/s")
     print(f"harness, open loop + log    {h:10.0f} steps/s   ratio {h / b:.2f}   {spread(1)}   goal >= 0.5")
-    print(f"  ... and writing log.csv   {hw:10.0f} steps/s   ratio {hw / b:.2f}   {spread(2)}   (formats every value, %.9g)")
+    print(f"  ... and writing log.csv   {hw:10.0f} steps/s   ratio {hw / b:.2f}   {spread(2)}   "
+          "(formats every value, %.9g)")
     d = max(harness_ndi(min(args.seconds, 10.0)) for _ in range(args.repeat))
     print(f"harness, DI controller + log{d:10.0f} steps/s   ratio {d / b:.2f}   (10 s of the Herbst reference)")
 

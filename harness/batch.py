@@ -35,13 +35,17 @@ import tomllib
 import traceback
 import uuid
 from pathlib import Path
+from typing import TYPE_CHECKING
 
-from aircraft.errors import InputError
+from aircraft.errors import InputError, did_you_mean
 from aircraft.files import atomic_write
 from harness import runlog
 from harness.metrics import METRIC_NAMES
 from harness.run import check_scenario_properties, run_scenario
-from harness.scenario import load_scenario, nearest_hint
+from harness.scenario import load_scenario
+
+if TYPE_CHECKING:
+    from distributed import LocalCluster
 
 SPEC_KEYS = ("scenarios", "sweep", "overrides")
 BATCH_FILE = "batch.json"
@@ -85,7 +89,7 @@ def expand_spec(spec_path: Path) -> list[dict]:
         raise InputError(f"{spec_path}: not valid TOML: {err}") from None
     for key in spec:
         if key not in SPEC_KEYS:
-            raise InputError(f"{spec_path}: unknown key {key}{nearest_hint(key, SPEC_KEYS)}; "
+            raise InputError(f"{spec_path}: unknown key {key}{did_you_mean(key, SPEC_KEYS)}; "
                              f"expected one of {', '.join(SPEC_KEYS)}")
     scenarios = spec.get("scenarios")
     if not isinstance(scenarios, list) or not scenarios or not all(isinstance(s, str) for s in scenarios):
@@ -209,9 +213,9 @@ def _run_local(todo: list[dict], out_dir: Path, jobs: int, finished) -> None:
             proc.join()
 
 
-def local_cluster(n_workers: int):
+def local_cluster(n_workers: int) -> LocalCluster:
     """A Dask LocalCluster of ``n_workers`` single-threaded worker processes, with ``DASK_CONFIG``."""
-    import logging
+    import logging      # with dask and distributed: only for this executor
 
     import dask
     from distributed import LocalCluster

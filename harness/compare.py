@@ -17,6 +17,7 @@ that cannot be aligned).
 
 from __future__ import annotations
 
+import argparse
 import math
 import tomllib
 from dataclasses import dataclass
@@ -173,7 +174,7 @@ def write_golden(run_dir: str | Path, golden_dir: str | Path, tolerances_text: s
     return golden_dir
 
 
-def register(subparsers) -> None:
+def register(subparsers: argparse._SubParsersAction) -> None:
     cmp = subparsers.add_parser("compare", help="compare a run's log with a golden log, per channel",
                                 description=__doc__.split("\n\n")[0])
     cmp.add_argument("run_dir", metavar="RUN_DIR", help="a run folder (log.csv)")
@@ -181,7 +182,7 @@ def register(subparsers) -> None:
     cmp.set_defaults(func=_compare)
 
 
-def _compare(args) -> int:
+def _compare(args: argparse.Namespace) -> int:
     result = compare(args.run_dir, args.golden_dir)
     print(result.report())
     return 0 if result.passed else 1

@@ -17,6 +17,7 @@ Layout of ``--out DIR``: ``spec/herbst/`` (the specs and scenarios, copied), ``s
 
 from __future__ import annotations
 
+import argparse
 import csv
 import json
 import math
@@ -26,11 +27,17 @@ import tomllib
 from pathlib import Path
 
 import numpy as np
+import pandas as pd
 
 import aircraft
 from aircraft.errors import InputError
 from aircraft.files import atomic_write
+from aircraft.model import load_airframe
 from harness import runlog
+from harness.batch import expand_spec, run_batch
+from trajectory.herbst_problems import NZ_BOUNDS_G, HerbstConfig
+from trajectory.herbst_solve import SolverFailure, solve_collocation
+from trajectory.reference import read_reference, write_reference
 
 STUDY_SPEC = "study.toml"
 # (variant, batch spec in the study folder, what it is)
@@ -41,7 +48,6 @@ VARIANTS = (
 )
 BETA_CLAIM_DEG = 1.0           # the paper's conclusion: beta within one degree
 HEADING_TOLERANCE_DEG = 10.0   # a Herbst reverses the heading; within this of the reference's
-NZ_BOUNDS_G = (-2.0, 4.3)      # eq. 5
 
 # Summary columns, in order: (name, text for summary.md).
 COLUMNS = (
@@ -50,7 +56,8 @@ COLUMNS = (
     ("rms_alpha_error_deg", "RMS α err (deg)"), ("max_alpha_error_deg", "max α err (deg)"),
     ("rms_mu_error_deg", "RMS μ err (deg)"), ("max_mu_error_deg", "max μ err (deg)"),
     ("nz_min_g", "n_z min"), ("nz_max_g", "n_z max"),
-    ("heading_change_deg", "Δχ (deg)"), ("heading_change_ref_deg", "Δχ ref (deg)"), ("final_speed_mps", "final v (m/s)"), ("altitude_change_m", "Δh (m)"),
+    ("heading_change_deg", "Δχ (deg)"), ("heading_change_ref_deg", "Δχ ref (deg)"),
+    ("final_speed_mps", "final v (m/s)"), ("altitude_change_m", "Δh (m)"),
     ("saturated_stab_s", "sat. stab (s)"), ("saturated_aileron_s", "sat. aileron (s)"),
     ("saturated_rudder_s", "sat. rudder (s)"), ("saturated_tv_pitch_s", "sat. δz (s)"),
     ("saturated_tv_yaw_s", "sat. δy (s)"),
@@ -61,8 +68,8 @@ NOTES = (
     "- The eq. 26 aileron limit (±24°) binds the paper's δa, the total equivalent aileron (section 4.1): the "
     "aileron and the differential stabilator by their rolling moment, δa + (Cl_dsl δsl + Cl_dsr δsr) / Cl_da. "
     "From α 20° to 60° a degree of differential stabilator rolls 2 to 4 times as hard as a degree of aileron, so "
-    "the limit takes most of the roll authority there. `[controller] aileron_limit = \"surface\"` binds the aileron surface "
-    "alone instead. The unconstrained case has no limit on it.",
+    "the limit takes most of the roll authority there. `[controller] aileron_limit = \"surface\"` binds the aileron "
+    "surface alone instead. The unconstrained case has no limit on it.",
     "- The DI controller tracks α, β and μ; speed and path follow from the forces. The paper-problem "
     "reference uses the thrust vector as a force (pitch vector down to −25°, yaw vector to −20°), as the "
     "paper's formulation does, and its point-mass model has no stabilator lift: the flown aircraft uses the "
@@ -90,7 +97,6 @@ def case_metrics(run_dir: Path, variant: str) -> dict:
         return row
     reference = meta.get("scenario", {}).get("reference", {}).get("file")
     if reference:
-        from trajectory.reference import read_reference
         ref_chi = np.degrees(np.unwrap(np.radians(read_reference(reference).data["chi_deg"])))
         row["heading_change_ref_deg"] = float(ref_chi[-1] - ref_chi[0])
     metrics = meta.get("metrics", {})
@@ -173,8 +179,6 @@ def _fmt(value) -> str:
 
 def reference_lines(optimise_dir: Path) -> list[str]:
     """One line per reference table: what the controller was asked to fly."""
-    import pandas as pd
-
     lines = []
     for table in sorted(optimise_dir.glob("*.csv")):
         meta = json.loads(table.with_suffix(".json").read_text())
@@ -216,7 +220,7 @@ def write_summary(out_dir: Path, rows: list[dict], references: list[str]) -> tup
 
 def plot_cases(path: Path, run_dirs: list[Path], title: str) -> Path:
     """Side by side: α and μ against their references, β, and the ground track, every case."""
-    from harness.plots import plt, save_png
+    from harness.plots import plt, save_png     # matplotlib: loaded only when figures are drawn
 
     fig, axes = plt.subplots(2, 2, figsize=(12, 8))
     for run_dir in run_dirs:
@@ -231,8 +235,9 @@ def plot_cases(path: Path, run_dirs: list[Path], title: str) -> Path:
         axes[0, 1].plot(col["time_s"], col["mu_ref_deg"], "--", color=line.get_color(), linewidth=0.8)
         axes[1, 0].plot(col["time_s"], col["beta_deg"], color=line.get_color())
         axes[1, 1].plot(col["y_m"], col["x_m"], color=line.get_color())
-    for ax, (xl, yl) in zip(axes.flat, (("t (s)", "α (deg), dashed: reference"), ("t (s)", "μ (deg), dashed: reference"),
-                                        ("t (s)", "β (deg)"), ("y (m, east)", "x (m, north)"))):
+    labels = (("t (s)", "α (deg), dashed: reference"), ("t (s)", "μ (deg), dashed: reference"),
+              ("t (s)", "β (deg)"), ("y (m, east)", "x (m, north)"))
+    for ax, (xl, yl) in zip(axes.flat, labels):
         ax.set(xlabel=xl, ylabel=yl)
         ax.grid(True, alpha=0.3)
     for bound in (-BETA_CLAIM_DEG, BETA_CLAIM_DEG):
@@ -256,11 +261,6 @@ def _reference_files(scenarios: list[Path]) -> list[str]:
 
 def compute_reference(sidecar: Path, out_csv: Path) -> dict:
     """Solve again the problem a reference sidecar records, into ``out_csv`` (+ its sidecar)."""
-    from aircraft.model import load_airframe
-    from trajectory.herbst_problems import HerbstConfig
-    from trajectory.herbst_solve import solve_collocation
-    from trajectory.reference import write_reference
-
     recorded = json.loads(sidecar.read_text())
     if recorded.get("method") != "collocation":
         raise InputError(f"{sidecar}: method {recorded.get('method')!r}: the study recomputes collocation "
@@ -276,8 +276,7 @@ def compute_reference(sidecar: Path, out_csv: Path) -> dict:
 def run_study(out_dir: Path, jobs: int | None = None, executor: str = "local",
               study_dir: Path | None = None) -> list[dict]:
     """Run the whole study into ``out_dir``; returns the summary rows."""
-    from harness.batch import expand_spec, run_batch
-    from harness.plots import plot_run
+    from harness.plots import plot_run     # matplotlib: loaded only when figures are drawn
 
     if jobs is not None and jobs < 1:
         raise InputError(f"harv herbst: --jobs {jobs}: expected a positive number of parallel runs")
@@ -309,7 +308,7 @@ def run_study(out_dir: Path, jobs: int | None = None, executor: str = "local",
     return rows
 
 
-def register(subparsers) -> None:
+def register(subparsers: argparse._SubParsersAction) -> None:
     p = subparsers.add_parser("herbst", help="the Herbst study: optimal references, closed-loop flights, summary",
                               description=__doc__.split("\n\n")[0])
     p.add_argument("--out", default="runs/out/herbst", metavar="DIR", help="output folder (default runs/out/herbst)")
@@ -319,9 +318,7 @@ def register(subparsers) -> None:
     p.set_defaults(func=_herbst)
 
 
-def _herbst(args) -> int:
-    from trajectory.herbst_solve import SolverFailure
-
+def _herbst(args: argparse.Namespace) -> int:
     out = Path(args.out)
     try:
         rows = run_study(out, args.jobs, args.executor, Path(args.study) if args.study else None)

@@ -9,6 +9,7 @@ fig16 n_z with the eq. 5 bounds. Each file is drawn to a temporary name and rena
 from __future__ import annotations
 
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import matplotlib
 
@@ -19,6 +20,11 @@ import numpy as np  # noqa: E402
 from aircraft.errors import InputError  # noqa: E402
 from aircraft.files import atomic_write  # noqa: E402
 from harness import runlog  # noqa: E402
+from trajectory.herbst_problems import NZ_BOUNDS_G  # noqa: E402
+from trajectory.reference import read_reference  # noqa: E402
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
 
 # (file stem, y column, y label, logged reference column, reference-table column), against time.
 TIME_FIGURES = (
@@ -40,10 +46,9 @@ TIME_FIGURES = (
 COMPANIONS = {"fig11_da": (("dsd_deg", "differential stabilator"),
                            ("aileron_equiv_cmd_deg", "total equivalent aileron (commanded)"))}
 WRAPPED = ("mu_deg", "mu_ref_deg", "chi_deg")   # drawn unwrapped, without ±180° jumps
-NZ_BOUNDS_G = (-2.0, 4.3)   # eq. 5
 
 
-def save_png(fig, path: Path) -> Path:
+def save_png(fig: Figure, path: Path) -> Path:
     """Write ``fig`` to ``path`` as PNG (whole or not at all) and close it."""
     try:
         return atomic_write(path, lambda fh: fig.savefig(fh, format="png", dpi=100), binary=True)
@@ -125,5 +130,4 @@ def _reference_table(meta: dict) -> dict | None:
     file = meta.get("scenario", {}).get("reference", {}).get("file")
     if not file or not Path(file).is_file():
         return None
-    from trajectory.reference import read_reference
     return {k: v.copy() for k, v in read_reference(file).data.items()}

@@ -13,8 +13,10 @@ from dataclasses import dataclass
 
 import casadi as ca
 import numpy as np
+from numpy.typing import ArrayLike
 
 from aircraft.units import G0_MPS2
+from trajectory.tables import Expr
 
 R_AIR_JPKGK = 287.05287          # specific gas constant of dry air (1976: R*/M0)
 GAMMA_AIR = 1.4
@@ -44,13 +46,13 @@ def _layer_bases() -> tuple[np.ndarray, np.ndarray]:
 _BASE_T_K, _BASE_P_PA = _layer_bases()
 
 
-def geopotential_altitude_m(h_m):
+def geopotential_altitude_m(h_m: ArrayLike) -> np.ndarray:
     """Geopotential altitude (m) of geometric altitude ``h_m`` (m)."""
     h = np.asarray(h_m, dtype=float)
     return EARTH_RADIUS_M * h / (EARTH_RADIUS_M + h)
 
 
-def temperature_pressure(h_m) -> tuple[np.ndarray, np.ndarray]:
+def temperature_pressure(h_m: ArrayLike) -> tuple[np.ndarray, np.ndarray]:
     """Static temperature (K) and pressure (Pa) at geometric altitude ``h_m`` (m), -5 to 86 km."""
     hg = np.clip(geopotential_altitude_m(h_m), -5000.0, _BASE_H_M[-1])
     layer = np.clip(np.searchsorted(_BASE_H_M, hg, side="right") - 1, 0, len(_LAPSE_KPM) - 1)
@@ -64,13 +66,13 @@ def temperature_pressure(h_m) -> tuple[np.ndarray, np.ndarray]:
     return t_k, np.where(lapse == 0.0, p_iso, p_grad)
 
 
-def density_kgm3(h_m):
+def density_kgm3(h_m: ArrayLike) -> np.ndarray:
     """Air density (kg/m^3) at geometric altitude ``h_m`` (m)."""
     t_k, p_pa = temperature_pressure(h_m)
     return p_pa / (R_AIR_JPKGK * t_k)
 
 
-def speed_of_sound_mps(h_m):
+def speed_of_sound_mps(h_m: ArrayLike) -> np.ndarray:
     """Speed of sound (m/s) at geometric altitude ``h_m`` (m)."""
     t_k, _ = temperature_pressure(h_m)
     return np.sqrt(GAMMA_AIR * R_AIR_JPKGK * t_k)
@@ -96,10 +98,10 @@ class SmoothAtmosphere:
         object.__setattr__(self, "_a", ca.interpolant(
             "a", "bspline", [grid], speed_of_sound_mps(grid)))
 
-    def density(self, h_m):
+    def density(self, h_m: Expr) -> Expr:
         return ca.exp(self._ln_rho(h_m))
 
-    def speed_of_sound(self, h_m):
+    def speed_of_sound(self, h_m: Expr) -> Expr:
         return self._a(h_m)
 
     def fit_error(self, n: int = 20001) -> dict[str, float]:

@@ -25,10 +25,10 @@ from pathlib import Path
 import casadi as ca
 import numpy as np
 
-from trajectory import collocation as col
 from aircraft.units import FT_M, G0_MPS2, LBF_N
+from trajectory import collocation as col
 from trajectory.atmosphere import SmoothAtmosphere
-from trajectory.tables import linear_fit_error_2d, spline_2d
+from trajectory.tables import Expr, linear_fit_error_2d, spline_2d
 
 WING_AREA_M2 = 49.2386
 ISP_S = 1600.0
@@ -46,7 +46,7 @@ class ThrustTable:
     thrust_lbf: np.ndarray
 
     @classmethod
-    def read(cls, path: str | Path) -> "ThrustTable":
+    def read(cls, path: str | Path) -> ThrustTable:
         path = Path(path)
         with path.open() as fh:
             header = fh.readline().strip().split(",")
@@ -55,7 +55,7 @@ class ThrustTable:
         return cls(alt_ft=data[:, 0], mach=mach, thrust_lbf=data[:, 1:])
 
 
-def aero_coefficients(mach, alpha_rad):
+def aero_coefficients(mach: Expr, alpha_rad: Expr) -> tuple[Expr, Expr]:
     """CL and CD of the F-4 model of the README (alpha in rad); works on CasADi symbols."""
     sub = mach < 1.15
     cla = ca.if_else(sub, 3.44 + 1.0 / ca.cosh((mach - 1.0) / 0.06) ** 2,
@@ -67,7 +67,7 @@ def aero_coefficients(mach, alpha_rad):
     return cla * alpha_rad, cd0 + kappa * cla * alpha_rad**2
 
 
-def make_dynamics(table: ThrustTable, atmosphere: SmoothAtmosphere):
+def make_dynamics(table: ThrustTable, atmosphere: SmoothAtmosphere) -> tuple[col.Dynamics, ca.Function]:
     """xdot = f(x, u) of the README's equations (physical units)."""
     thrust = spline_2d("thrust_lbf", table.alt_ft, table.mach, table.thrust_lbf)
 

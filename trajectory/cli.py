@@ -10,16 +10,24 @@ from __future__ import annotations
 
 import argparse
 import sys
+from dataclasses import replace
 from pathlib import Path
 
+import numpy as np
+
 from aircraft.errors import InputError
+from aircraft.model import load_airframe
+from trajectory import bryson
+from trajectory import collocation as col
+from trajectory.herbst_problems import PROBLEMS, HerbstConfig
+from trajectory.herbst_solve import SolverFailure, solve_collocation
+from trajectory.reference import write_reference
+from trajectory.steepest_descent import DescentSettings, solve_steepest_descent
 
 METHODS = ("collocation", "steepest-descent")
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
-    from trajectory.herbst_problems import PROBLEMS
-
     opt = subparsers.add_parser("optimise", help="trajectory optimisation (reference tables)")
     sub = opt.add_subparsers(dest="optimise_command", required=True, metavar="PROBLEM")
     herbst = sub.add_parser("herbst", help="the optimal Herbst manoeuvre -> reference table",
@@ -60,11 +68,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     bryson.set_defaults(func=_bryson)
 
 
-def _config(args: argparse.Namespace):
-    from dataclasses import replace
-
-    from trajectory.herbst_problems import HerbstConfig
-
+def _config(args: argparse.Namespace) -> HerbstConfig:
     overrides = {"h0_m": args.h0_m, "v0_mps": args.v0_mps, "max_iterations": args.max_iter}
     for key, value in (("final_speed_mps", args.final_speed_mps),
                        ("min_end_speed_mps", args.min_end_speed_mps),
@@ -82,11 +86,6 @@ def _config(args: argparse.Namespace):
 
 
 def _herbst(args: argparse.Namespace) -> int:
-    from aircraft.model import load_airframe
-    from trajectory.herbst_solve import SolverFailure, solve_collocation
-    from trajectory.steepest_descent import DescentSettings, solve_steepest_descent
-    from trajectory.reference import write_reference
-
     if args.method not in METHODS:
         raise InputError(f"harv optimise herbst: --method {args.method!r} unknown, expected one of "
                          f"{', '.join(METHODS)}")
@@ -128,10 +127,6 @@ def _herbst(args: argparse.Namespace) -> int:
 
 
 def _bryson(args: argparse.Namespace) -> int:
-    import numpy as np
-
-    from trajectory import bryson, collocation as col
-
     path = Path(args.table) if args.table else bryson.default_table_path()
     if not path.is_file():
         raise InputError(f"{path}: thrust table not found")

@@ -21,11 +21,12 @@ interpolates it (cubic Hermite states, quadratic controls, as the transcription 
 from __future__ import annotations
 
 import time
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
-from typing import Callable, Sequence
 
 import casadi as ca
 import numpy as np
+from numpy.typing import ArrayLike
 from scipy.integrate import solve_ivp
 
 Dynamics = Callable[[ca.MX, ca.MX], ca.MX]
@@ -120,14 +121,14 @@ class PhaseSolution:
         k = np.minimum(np.floor(s).astype(int), n - 1)
         return k, s - k, h
 
-    def controls_at(self, t_s) -> np.ndarray:
+    def controls_at(self, t_s: ArrayLike) -> np.ndarray:
         """Controls at times ``t_s`` (quadratic through end points and midpoint of each interval)."""
         k, s, _ = self._interval(t_s)
         u0, um, u1 = self.u[2 * k], self.u[2 * k + 1], self.u[2 * k + 2]
         s = s[..., None]
         return u0 * (2 * s - 1) * (s - 1) + um * 4 * s * (1 - s) + u1 * s * (2 * s - 1)
 
-    def states_at(self, t_s) -> np.ndarray:
+    def states_at(self, t_s: ArrayLike) -> np.ndarray:
         """States at times ``t_s`` (cubic Hermite through nodes with the collocated slopes)."""
         k, s, h = self._interval(t_s)
         x0, x1 = self.x[2 * k], self.x[2 * k + 2]
@@ -281,7 +282,8 @@ def solve(problem: Problem) -> Solution:
                     wall_time_s=wall, phases=phases_out, max_constraint_violation=violation)
 
 
-def resimulate(sol: PhaseSolution, rtol: float = 1e-9, atol: float = 1e-9):
+def resimulate(sol: PhaseSolution, rtol: float = 1e-9,
+               atol: float = 1e-9) -> tuple[np.ndarray, np.ndarray]:
     """Integrate the phase's dynamics with ``solve_ivp`` (DOP853) from its first collocated
     state under its interpolated controls; returns (times, states at the collocation points)."""
     f = sol.phase.function()

@@ -59,13 +59,17 @@ the problem keeps it within the stabilator limits by the pitch-trim constraint.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import casadi as ca
 import numpy as np
 
 from aircraft.units import FT_M, G0_MPS2, LBF_N
 from trajectory.atmosphere import SmoothAtmosphere
-from trajectory.tables import linear_fit_error_2d, spline_1d, spline_2d
+from trajectory.tables import Expr, linear_fit_error_2d, spline_1d, spline_2d
+
+if TYPE_CHECKING:
+    from aircraft.model import Airframe
 
 STATES = ("v_mps", "gamma_rad", "chi_rad", "x_m", "y_m", "h_m",
           "alpha_rad", "mu_rad", "tv_pitch_rad", "tv_yaw_rad")
@@ -95,8 +99,8 @@ class PointMassModel:
     files: dict = field(default_factory=dict)
 
     @classmethod
-    def from_airframe(cls, af, limit_set: str = "paper",
-                      stabilator_trim_forces: bool = False) -> "PointMassModel":
+    def from_airframe(cls, af: Airframe, limit_set: str = "paper",
+                      stabilator_trim_forces: bool = False) -> PointMassModel:
         """Build from an ``aircraft.model.Airframe``; ``limit_set`` names the stabilator limits,
         ``stabilator_trim_forces`` adds the trimming stabilator's lift and drag (module docstring)."""
         aero = af.aero
@@ -107,7 +111,10 @@ class PointMassModel:
         c = np.asarray(aero.coefficients(alpha))
         col = aero.index
         cl_y, cd_y = c[:, col["CL"]], c[:, col["CD0"]]
-        both = lambda name: c[:, col[f"{name}_dsl"]] + c[:, col[f"{name}_dsr"]]
+
+        def both(name):
+            return c[:, col[f"{name}_dsl"]] + c[:, col[f"{name}_dsr"]]
+
         cm_y = np.column_stack([c[:, col["Cm"]], both("Cm")])
         eng = af.engine
         model = cls(
@@ -126,7 +133,10 @@ class PointMassModel:
         )
         fine = np.linspace(alpha[0], alpha[-1], 1041)     # 0.1 deg
         true = np.asarray(aero.coefficients(fine))          # what JSBSim interpolates
-        spline = lambda f: np.asarray(f(fine[None])).reshape(-1, fine.size)[0]
+
+        def spline(f):
+            return np.asarray(f(fine[None])).reshape(-1, fine.size)[0]
+
         fit = {f"{name}_max_abs": float(np.max(np.abs(spline(f) - true[:, col[name]])))
                for name, f in (("CL", model.cl), ("CD0", model.cd), ("Cm", model.cm))}
         stab_true = [true[:, col[f"{n}_dsl"]] + true[:, col[f"{n}_dsr"]] for n in ("CL", "CD")]
@@ -184,7 +194,7 @@ class PointMassModel:
         m1 = self._moment(x, flow, np.pi / 180.0)
         return -m0 / (m1 - m0) * (np.pi / 180.0)
 
-    def forces(self, x):
+    def forces(self, x: Expr) -> dict[str, Expr]:
         """Lift, drag, thrust components (N), dynamic pressure (Pa) and Mach of state ``x``; with
         ``stabilator_trim_forces`` lift and drag include the trimming stabilator's."""
         flow = self._flow(x)
@@ -193,7 +203,7 @@ class PointMassModel:
         return dict(lift=lift, drag=drag, thrust=flow["thrust"], t_x=flow["t_x"],
                     t_y=flow["t_y"], t_z=flow["t_z"], qbar=flow["qbar"], mach=flow["mach"])
 
-    def path_rates(self, x):
+    def path_rates(self, x: Expr) -> tuple[Expr, Expr, Expr]:
         """(v', gamma', chi') of the corrected eq. set 1 at beta = 0 (see module docstring)."""
         f = self.forces(x)
         v, gamma, alpha, mu = (x[IX[k]] for k in ("v_mps", "gamma_rad", "alpha_rad", "mu_rad"))
@@ -205,7 +215,7 @@ class PointMassModel:
         chi_dot = (normal * ca.sin(mu) + f["t_y"] * ca.cos(mu)) / (m * v * ca.cos(gamma))
         return v_dot, gamma_dot, chi_dot
 
-    def dynamics(self, x, u):
+    def dynamics(self, x: Expr, u: Expr) -> Expr:
         """xdot for ``STATES`` under control rates ``CONTROLS``."""
         v, gamma, chi = x[IX["v_mps"]], x[IX["gamma_rad"]], x[IX["chi_rad"]]
         v_dot, gamma_dot, chi_dot = self.path_rates(x)
@@ -214,18 +224,18 @@ class PointMassModel:
                           v * ca.sin(gamma), u[0], u[1], u[2], u[3])
 
     # --- checks -------------------------------------------------------------------------------
-    def load_factor(self, x):
+    def load_factor(self, x: Expr) -> Expr:
         """n_z of eq. 5: (L cos a + D sin a - T_z) / (m g)."""
         f = self.forces(x)
         alpha = x[IX["alpha_rad"]]
         return (f["lift"] * ca.cos(alpha) + f["drag"] * ca.sin(alpha) - f["t_z"]) \
             / (self.mass_kg * G0_MPS2)
 
-    def pitch_moment_nm(self, x, stab_rad):
+    def pitch_moment_nm(self, x: Expr, stab_rad: Expr) -> Expr:
         """Pitching moment about the CG (N m, nose up +) at symmetric stabilator ``stab_rad``."""
         return self._moment(x, self._flow(x), stab_rad)
 
-    def trim_margins(self, x):
+    def trim_margins(self, x: Expr) -> Expr:
         """(M(stab_min), -M(stab_max)) / (m g c): both >= 0 iff a stabilator within its limits
         balances the pitching moment at the trajectory's alpha, speed and pitch vector."""
         ref = self.mass_kg * G0_MPS2 * self.chord_m
@@ -233,11 +243,11 @@ class PointMassModel:
         flow = self._flow(x)
         return ca.vertcat(self._moment(x, flow, lo) / ref, -self._moment(x, flow, hi) / ref)
 
-    def trim_stab_rad(self, x):
+    def trim_stab_rad(self, x: Expr) -> Expr:
         """Symmetric stabilator (rad) that zeroes the pitching moment (unbounded)."""
         return self._trim(x, self._flow(x))
 
-    def body_rates(self, x, u):
+    def body_rates(self, x: Expr, u: Expr) -> Expr:
         """Body rates (p, q, r) in rad/s implied by the trajectory at beta = 0: wind-frame rates
         from mu', gamma', chi' (Euler kinematics of chi, gamma, mu), then rotated by alpha, plus
         alpha' about y."""

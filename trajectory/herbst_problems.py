@@ -38,18 +38,23 @@ so that the paper problem stays the paper's formulation and can be checked again
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, replace
-from typing import Callable
+from typing import TYPE_CHECKING, Any
 
 import casadi as ca
 import numpy as np
 
 from aircraft.errors import InputError
+from aircraft.units import RAD_PER_DEG
 from trajectory import collocation as col
 from trajectory.herbst_model import CONTROLS, IX, STATES, PointMassModel
 
+if TYPE_CHECKING:
+    from aircraft.model import Airframe, Limits
+
 PROBLEMS = ("paper", "min-time")
-DEG = np.pi / 180.0
+NZ_BOUNDS_G = (-2.0, 4.3)          # eq. 5: the load-factor bounds (g), lower and upper
 
 
 @dataclass(frozen=True)
@@ -60,7 +65,7 @@ class HerbstConfig:
     h0_m: float = 0.0
     v0_mps: float = 100.0
     limit_set: str = "paper"
-    nz_bounds_g: tuple[float, float] = (-2.0, 4.3)            # eq. 5
+    nz_bounds_g: tuple[float, float] = NZ_BOUNDS_G            # eq. 5
     alpha_bounds_deg: tuple[float, float] = (-14.0, 90.0)     # range of the aero tables
     alpha_rate_max_dps: float = 30.0
     mu_rate_max_dps: float = 30.0
@@ -76,7 +81,7 @@ class HerbstConfig:
     max_iterations: int = 3000                                # IPOPT iteration limit
 
     @classmethod
-    def for_problem(cls, problem: str, **overrides) -> "HerbstConfig":
+    def for_problem(cls, problem: str, **overrides: Any) -> HerbstConfig:
         if problem not in PROBLEMS:
             raise InputError(f"problem {problem!r}: unknown, expected one of {', '.join(PROBLEMS)}")
         base = cls(problem=problem)
@@ -125,26 +130,26 @@ class HerbstConfig:
             bad("stabilator_trim_forces", "needs the pitch-trim constraint (trim_constraint), "
                 "which keeps the trimming stabilator within its limits")
 
-    def model(self, af) -> PointMassModel:
+    def model(self, af: Airframe) -> PointMassModel:
         """The point-mass model of this problem from an ``aircraft.model.Airframe``."""
         return PointMassModel.from_airframe(af, self.limit_set, self.stabilator_trim_forces)
 
 
-def state_bounds(cfg: HerbstConfig, limits) -> tuple[np.ndarray, np.ndarray]:
+def state_bounds(cfg: HerbstConfig, limits: Limits) -> tuple[np.ndarray, np.ndarray]:
     """Lower and upper bounds of ``STATES`` (vector limits of eq. 3 from ``limits``)."""
     tvp, tvy = limits.tv_pitch, limits.tv_yaw
     big = 1e6
-    lb = [10.0, -85 * DEG, -2 * np.pi, -big, -big, cfg.h0_m,
-          cfg.alpha_bounds_deg[0] * DEG, -np.pi, tvp.min_rad, tvy.min_rad]
-    ub = [250.0, 85 * DEG, np.pi, big, big, 20000.0,
-          cfg.alpha_bounds_deg[1] * DEG, np.pi, tvp.max_rad, tvy.max_rad]
+    lb = [10.0, -85 * RAD_PER_DEG, -2 * np.pi, -big, -big, cfg.h0_m,
+          cfg.alpha_bounds_deg[0] * RAD_PER_DEG, -np.pi, tvp.min_rad, tvy.min_rad]
+    ub = [250.0, 85 * RAD_PER_DEG, np.pi, big, big, 20000.0,
+          cfg.alpha_bounds_deg[1] * RAD_PER_DEG, np.pi, tvp.max_rad, tvy.max_rad]
     return np.array(lb), np.array(ub)
 
 
-def rate_limits(cfg: HerbstConfig, limits) -> list[float]:
+def rate_limits(cfg: HerbstConfig, limits: Limits) -> list[float]:
     """Largest |rate| of each of ``CONTROLS`` (rad/s): alpha, mu bounds and eq. 4."""
-    return [cfg.alpha_rate_max_dps * DEG, cfg.mu_rate_max_dps * DEG, limits.tv_pitch.rate_rps,
-            limits.tv_yaw.rate_rps]
+    return [cfg.alpha_rate_max_dps * RAD_PER_DEG, cfg.mu_rate_max_dps * RAD_PER_DEG,
+            limits.tv_pitch.rate_rps, limits.tv_yaw.rate_rps]
 
 
 def _bounds(cfg: HerbstConfig, model: PointMassModel, limits) -> dict:
@@ -172,7 +177,7 @@ def initial_state(cfg: HerbstConfig, model: PointMassModel) -> np.ndarray:
     x[IX["v_mps"]], x[IX["h_m"]] = cfg.v0_mps, cfg.h0_m
     xs = ca.MX.sym("x", len(STATES))
     gamma_dot = ca.Function("gd", [xs], [model.path_rates(xs)[1]])
-    lo, hi = 0.0, 30.0 * DEG
+    lo, hi = 0.0, 30.0 * RAD_PER_DEG
     for _ in range(60):                       # bisection: gamma' rises with alpha below stall
         x[IX["alpha_rad"]] = 0.5 * (lo + hi)
         if float(gamma_dot(x)) > 0.0:
@@ -198,14 +203,14 @@ def simulated_turn(cfg: HerbstConfig, model: PointMassModel, x0: np.ndarray,
                    stages: list[_GuessStage], dt_s: float = 0.05) -> list[col.PhaseGuess]:
     """Initial guesses: the point-mass model flown (RK4, step ``dt_s``) with rate-limited first
     order tracking of each stage's (alpha, mu) commands, each stage ending at its event."""
-    rates = ca.DM([cfg.alpha_rate_max_dps * DEG, cfg.mu_rate_max_dps * DEG])
-    alpha_lo, alpha_hi = (a * DEG for a in cfg.alpha_bounds_deg)
+    rates = ca.DM([cfg.alpha_rate_max_dps * RAD_PER_DEG, cfg.mu_rate_max_dps * RAD_PER_DEG])
+    alpha_lo, alpha_hi = (a * RAD_PER_DEG for a in cfg.alpha_bounds_deg)
     guesses = []
     x = x0.copy()
     for st in stages:
         xs = ca.MX.sym("x", len(STATES))
         alpha_c = ca.fmin(ca.fmax(st.alpha_cmd(xs), alpha_lo), alpha_hi)
-        err = ca.vertcat(alpha_c - xs[IX["alpha_rad"]], st.mu_deg * DEG - xs[IX["mu_rad"]])
+        err = ca.vertcat(alpha_c - xs[IX["alpha_rad"]], st.mu_deg * RAD_PER_DEG - xs[IX["mu_rad"]])
         u = ca.vertcat(ca.fmin(ca.fmax(3.0 * err, -rates), rates), 0.0, 0.0)
         f = ca.Function("f", [xs], [model.dynamics(xs, u), u])
         k1, u0 = f(xs)
@@ -232,12 +237,18 @@ def guess_stages(cfg: HerbstConfig, x0: np.ndarray) -> list[_GuessStage]:
     left bank until v falls to its target; stage 2 banks hard left at high alpha until
     chi = -150 deg; stage 3 unloads and rolls towards wings level until chi = -180 deg. Min-time:
     one hard left turn at alpha 45 deg."""
-    const = lambda deg: (lambda y: deg * DEG + 0 * y[0])
+    def const(deg):
+        return lambda y: deg * RAD_PER_DEG + 0 * y[0]
+
     if cfg.problem == "paper":
         (v1, g1), (_, c2) = cfg.stage1_target, cfg.stage2_target
-        pull = lambda y: x0[IX["alpha_rad"]] + 1.0 * (g1 * DEG - y[IX["gamma_rad"]])
+
+        def pull(y):
+            return x0[IX["alpha_rad"]] + 1.0 * (g1 * RAD_PER_DEG - y[IX["gamma_rad"]])
+
         return [_GuessStage(pull, -10.0, lambda y: y[:, IX["v_mps"]] - v1, 30.0),
-                _GuessStage(const(25.0), -80.0, lambda y: y[:, IX["chi_rad"]] - c2 * DEG, 30.0),
+                _GuessStage(const(25.0), -80.0,
+                            lambda y: y[:, IX["chi_rad"]] - c2 * RAD_PER_DEG, 30.0),
                 _GuessStage(const(8.0), -15.0, lambda y: y[:, IX["chi_rad"]] + np.pi, 30.0)]
     return [_GuessStage(const(45.0), -70.0, lambda y: y[:, IX["chi_rad"]] + np.pi, 60.0)]
 
@@ -245,7 +256,7 @@ def guess_stages(cfg: HerbstConfig, x0: np.ndarray) -> list[_GuessStage]:
 STATE_SCALE = [100.0, 1.0, 1.0, 1000.0, 1000.0, 1000.0, 1.0, 1.0, 0.3, 0.3]
 
 
-def build(cfg: HerbstConfig, model: PointMassModel, limits) -> col.Problem:
+def build(cfg: HerbstConfig, model: PointMassModel, limits: Limits) -> col.Problem:
     """The collocation problem of ``cfg`` (``limits``: the aircraft's ``Limits`` set)."""
     cfg.validate()
     if model.stabilator_trim_forces != cfg.stabilator_trim_forces:
@@ -254,7 +265,10 @@ def build(cfg: HerbstConfig, model: PointMassModel, limits) -> col.Problem:
     x0 = initial_state(cfg, model)
     control_scale = rate_limits(cfg, limits)
     path = _path(cfg, model)
-    rate_cost = lambda x, u: cfg.rate_weight * ca.sumsqr(u / ca.DM(control_scale))
+
+    def rate_cost(x, u):
+        return cfg.rate_weight * ca.sumsqr(u / ca.DM(control_scale))
+
     (v1, g1), (v2, c2) = cfg.stage1_target, cfg.stage2_target
     guesses = simulated_turn(cfg, model, x0, guess_stages(cfg, x0))
     names = ("stage1", "stage2", "stage3") if cfg.problem == "paper" else ("reversal",)
@@ -267,7 +281,9 @@ def build(cfg: HerbstConfig, model: PointMassModel, limits) -> col.Problem:
                         running_cost=rate_cost)
               for name, guess in zip(names, guesses)]
 
-    gamma_dot0 = lambda x: model.path_rates(x)[1]
+    def gamma_dot0(x):
+        return model.path_rates(x)[1]
+
     fixed0 = [IX[k] for k in ("v_mps", "gamma_rad", "chi_rad", "x_m", "y_m", "h_m", "mu_rad",
                               "tv_pitch_rad", "tv_yaw_rad")]
 
@@ -278,9 +294,9 @@ def build(cfg: HerbstConfig, model: PointMassModel, limits) -> col.Problem:
         if cfg.problem == "paper":
             e1, e2, e3 = (e.xf for e in ends)
             cons += [((e1[IX["v_mps"]] - v1) / 10.0, 0.0, 0.0),
-                     (e1[IX["gamma_rad"]] - g1 * DEG, 0.0, 0.0),
+                     (e1[IX["gamma_rad"]] - g1 * RAD_PER_DEG, 0.0, 0.0),
                      ((e2[IX["v_mps"]] - v2) / 10.0, 0.0, 0.0),
-                     (e2[IX["chi_rad"]] - c2 * DEG, 0.0, 0.0),
+                     (e2[IX["chi_rad"]] - c2 * RAD_PER_DEG, 0.0, 0.0),
                      ((e3[IX["v_mps"]] - cfg.final_speed_mps) / 10.0, 0.0, 0.0),
                      (e3[IX["chi_rad"]] + np.pi, 0.0, 0.0),
                      (e3[IX["gamma_rad"]], 0.0, 0.0)]
@@ -291,7 +307,9 @@ def build(cfg: HerbstConfig, model: PointMassModel, limits) -> col.Problem:
                      ((e[IX["v_mps"]] - cfg.min_end_speed_mps) / 10.0, 0.0, np.inf)]
         return cons
 
-    objective = lambda ends: sum(e.duration + e.running_cost for e in ends) / 10.0
+    def objective(ends):
+        return sum(e.duration + e.running_cost for e in ends) / 10.0
+
     return col.Problem(phases=phases, objective=objective, boundary=boundary,
                        ipopt_options={"ipopt.max_iter": cfg.max_iterations})
 
@@ -311,11 +329,14 @@ def terminal_cost(cfg: HerbstConfig, stage_ends: list[np.ndarray]) -> float:
     summed over the stages (min-time: its end conditions)."""
     if cfg.problem == "paper":
         (v1, g1), (v2, c2) = cfg.stage1_target, cfg.stage2_target
-        targets = [(IX["v_mps"], v1, IX["gamma_rad"], g1 * DEG),
-                   (IX["v_mps"], v2, IX["chi_rad"], c2 * DEG),
+        targets = [(IX["v_mps"], v1, IX["gamma_rad"], g1 * RAD_PER_DEG),
+                   (IX["v_mps"], v2, IX["chi_rad"], c2 * RAD_PER_DEG),
                    (IX["v_mps"], cfg.final_speed_mps, IX["chi_rad"], -np.pi)]
     else:
         targets = [(IX["gamma_rad"], 0.0, IX["chi_rad"], -np.pi)]
-    weight = lambda i: 1.0 if i == IX["v_mps"] else 1.0 / DEG**2
+
+    def weight(i):
+        return 1.0 if i == IX["v_mps"] else 1.0 / RAD_PER_DEG**2
+
     return float(sum(weight(i) * (x[i] - a) ** 2 + weight(j) * (x[j] - b) ** 2
                      for x, (i, a, j, b) in zip(stage_ends, targets)))

@@ -11,16 +11,19 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 import pandas as pd
 
+from aircraft.units import RAD_PER_DEG
 from trajectory import collocation as col
 from trajectory import herbst_problems as hp
 from trajectory.herbst_model import CONTROLS, IX, STATES, PointMassModel
 from trajectory.reference import COLUMNS
 
-DEG = np.pi / 180.0
+if TYPE_CHECKING:
+    from aircraft.model import Airframe, Limits
 
 
 class SolverFailure(RuntimeError):
@@ -90,7 +93,7 @@ def _intervals(t: np.ndarray, bad: np.ndarray) -> list[list[float]]:
     return out
 
 
-def constraint_report(cfg: hp.HerbstConfig, model: PointMassModel, limits,
+def constraint_report(cfg: hp.HerbstConfig, model: PointMassModel, limits: Limits,
                       traj: Trajectory) -> dict:
     """Largest violation of each constraint on the samples (0 when satisfied), and the pitch-trim
     check: the stabilator for zero pitching moment and where it leaves its limits."""
@@ -114,9 +117,11 @@ def constraint_report(cfg: hp.HerbstConfig, model: PointMassModel, limits,
         "eq4_tv_pitch_rate_rps": over(u[:, 2], -tvp.rate_rps, tvp.rate_rps),
         "eq4_tv_yaw_rate_rps": over(u[:, 3], -tvy.rate_rps, tvy.rate_rps),
         "eq5_nz_g": over(d["nz_g"], *cfg.nz_bounds_g),
-        "alpha_rate_rps": over(u[:, 0], -cfg.alpha_rate_max_dps * DEG, cfg.alpha_rate_max_dps * DEG),
-        "mu_rate_rps": over(u[:, 1], -cfg.mu_rate_max_dps * DEG, cfg.mu_rate_max_dps * DEG),
-        "alpha_rad": over(x[:, IX["alpha_rad"]], *(a * DEG for a in cfg.alpha_bounds_deg)),
+        "alpha_rate_rps": over(u[:, 0], -cfg.alpha_rate_max_dps * RAD_PER_DEG,
+                               cfg.alpha_rate_max_dps * RAD_PER_DEG),
+        "mu_rate_rps": over(u[:, 1], -cfg.mu_rate_max_dps * RAD_PER_DEG,
+                            cfg.mu_rate_max_dps * RAD_PER_DEG),
+        "alpha_rad": over(x[:, IX["alpha_rad"]], *(a * RAD_PER_DEG for a in cfg.alpha_bounds_deg)),
         "max_finite_difference_rates_rps": np.max(np.abs(rates), axis=0).round(4).tolist(),
         # vector_force false holds both vector angles at 0: their largest |angle|
         "vector_held_at_zero_rad": None if cfg.vector_force else float(np.max(np.abs(
@@ -149,7 +154,8 @@ def stage_end_states(x_ends: list[np.ndarray], u_ends: list[np.ndarray],
     return [{k: round(float(v), 4) for k, v in s.items()} for s in out]
 
 
-def solve_collocation(cfg: hp.HerbstConfig, af, dt_s: float = 0.05):
+def solve_collocation(cfg: hp.HerbstConfig, af: Airframe,
+                      dt_s: float = 0.05) -> tuple[pd.DataFrame, dict, col.Solution]:
     """Solve ``cfg`` by collocation. Returns (table, meta, solution); raises SolverFailure."""
     start = time.perf_counter()
     model = cfg.model(af)

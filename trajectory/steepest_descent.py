@@ -22,16 +22,25 @@ each starting at the end state and end controls of the previous one (continuity,
 from __future__ import annotations
 
 import time
+from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import casadi as ca
 import numpy as np
+from scipy.integrate import solve_ivp
 
+from aircraft.units import RAD_PER_DEG
 from trajectory import herbst_problems as hp
 from trajectory.herbst_model import IX, STATES, PointMassModel
-from trajectory.herbst_solve import Trajectory
+from trajectory.herbst_solve import (SolverFailure, Trajectory, constraint_report, make_table,
+                                     stage_end_states)
 
-DEG = np.pi / 180.0
+if TYPE_CHECKING:
+    import pandas as pd
+
+    from aircraft.model import Airframe, Limits
+
 N_X = 6
 CONTROL_STATES = ("alpha_rad", "mu_rad", "tv_pitch_rad", "tv_yaw_rad")
 
@@ -60,8 +69,8 @@ class DescentSettings:
 class StageProblem:
     """The discretised stage: forward sweep, cost, and the backward costate sweep."""
 
-    def __init__(self, model: PointMassModel, cfg: hp.HerbstConfig, limits, targets,
-                 settings: DescentSettings):
+    def __init__(self, model: PointMassModel, cfg: hp.HerbstConfig, limits: Limits,
+                 targets: Sequence[tuple[int, float]], settings: DescentSettings):
         self.n = settings.n_intervals
         n = self.n
         h = 1.0 / n
@@ -69,8 +78,13 @@ class StageProblem:
         U = ca.MX.sym("U", 4)
         U1 = ca.MX.sym("U1", 4)
         tf = ca.MX.sym("tf")
-        full = lambda X, U: ca.vertcat(X, U)
-        f = lambda X, U: model.dynamics(full(X, U), ca.DM.zeros(4))[:N_X]
+
+        def full(X, U):
+            return ca.vertcat(X, U)
+
+        def f(X, U):
+            return model.dynamics(full(X, U), ca.DM.zeros(4))[:N_X]
+
         um = 0.5 * (U + U1)
         k1 = tf * f(X, U)
         k2 = tf * f(X + h / 2 * k1, um)
@@ -84,7 +98,8 @@ class StageProblem:
         nz = model.load_factor(full(X, U))
         rho = settings.penalty
         node_pen = rho * h * (ca.fmax(nz - hi, 0) ** 2 + ca.fmax(lo - nz, 0) ** 2)
-        self.rate_max = np.array([cfg.alpha_rate_max_dps * DEG, cfg.mu_rate_max_dps * DEG,
+        self.rate_max = np.array([cfg.alpha_rate_max_dps * RAD_PER_DEG,
+                                  cfg.mu_rate_max_dps * RAD_PER_DEG,
                                   limits.tv_pitch.rate_rps, limits.tv_yaw.rate_rps])
         self.node_penalty = ca.Function("P", [X, U], [node_pen]).map(n + 1)
         w = ca.vertcat(U, U1, tf)
@@ -95,16 +110,17 @@ class StageProblem:
         (i1, r1), (i2, r2) = targets
         self.target_idx = np.array([i1, i2])
         self.target_val = np.array([r1, r2])
-        self.k_weight = np.array([1.0 if i == IX["v_mps"] else 1.0 / DEG**2 for i in (i1, i2)])
+        self.k_weight = np.array([1.0 if i == IX["v_mps"] else 1.0 / RAD_PER_DEG**2
+                                  for i in (i1, i2)])
 
     def _w(self, u, tf):
         return np.vstack([u[:-1].T, u[1:].T, np.full((1, self.n), tf)])
 
-    def trajectory(self, x0, u, tf) -> np.ndarray:
+    def trajectory(self, x0: np.ndarray, u: np.ndarray, tf: float) -> np.ndarray:
         xs = np.asarray(self.forward(x0, self._w(u, tf)))
         return np.column_stack([x0, xs]).T
 
-    def cost(self, x0, u, tf) -> tuple[float, float, np.ndarray]:
+    def cost(self, x0: np.ndarray, u: np.ndarray, tf: float) -> tuple[float, float, np.ndarray]:
         """(total J with penalties, eq. 6 part alone, states)."""
         x = self.trajectory(x0, u, tf)
         err = x[-1, self.target_idx] - self.target_val
@@ -112,7 +128,7 @@ class StageProblem:
         pen = float(np.sum(np.asarray(self.node_penalty(x.T, u.T))))
         return terminal + pen, terminal, x
 
-    def gradient(self, x, u, tf) -> tuple[np.ndarray, float]:
+    def gradient(self, x: np.ndarray, u: np.ndarray, tf: float) -> tuple[np.ndarray, float]:
         """dJ/du (N+1, 4) and dJ/dt_f by the backward costate sweep along states ``x``."""
         n = self.n
         w = self._w(u, tf)
@@ -145,15 +161,15 @@ def _project(u, lb, ub, max_step=None):
     return u
 
 
-def descend(stage: StageProblem, x0, u, tf, lb, ub, settings: DescentSettings,
-            fix_first: bool) -> StageResult:
+def descend(stage: StageProblem, x0: np.ndarray, u: np.ndarray, tf: float, lb: np.ndarray,
+            ub: np.ndarray, settings: DescentSettings, fix_first: bool) -> StageResult:
     """Projected steepest descent with Armijo backtracking from the admissible (u, tf)."""
     scale_t = settings.time_scale_s
     j, terminal, x = stage.cost(x0, u, tf)
     step = 1e-3
     evals = 1
     it = 0
-    for it in range(1, settings.max_iterations + 1):
+    for it in range(1, settings.max_iterations + 1):  # noqa: B007 (the count is read after the loop)
         if terminal < settings.tol and j - terminal < settings.tol:
             break
         g_u, g_t = stage.gradient(x, u, tf)
@@ -181,15 +197,15 @@ def descend(stage: StageProblem, x0, u, tf, lb, ub, settings: DescentSettings,
     return StageResult(t_f_s=tf, x=x, u=u, cost=terminal, iterations=it, evaluations=evals)
 
 
-def solve_paper(cfg: hp.HerbstConfig, model: PointMassModel, limits,
-                settings: DescentSettings = DescentSettings()):
+def solve_paper(cfg: hp.HerbstConfig, model: PointMassModel, limits: Limits,
+                settings: DescentSettings = DescentSettings()) -> tuple[list[StageResult], float]:
     """The three stages of section 3.3 by steepest descent. Returns (stages, wall time)."""
     start = time.perf_counter()
     x0_full = hp.initial_state(cfg, model)
     (v1, g1), (v2, c2) = cfg.stage1_target, cfg.stage2_target
     bounds = hp.state_bounds(cfg, limits)
-    targets = [((IX["v_mps"], v1), (IX["gamma_rad"], g1 * DEG)),
-               ((IX["v_mps"], v2), (IX["chi_rad"], c2 * DEG)),
+    targets = [((IX["v_mps"], v1), (IX["gamma_rad"], g1 * RAD_PER_DEG)),
+               ((IX["v_mps"], v2), (IX["chi_rad"], c2 * RAD_PER_DEG)),
                ((IX["v_mps"], cfg.final_speed_mps), (IX["chi_rad"], -np.pi))]
     ci = [IX[k] for k in CONTROL_STATES]
     lb, ub = bounds[0][ci], bounds[1][ci]
@@ -230,31 +246,35 @@ def to_trajectory(results: list[StageResult], dt_s: float = 0.05) -> Trajectory:
                       np.concatenate(st_all))
 
 
+def _linear_control_rhs(f: ca.Function, t_nodes: np.ndarray, u: np.ndarray):
+    """xdot(t, x) of ``f`` under the controls ``u`` (one row per node), linear between the nodes."""
+    def rhs(t, x):
+        u_t = np.array([np.interp(t, t_nodes, u[:, j]) for j in range(4)])
+        return np.asarray(f(x, u_t)).ravel()
+
+    return rhs
+
+
 def resimulation_error(model: PointMassModel, results: list[StageResult]) -> dict[str, float]:
     """Largest |solve_ivp - RK4 nodes| per state, integrating each stage from its first node
     under the same piecewise-linear controls."""
-    from scipy.integrate import solve_ivp
-
     X, U = ca.MX.sym("X", N_X), ca.MX.sym("U", 4)
     f = ca.Function("f", [X, U], [model.dynamics(ca.vertcat(X, U), ca.DM.zeros(4))[:N_X]])
     worst = np.zeros(N_X)
     for r in results:
         t_nodes = r.t_f_s * np.linspace(0.0, 1.0, r.x.shape[0])
-        u_at = lambda t: np.array([np.interp(t, t_nodes, r.u[:, j]) for j in range(4)])
-        sol = solve_ivp(lambda t, x: np.asarray(f(x, u_at(t))).ravel(), (0.0, r.t_f_s), r.x[0],
+        sol = solve_ivp(_linear_control_rhs(f, t_nodes, r.u), (0.0, r.t_f_s), r.x[0],
                         method="DOP853", rtol=1e-9, atol=1e-9, t_eval=t_nodes)
         worst = np.maximum(worst, np.max(np.abs(sol.y.T - r.x), axis=0))
     return dict(zip(STATES[:N_X], worst.tolist()))
 
 
-def solve_steepest_descent(cfg: hp.HerbstConfig, af, dt_s: float = 0.05,
-                           settings: DescentSettings = DescentSettings()):
+def solve_steepest_descent(cfg: hp.HerbstConfig, af: Airframe, dt_s: float = 0.05,
+                           settings: DescentSettings = DescentSettings()
+                           ) -> tuple[pd.DataFrame, dict, list[StageResult]]:
     """The paper problem by steepest descent. Returns (table, meta, results); raises
     SolverFailure if a stage ends with J above ``settings.tol`` x 100 (status "Acceptable"
     when a stage ends between tol and 100 tol)."""
-    from trajectory.herbst_solve import (SolverFailure, constraint_report, make_table,
-                                         stage_end_states)
-
     if cfg.problem != "paper":
         raise SolverFailure("unsupported", "steepest descent solves the paper problem only")
     if not cfg.vector_force or cfg.stabilator_trim_forces:

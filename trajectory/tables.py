@@ -9,8 +9,16 @@ one linearly extrapolated breakpoint at both ends (the end slope is held for one
 
 from __future__ import annotations
 
+from typing import TypeAlias
+
 import casadi as ca
 import numpy as np
+from numpy.typing import ArrayLike
+from scipy.interpolate import RegularGridInterpolator
+
+# What the optimiser's model functions take and give: CasADi symbols while the problem is built,
+# numbers (CasADi DM, numpy) when it is evaluated.
+Expr: TypeAlias = ca.MX | ca.SX | ca.DM | np.ndarray | float
 
 
 def _pad(x: np.ndarray, values: np.ndarray, axis: int) -> tuple[np.ndarray, np.ndarray]:
@@ -23,7 +31,7 @@ def _pad(x: np.ndarray, values: np.ndarray, axis: int) -> tuple[np.ndarray, np.n
     return x_new, np.moveaxis(v_new, 0, axis)
 
 
-def spline_1d(name: str, x, y) -> ca.Function:
+def spline_1d(name: str, x: ArrayLike, y: ArrayLike) -> ca.Function:
     """Cubic B-spline through (x, y); y may be (n,) or (n, k) for k outputs."""
     x = np.asarray(x, dtype=float)
     y = np.asarray(y, dtype=float)
@@ -32,7 +40,7 @@ def spline_1d(name: str, x, y) -> ca.Function:
     return ca.interpolant(name, "bspline", [xp], data)
 
 
-def spline_2d(name: str, x1, x2, z) -> ca.Function:
+def spline_2d(name: str, x1: ArrayLike, x2: ArrayLike, z: ArrayLike) -> ca.Function:
     """Cubic B-spline of z[i, j] = f(x1[i], x2[j]); called as f(vertcat(x1, x2))."""
     x1 = np.asarray(x1, dtype=float)
     x2 = np.asarray(x2, dtype=float)
@@ -42,10 +50,9 @@ def spline_2d(name: str, x1, x2, z) -> ca.Function:
     return ca.interpolant(name, "bspline", [x1p, x2p], zp.ravel(order="F"))
 
 
-def linear_fit_error_2d(spline: ca.Function, x1, x2, z, n_per_interval: int = 10) -> float:
+def linear_fit_error_2d(spline: ca.Function, x1: ArrayLike, x2: ArrayLike, z: ArrayLike,
+                        n_per_interval: int = 10) -> float:
     """Largest |spline - bilinear interpolation| over the table's range."""
-    from scipy.interpolate import RegularGridInterpolator
-
     x1 = np.asarray(x1, dtype=float)
     x2 = np.asarray(x2, dtype=float)
     a = np.linspace(x1[0], x1[-1], (len(x1) - 1) * n_per_interval + 1)
