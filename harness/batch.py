@@ -35,14 +35,17 @@ import tomllib
 import traceback
 import uuid
 from pathlib import Path
+from typing import TYPE_CHECKING
 
-from aircraft.errors import InputError
+from aircraft.errors import InputError, did_you_mean
 from aircraft.files import atomic_write
 from harness import runlog
 from harness.metrics import METRIC_NAMES
 from harness.run import check_scenario_properties, run_scenario
-from aircraft.errors import did_you_mean
 from harness.scenario import load_scenario
+
+if TYPE_CHECKING:
+    from distributed import LocalCluster
 
 SPEC_KEYS = ("scenarios", "sweep", "overrides")
 BATCH_FILE = "batch.json"
@@ -140,7 +143,9 @@ def execute(run: dict, out_dir: str) -> dict:
 def summary_row(run: dict, meta: dict) -> dict:
     row = {"run": run["id"], "scenario": Path(run["scenario"]).name, **run["overrides"],
            "status": meta["status"], "reason": meta.get("reason", ""), "wall_time_s": meta.get("wall_time_s")}
-    row.update({k: meta.get("metrics", {}).get(k) for k in METRIC_NAMES})
+    metrics = meta.get("metrics", {})
+    row.update({k: metrics.get(k) for k in METRIC_NAMES})
+    row.update({k: v for k, v in metrics.items() if k not in row})   # the aircraft's: saturation per limit key
     return row
 
 
@@ -152,6 +157,7 @@ def write_summary(out_dir: Path, runs: list[dict], rows: dict[str, dict]) -> Non
     """``summary.csv``: finished runs in run order, overrides as columns."""
     keys = list(dict.fromkeys(k for run in runs for k in run["overrides"]))
     columns = ["run", "scenario", *keys, "status", "reason", "wall_time_s", *METRIC_NAMES]
+    columns += list(dict.fromkeys(k for row in rows.values() for k in row if k not in columns))
 
     def write(fh: io.TextIOBase) -> None:
         w = csv.DictWriter(fh, fieldnames=columns, extrasaction="ignore", lineterminator="\n")
@@ -210,9 +216,9 @@ def _run_local(todo: list[dict], out_dir: Path, jobs: int, finished) -> None:
             proc.join()
 
 
-def local_cluster(n_workers: int):
+def local_cluster(n_workers: int) -> LocalCluster:
     """A Dask LocalCluster of ``n_workers`` single-threaded worker processes, with ``DASK_CONFIG``."""
-    import logging
+    import logging      # with dask and distributed: only for this executor
 
     import dask
     from distributed import LocalCluster
