@@ -19,7 +19,7 @@ import os
 import xml.etree.ElementTree as ET
 from dataclasses import dataclass, field, replace
 from pathlib import Path
-from typing import Mapping
+from collections.abc import Mapping
 
 import numpy as np
 
@@ -126,7 +126,7 @@ class AeroModel:
         x = np.radians(a)[..., None] ** np.arange(self.powers.shape[0])
         return x @ self.powers
 
-    def scaled(self, factors: Mapping[str, float]) -> "AeroModel":
+    def scaled(self, factors: Mapping[str, float]) -> AeroModel:
         """This model with coefficients multiplied by ``factors`` ({name: factor}) at every alpha
         (an on-board model's errors in an uncertainty study). An unknown name raises KeyError."""
         scale = np.ones(len(self.names))

@@ -86,7 +86,7 @@ class RowLimit:
         x = self.value(u)
         return x <= self.lower + _AT_BOUND_RAD or x >= self.upper - _AT_BOUND_RAD
 
-    def within(self, bounds: Bounds) -> "RowLimit":
+    def within(self, bounds: Bounds) -> RowLimit:
         """This limit narrowed to what the box can reach; if the two do not overlap, pinned to the
         reachable value nearest to them (so the box and the limit together are never empty)."""
         low = sum(r * (lo if r > 0 else hi) for r, lo, hi in zip(self.row, bounds.lower, bounds.upper))
@@ -288,7 +288,8 @@ def _least_norm_on_row(columns: list, b, row: list, value: float) -> list[float]
     return (z0 + null @ y).tolist()
 
 
-def daisy_chain(B: Sequence[Vec], v: Vec, bounds: Bounds, roll_vectoring: bool, limit: RowLimit | None = None) -> np.ndarray:
+def daisy_chain(B: Sequence[Vec], v: Vec, bounds: Bounds, roll_vectoring: bool,
+                limit: RowLimit | None = None) -> np.ndarray:
     """The paper's daisy chain (section 4.4) on the linearised problem B u = v.
 
     Minimum-norm solution over the free controls, which are at first the four surfaces with the
@@ -419,7 +420,8 @@ def _wls(effectiveness: np.ndarray, v, bounds: Bounds, roll_vectoring: bool, u_l
             limit = RowLimit(tuple((np.array(limit.row) @ _GANG).tolist()), limit.lower, limit.upper)
     n = B.shape[1]
     z, active = wls_active_set(B, v, lower, upper, _variable_weights(weights, roll_vectoring), np.array(w_v),
-                               weights.gamma, np.zeros(n), z_start, np.zeros(n, dtype=int) if active is None else active,
+                               weights.gamma, np.zeros(n), z_start,
+                               np.zeros(n, dtype=int) if active is None else active,
                                limit=limit)
     return (z if roll_vectoring else _GANG @ z), active
 
@@ -470,7 +472,7 @@ ALLOCATORS: dict[str, Allocator] = {
 }
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def _variable_weights(weights: WLSWeights, roll_vectoring: bool) -> np.ndarray:
     """W_u over the allocation variables: a tied nozzle variable moves both nozzles (sqrt 2)."""
     w_u = weights.effector_weights()

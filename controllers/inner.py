@@ -20,8 +20,8 @@ def rate_dynamics(inertia_kgm2: np.ndarray, omega_rps: np.ndarray) -> tuple[np.n
     return -c @ np.array(cross(omega_rps, inertia_kgm2 @ omega_rps)), c
 
 
-def required_moments(inertia_kgm2: Sequence[Sequence[float]], omega_rps: Sequence[float], omega_cmd_rps: Sequence[float],
-                     gains_per_s: Sequence[float]) -> tuple[float, float, float]:
+def required_moments(inertia_kgm2: Sequence[Sequence[float]], omega_rps: Sequence[float],
+                     omega_cmd_rps: Sequence[float], gains_per_s: Sequence[float]) -> tuple[float, float, float]:
     """Required (l, m + m_T, n + n_T) (N·m) for the desired rate dynamics of eq. 20.
 
     Eq. 24, c^-1 (omega_dot_d - h), evaluated without forming c^-1:

@@ -73,7 +73,7 @@ class NDIParams:
         return "paper-free-aileron" if self.aileron == "unconstrained" else "paper"
 
     @classmethod
-    def preset(cls, name: str) -> "NDIParams":
+    def preset(cls, name: str) -> NDIParams:
         """The paper's gain sets (section 5): "unconstrained" 30 / 7, "constrained" 30 / 5."""
         return PRESETS[name]
 

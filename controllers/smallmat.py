@@ -9,7 +9,7 @@ raises only on an exactly zero determinant).
 from __future__ import annotations
 
 import operator
-from typing import Sequence
+from collections.abc import Sequence
 
 import numpy as np
 

@@ -2,13 +2,15 @@
 
 These are the only types shared between the harness (which fills them from JSBSim) and the
 controllers (which never import the harness), with the protocols of a controller and a
-reference. SI units and radians throughout, as the names say. Angles follow the paper's definitions: v, chi, gamma, alpha, beta, mu of eq. set 1.
+reference. SI units and radians throughout, as the names say. Angles follow the paper's
+definitions: v, chi, gamma, alpha, beta, mu of eq. set 1.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Mapping, Protocol
+from typing import Protocol
+from collections.abc import Mapping
 
 
 @dataclass(frozen=True)

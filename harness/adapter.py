@@ -15,7 +15,8 @@ import sys
 import dataclasses
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Mapping, NamedTuple
+from typing import NamedTuple
+from collections.abc import Mapping
 
 import jsbsim
 

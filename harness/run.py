@@ -16,7 +16,7 @@ from aircraft.errors import InputError
 from aircraft.model import Plant, load_airframe, load_plant, with_property_overrides
 from aircraft.swap import aero_override_root
 from controllers import registry
-from controllers.types import Controller, EffectorCommands
+from controllers.types import Controller
 from harness import runlog
 from harness.adapter import (ICMismatchError, InitialCondition, JSBSimAdapter, TrimError, UnknownPropertyError,
                              check_properties)

@@ -5,10 +5,11 @@ or ``trim = true``), ``[simulation]`` (duration_s, rate_hz, controller_every, se
 limits and the ground's altitude), ``[controller]`` (``type``, a name of ``controllers.registry``,
 and that type's parameters), ``[reference]`` (file and the channels it gives), ``[properties]``
 (JSBSim properties set at the start), ``[[events]]`` (JSBSim properties set at a time, ``at_s``),
-``[uncertainty]`` (``harness.uncertainty``), ``[output]`` (plots). Every problem is one ``InputError`` line naming the file, the key and what
-was expected. Relative paths are relative to the scenario file (to the working folder for
-``--set`` overrides of schema keys; a controller's own path keys, such as the open-loop ``table``,
-are always relative to the scenario file).
+``[uncertainty]`` (``harness.uncertainty``), ``[output]`` (plots). Every problem is one
+``InputError`` line naming the file, the key and what was expected. Relative paths are relative
+to the scenario file (to the working folder for ``--set`` overrides of schema keys; a
+controller's own path keys, such as the open-loop ``table``, are always relative to the scenario
+file).
 """
 
 from __future__ import annotations
@@ -223,10 +224,13 @@ def describe_schema() -> str:
             lines.append("  at_s               the time (s) in [0, duration_s], rounded to the nearest step")
             lines.append('  properties         a table of "<jsbsim/property>" = number, set at that step')
         if section == "uncertainty":
-            lines.append("  control_sd, damping_sd, stability_sd, <coefficient>_sd   relative errors of the on-board model")
-            lines.append("  alpha_noise_sd_deg, beta_noise_sd_deg, mu_noise_sd_deg, rate_noise_sd_dps   measurement noise")
+            lines.append("  control_sd, damping_sd, stability_sd, <coefficient>_sd   "
+                         "relative errors of the on-board model")
+            lines.append("  alpha_noise_sd_deg, beta_noise_sd_deg, mu_noise_sd_deg, rate_noise_sd_dps   "
+                         "measurement noise")
         if section == "properties":
-            lines.append('  "<jsbsim/property>" a number set on the aircraft before the start, e.g. "fcs/limits/stab-rate-dps"')
+            lines.append('  "<jsbsim/property>" a number set on the aircraft before the start, '
+                         'e.g. "fcs/limits/stab-rate-dps"')
     return "\n".join(lines)
 
 
@@ -398,8 +402,8 @@ def load_scenario(path: str | Path, overrides: Mapping[str, Any] | None = None,
     wanted = ctype.limit_set(params) if ctype.limit_set is not None else None
     if wanted is not None:      # the plant flies with the limits the controller allocates within
         if "limit_set" in raw.get("aircraft", {}) and air["limit_set"] != wanted:
-            raise InputError(f"{path}: [aircraft] limit_set: {air['limit_set']!r} differs from "
-                             f"the {ctype.name} controller's {wanted!r}; set [controller] limit_set or aileron to match")
+            raise InputError(f"{path}: [aircraft] limit_set: {air['limit_set']!r} differs from the "
+                             f"{ctype.name} controller's {wanted!r}; set [controller] limit_set or aileron to match")
         air["limit_set"] = wanted
     if getattr(params, "table_file", None) is not None:
         resolved["controller"]["table"] = params.table_file

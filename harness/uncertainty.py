@@ -61,7 +61,7 @@ class Uncertainty:
 
     @classmethod
     def from_mapping(cls, mapping: Mapping[str, object], source: str,
-                     via: Mapping[str, str] | None = None) -> "Uncertainty":
+                     via: Mapping[str, str] | None = None) -> Uncertainty:
         """From a scenario's ``[uncertainty]`` keys; bad input raises one-line ``InputError``
         naming ``source`` and, for a key given elsewhere, ``via[key]`` (such as '--set ')."""
         values: dict[str, float] = {}
