@@ -3,7 +3,10 @@
 fig02 α, fig03 μ, fig04 β, fig05 v, fig06 χ, fig07 γ, fig08 h versus x, fig09 y versus x,
 fig10 3-D path, fig11 δa (with the differential stabilator and the total
 equivalent aileron when logged), fig12 δr, fig13 δe, fig14 δy (yaw vector), fig15 δz (pitch vector),
-fig16 n_z with the eq. 5 bounds. Each file is drawn to a temporary name and renamed.
+fig16 n_z with the eq. 5 bounds, and fig17 every effector's position from the aircraft's effector
+table (``aircraft.effectors``). The paper's effector figures (11-15) are the HARV's and are drawn
+when the log has their columns; the reference is drawn where the log or its table has it. Each
+file is drawn to a temporary name and renamed.
 """
 
 from __future__ import annotations
@@ -17,6 +20,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402  (after choosing the Agg backend)
 import numpy as np  # noqa: E402
 
+from aircraft.effectors import read_effectors  # noqa: E402
 from aircraft.errors import InputError  # noqa: E402
 from aircraft.files import atomic_write  # noqa: E402
 from harness import runlog  # noqa: E402
@@ -46,6 +50,8 @@ TIME_FIGURES = (
 COMPANIONS = {"fig11_da": (("dsd_deg", "differential stabilator"),
                            ("aileron_equiv_cmd_deg", "total equivalent aileron (commanded)"))}
 WRAPPED = ("mu_deg", "mu_ref_deg", "chi_deg")   # drawn unwrapped, without ±180° jumps
+EFFECTOR_FIGURES = ("fig11_da", "fig12_dr", "fig13_de", "fig14_dy", "fig15_dz")   # the HARV's, if logged
+REQUIRED = ("time_s", "x_m", "y_m", "h_m", *(f[1] for f in TIME_FIGURES if f[0] not in EFFECTOR_FIGURES))
 
 
 def save_png(fig: Figure, path: Path) -> Path:
@@ -63,14 +69,14 @@ def plot_run(run_dir: Path, out_dir: Path | None = None) -> list[Path]:
         raise InputError(f"{run_dir / runlog.LOG_NAME}: run log not found")
     columns, table = runlog.read_log(run_dir)
     col = {name: table[:, i] for i, name in enumerate(columns)}
-    needed = [f[1] for f in TIME_FIGURES] + [f[3] for f in TIME_FIGURES if f[3]] + ["time_s", "x_m", "y_m", "h_m"]
-    missing = [c for c in needed if c not in col]
+    missing = [c for c in REQUIRED if c not in col]
     if missing:
         raise InputError(f"{run_dir / runlog.LOG_NAME}: line 1: missing column {missing[0]}")
     meta = runlog.read_meta(run_dir) or {}
     ref = _reference_table(meta)
     for name in WRAPPED:
-        col[name] = _unwrap_deg(col[name])
+        if name in col:
+            col[name] = _unwrap_deg(col[name])
     if ref is not None:
         ref["chi_deg"] = _unwrap_deg(ref["chi_deg"])
     title = f"{run_dir.name}: {meta.get('status', '?')}"
@@ -79,12 +85,14 @@ def plot_run(run_dir: Path, out_dir: Path | None = None) -> list[Path]:
     t = col["time_s"]
     written = []
     for stem, name, label, logged_ref, table_ref in TIME_FIGURES:
+        if name not in col:
+            continue
         fig, ax = plt.subplots(figsize=(7, 4))
         ax.plot(t, col[name], label="flown" if stem not in COMPANIONS else "aileron surface")
         for extra, extra_label in COMPANIONS.get(stem, ()):
             if extra in col:
                 ax.plot(t, col[extra], label=extra_label)
-        if logged_ref is not None and np.isfinite(col[logged_ref]).any():
+        if logged_ref in col and np.isfinite(col[logged_ref]).any():
             ax.plot(t, col[logged_ref], "--", label="reference")
         elif table_ref is not None and ref is not None:
             ax.plot(ref["time_s"], ref[table_ref], "--", label="reference")
@@ -115,7 +123,26 @@ def plot_run(run_dir: Path, out_dir: Path | None = None) -> list[Path]:
         ax.legend()
     ax.set(xlabel="x (m)", ylabel="y (m)", zlabel="h (m)", title=title)
     written.append(save_png(fig, out_dir / "fig10_path3d.png"))
+    effectors = _effectors_logged(meta, col)
+    if effectors:
+        fig, axes = plt.subplots(len(effectors), 1, figsize=(7, 1.6 * len(effectors) + 1), sharex=True, squeeze=False)
+        for ax, effector in zip(axes[:, 0], effectors):
+            ax.plot(t, col[effector.column])
+            ax.set(ylabel=f"{effector.name}\n(deg)")
+            ax.grid(True, alpha=0.3)
+        axes[0, 0].set(title=f"{title}: effector positions")
+        axes[-1, 0].set(xlabel="t (s)")
+        fig.tight_layout()
+        written.append(save_png(fig, out_dir / "fig17_effectors.png"))
     return sorted(written)
+
+
+def _effectors_logged(meta: dict, col: dict) -> list:
+    """The effectors of the run's aircraft (its effector table, named in meta.json) that the log has."""
+    file = meta.get("aircraft", {}).get("effectors_file")
+    if not file or not Path(file).is_file():
+        return []
+    return [e for e in read_effectors(file).effectors if e.column in col]
 
 
 def _unwrap_deg(x: np.ndarray) -> np.ndarray:
