@@ -72,7 +72,7 @@ class OpenLoopParams:
     def describe() -> list[str]:
         return ["table              a CSV command table (time_s, then any command columns); optional",
                 "<channel>_deg      a constant command of a channel in rad (the HARV's stab_left, stab_right, "
-                "aileron, rudder, tv_pitch, tv_roll, tv_yaw); default: held where the flight starts",
+                "aileron, rudder, tv_pitch, tv_yaw, tv_roll); default: held where the flight starts",
                 "<channel>_norm     a constant command of a normalised channel",
                 "throttle           a number in [0, 1]; default: the throttle the flight starts with"]
 

@@ -6,9 +6,13 @@ import argparse
 import os
 from pathlib import Path
 
+from harness import batch as batch_module
+from harness.batch import run_batch
+from harness.run import run_scenario
+from harness.scenario import describe_schema, load_scenario, parse_override
+
 
 def register(subparsers: argparse._SubParsersAction) -> None:
-    from harness.scenario import describe_schema
     run = subparsers.add_parser("run", help="fly one scenario and write DIR/log.csv and DIR/meta.json",
                                 formatter_class=argparse.RawDescriptionHelpFormatter,
                                 epilog="scenario keys (TOML; relative paths from the scenario file):\n"
@@ -21,7 +25,6 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     run.add_argument("--plots", action="store_true", help="also draw the figures into DIR")
     run.set_defaults(func=_run)
 
-    from harness import batch as batch_module
     batch = subparsers.add_parser("batch", help="fly the runs of a batch spec, in parallel",
                                   formatter_class=argparse.RawDescriptionHelpFormatter,
                                   description=batch_module.__doc__)
@@ -41,8 +44,6 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 
 def _run(args: argparse.Namespace) -> int:
-    from harness.run import run_scenario
-    from harness.scenario import load_scenario, parse_override
     overrides = dict(parse_override(text) for text in args.overrides)
     if args.aero:
         overrides["aircraft.aero"] = args.aero
@@ -56,7 +57,6 @@ def _run(args: argparse.Namespace) -> int:
 
 
 def _batch(args: argparse.Namespace) -> int:
-    from harness.batch import run_batch
     return run_batch(args.spec, Path(args.out), jobs=args.jobs, executor=args.executor,
                      scheduler=args.scheduler, resume=args.resume)
 
