@@ -8,7 +8,8 @@ loop with the DI controller and logging (daisy chain and WLS, with and without r
 the ratio closed loop / bare (goal >= 1/3 with WLS) and the controller's own cost per step (us).
 ``--every K`` calls the controller every K-th JSBSim step (the harness's controller_every).
 Last, the cost per call of the two look-ups the closed loop makes outside ``controllers/``: the
-reference table (``ReferenceTable.at``, twice a controller step: the controller and the log) and
+reference table (``ReferenceTable.at``, once a controller step: the simulation passes its values to
+the controller and logs them) and
 the aero table (``AeroModel.coefficients``, once a controller step, inside the on-board model).
 """
 
@@ -26,13 +27,15 @@ import numpy as np
 import pandas as pd
 
 import aircraft
-from aircraft.model import load_airframe
+from aircraft.model import load_airframe, load_plant
 from controllers.ndi import NDIController, NDIParams
 from harness.adapter import JSBSimAdapter
-from harness.loop import DepartureLimits, LoopConfig, fly
+from harness.simulation import DepartureLimits, Simulation, SimulationConfig
 from trajectory.reference import COLUMNS, ReferenceTable, read_reference, write_reference
 
 if TYPE_CHECKING:
+    from collections.abc import Mapping
+
     from aircraft.model import Airframe
     from controllers.types import Controller, EffectorCommands, FlightState
 
@@ -51,16 +54,16 @@ class TimedController:
     def reset(self, initial_state: FlightState) -> None:
         self.inner.reset(initial_state)
 
-    def step(self, t_s: float, state: FlightState) -> EffectorCommands:
+    def step(self, t_s: float, state: FlightState, reference: Mapping[str, float]) -> EffectorCommands:
         t0 = time.perf_counter()
-        cmd = self.inner.step(t_s, state)
+        cmd = self.inner.step(t_s, state, reference)
         self.seconds += time.perf_counter() - t0
         self.calls += 1
         return cmd
 
 
 def _trimmed(limit_set: str) -> JSBSimAdapter:
-    adapter = JSBSimAdapter(aircraft.jsbsim_root(), "f18harv", RATE_HZ, limit_set)
+    adapter = JSBSimAdapter(aircraft.jsbsim_root(), "f18harv", RATE_HZ, load_plant().effectors, limit_set)
     adapter.trim(MACH * adapter.speed_of_sound_mps(H_M), H_M)
     return adapter
 
@@ -88,9 +91,11 @@ def closed_loop(params: NDIParams, reference: ReferenceTable, seconds: float, ai
     adapter = _trimmed(params.resolved_limit_set)
     lo, hi = airframe.aero.alpha_range_deg
     limits = DepartureLimits(math.radians(lo), math.radians(hi), math.radians(30.0), 15.0)
-    controller = TimedController(NDIController(params, airframe, reference))
+    controller = TimedController(NDIController(params, airframe))
+    simulation = Simulation(adapter, controller, reference, SimulationConfig(seconds, every, limits),
+                            lambda a: None, initialised=True)      # trimmed already
     t0 = time.perf_counter()
-    log = fly(adapter, controller, reference, LoopConfig(seconds, every, limits))
+    log = simulation.run()
     elapsed = time.perf_counter() - t0
     assert log.status == "completed", log.reason
     return log.jsbsim_steps / elapsed, 1e6 * controller.seconds / controller.calls
@@ -118,7 +123,7 @@ def main() -> None:
                 print(f"{label:42s}  {rate:8.0f} steps/s   ratio {rate / b:.3f}   controller {cost:6.0f} us/step")
         at = _per_call_us(lambda: reference.at(3.0))
         lookup = _per_call_us(lambda: airframe.aero.coefficients(30.0))
-    print(f"look-ups per call: reference.at {at:.1f} us (twice a controller step), "
+    print(f"look-ups per call: reference.at {at:.1f} us (once a controller step), "
           f"AeroModel.coefficients {lookup:.1f} us (once)")
     print("goal: closed loop (DI + WLS + logging) >= 1/3 of bare JSBSim")
 

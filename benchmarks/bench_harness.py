@@ -28,22 +28,27 @@ from pathlib import Path
 from typing import Any
 
 import aircraft
-from aircraft.model import load_airframe
+from aircraft.model import load_airframe, load_plant
 from aircraft.units import DEG_PER_RAD
 from controllers.ndi import NDIController, NDIParams
+from controllers.openloop import OpenLoopController, OpenLoopParams
 from harness import runlog
 from harness.adapter import InitialCondition, JSBSimAdapter
 from harness.batch import local_cluster, run_batch
-from harness.loop import DepartureLimits, LoopConfig, fly
-from harness.openloop import OpenLoopController, OpenLoopParams
+from harness.simulation import DepartureLimits, Simulation, SimulationConfig
 from trajectory.reference import read_reference
 
 RATE_HZ = 120.0
 H_M, MACH = 7620.0, 0.4
+EFFECTORS = load_plant().effectors
+
+
+def _already_there(adapter: JSBSimAdapter) -> None:
+    """The Simulation's ``initialise`` for an adapter trimmed or set up before it is built."""
 
 
 def _trimmed() -> JSBSimAdapter:
-    adapter = JSBSimAdapter(aircraft.jsbsim_root(), "f18harv", RATE_HZ)
+    adapter = JSBSimAdapter(aircraft.jsbsim_root(), "f18harv", RATE_HZ, EFFECTORS)
     adapter.trim(MACH * adapter.speed_of_sound_mps(H_M), H_M)
     return adapter
 
@@ -61,9 +66,11 @@ def harness(seconds: float, write: bool) -> float:
     adapter = _trimmed()
     lo, hi = load_airframe().aero.alpha_range_deg
     limits = DepartureLimits(lo / DEG_PER_RAD, hi / DEG_PER_RAD, 0.5236, 15.0)
-    controller = OpenLoopController(OpenLoopParams({}), adapter.throttle)
+    controller = OpenLoopController(OpenLoopParams({}), EFFECTORS, adapter.commands())
+    simulation = Simulation(adapter, controller, None, SimulationConfig(seconds, 1, limits), _already_there,
+                            initialised=True)
     t0 = time.process_time()
-    log = fly(adapter, controller, None, LoopConfig(seconds, 1, limits))
+    log = simulation.run()
     if write:
         with tempfile.TemporaryDirectory() as tmp:
             runlog.write_log(Path(tmp), log.columns, log.table())
@@ -101,15 +108,17 @@ def batch(n_runs: int, jobs: int, duration_s: float, first_seed: int = 0, **exec
 def harness_ndi(seconds: float) -> float:
     """The DI controller tracking the paper's collocation reference from its start (v 100 m/s)."""
     params = NDIParams.from_mapping({}, "benchmark")
-    adapter = JSBSimAdapter(aircraft.jsbsim_root(), "f18harv", RATE_HZ, params.resolved_limit_set)
+    adapter = JSBSimAdapter(aircraft.jsbsim_root(), "f18harv", RATE_HZ, EFFECTORS, params.resolved_limit_set)
     reference = read_reference(Path(__file__).resolve().parent.parent / "runs" / "optimise" / "paper-collocation.csv")
-    alpha0, _, _ = reference.at(0.0)
+    alpha0 = reference.at(0.0)[reference.channels.index("alpha_rad")]
     adapter.set_initial(InitialCondition(v_mps=100.0, h_m=1000.0, alpha_rad=alpha0))
     airframe = load_airframe()
     lo, hi = airframe.aero.alpha_range_deg
     limits = DepartureLimits(lo / DEG_PER_RAD, hi / DEG_PER_RAD, 0.5236, 15.0)
+    simulation = Simulation(adapter, NDIController(params, airframe), reference, SimulationConfig(seconds, 1, limits),
+                            _already_there, initialised=True)
     t0 = time.process_time()
-    log = fly(adapter, NDIController(params, airframe, reference), reference, LoopConfig(seconds, 1, limits))
+    log = simulation.run()
     return log.jsbsim_steps / (time.process_time() - t0)
 
 

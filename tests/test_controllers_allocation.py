@@ -15,7 +15,7 @@ from controllers import inner
 from controllers.allocation import (RowLimit, WLSWeights, allocate, daisy_chain, equivalent_aileron_limit,
                                     position_bounds, rate_bounds, rate_limits, wls_active_set)
 from controllers.onboard import OnboardModel, evaluate, positions
-from test_controllers_support import SmallAirframe, make_state, paper_rate_dynamics
+from test_controllers_support import HARV_EFFECTORS, SmallAirframe, make_state, paper_rate_dynamics
 
 ZERO_POSITIONS = [0.0] * 7
 
@@ -43,9 +43,9 @@ def test_wls_equals_bounded_least_squares_oracle_and_respects_bounds(harv, case)
     model, state, u0, point = _setup(harv, v_mps=rng.uniform(40, 200), alpha_deg=rng.uniform(0, 70),
                                      beta_deg=rng.uniform(-3, 3))
     B = point.effectiveness
-    bounds = position_bounds(harv.limit_sets[("paper", "aircraft", "paper-free-aileron")[case % 3]])
+    bounds = position_bounds(harv.limit_sets[("paper", "aircraft", "paper-free-aileron")[case % 3]], HARV_EFFECTORS)
     if case % 2:
-        bounds = rate_bounds(bounds, rate_limits(harv.limit_sets["paper"]), u0, 1.0 / 30.0)
+        bounds = rate_bounds(bounds, rate_limits(harv.limit_sets["paper"], HARV_EFFECTORS), u0, 1.0 / 30.0)
     # demands from well inside the attainable set to far outside it
     v = B @ rng.uniform(bounds.lower, bounds.upper) * rng.uniform(0.2, 3.0)
     w_u, w_v, gamma = rng.uniform(0.5, 5.0, 7), 1.0 / np.diag(harv.inertia_kgm2), 1e6
@@ -62,7 +62,7 @@ def test_wls_equals_bounded_least_squares_oracle_and_respects_bounds(harv, case)
 
 def test_wls_warm_start_from_the_optimal_set_returns_at_once(harv):
     model, state, u0, point = _setup(harv, v_mps=60.0, alpha_deg=50.0)
-    bounds = position_bounds(harv.limit_sets["paper"])
+    bounds = position_bounds(harv.limit_sets["paper"], HARV_EFFECTORS)
     args = (point.effectiveness, point.effectiveness @ bounds.upper * 2, bounds.lower, bounds.upper,
             np.ones(7), 1.0 / np.diag(harv.inertia_kgm2), 1e6, np.zeros(7))
     u, active = wls_active_set(*args, u0, np.zeros(7, dtype=int))
@@ -78,7 +78,7 @@ def test_wls_solves_a_rank_deficient_problem(harv):
     model, state, u0, point = _setup(harv, v_mps=110.0, alpha_deg=25.0)
     B = point.effectiveness.copy()
     B[:, 4:] = 0.0
-    bounds = position_bounds(harv.limit_sets["paper"])
+    bounds = position_bounds(harv.limit_sets["paper"], HARV_EFFECTORS)
     v = B[:, :4] @ np.radians([-4.0, -2.0, 3.0, 5.0])
     w_u, w_v, gamma = np.array([1.0, 1.0, 1.0, 1.0, 0.0, 0.0, 0.0]), 1.0 / np.diag(harv.inertia_kgm2), 1e6
     u, _ = wls_active_set(B, v, bounds.lower, bounds.upper, w_u, w_v, gamma, np.zeros(7), u0, np.zeros(7, dtype=int))
@@ -91,7 +91,7 @@ def test_wls_solves_a_rank_deficient_problem(harv):
 
 def test_daisy_chain_uses_surfaces_only_when_they_suffice(small):
     model, state, u0, point = _setup(small, positions_deg=ZERO_POSITIONS)
-    bounds = position_bounds(small.limit_sets["paper"])
+    bounds = position_bounds(small.limit_sets["paper"], HARV_EFFECTORS)
     v = point.effectiveness[:, :4] @ np.radians([-5.0, -3.0, 4.0, 6.0])
     u = daisy_chain(point.effectiveness, v, bounds, roll_vectoring=True)
     assert np.all(u[4:] == 0.0)
@@ -100,7 +100,7 @@ def test_daisy_chain_uses_surfaces_only_when_they_suffice(small):
 
 def test_daisy_chain_pitch_vector_only_after_a_stabilator_saturates(small):
     model, state, u0, point = _setup(small, positions_deg=ZERO_POSITIONS)
-    bounds = position_bounds(small.limit_sets["paper"])
+    bounds = position_bounds(small.limit_sets["paper"], HARV_EFFECTORS)
     B = point.effectiveness
     for fraction, stab_saturated in ((0.5, False), (1.3, True)):
         v = np.array([0.0, fraction * B[1, :2].sum() * bounds.lower[0], 0.0])   # full-down stab = nose up
@@ -114,7 +114,7 @@ def test_daisy_chain_pitch_vector_only_after_a_stabilator_saturates(small):
 
 def test_daisy_chain_yaw_vector_only_after_the_rudder_saturates(small):
     model, state, u0, point = _setup(small, positions_deg=ZERO_POSITIONS)
-    bounds = position_bounds(small.limit_sets["paper"])
+    bounds = position_bounds(small.limit_sets["paper"], HARV_EFFECTORS)
     B = point.effectiveness
     for fraction, rudder_saturated in ((0.5, False), (1.5, True)):
         v = np.array([0.0, 0.0, fraction * B[2, 3] * bounds.upper[3]])           # nose-left
@@ -131,14 +131,14 @@ def test_roll_vectoring_moment_has_the_geometric_sign(small):
     B = point.effectiveness
     roll_column = B[:, 5] - B[:, 4]            # +tv_roll: right nozzle +z, left nozzle -z
     y_right, y_left = model.nozzles_from_cg_m[1, 1], model.nozzles_from_cg_m[0, 1]
-    expected_l = state.thrust_right_n * y_right - state.thrust_left_n * y_left   # l = y F_z per nozzle
+    expected_l = state.thrust_n[1] * y_right - state.thrust_n[0] * y_left   # l = y F_z per nozzle
     assert expected_l > 0.0
     assert roll_column[0] == pytest.approx(expected_l, rel=1e-12)
 
 
 def test_daisy_chain_rolls_with_the_nozzles_once_the_aileron_saturates(small):
     model, state, u0, point = _setup(small, v_mps=70.0, alpha_deg=45.0, positions_deg=ZERO_POSITIONS)
-    bounds = position_bounds(small.limit_sets["paper"])
+    bounds = position_bounds(small.limit_sets["paper"], HARV_EFFECTORS)
     B = point.effectiveness
     v = np.array([5.0 * B[0, :4] @ np.array(bounds.upper[:4]), 0.0, 0.0])
     without = daisy_chain(B, v, bounds, roll_vectoring=False)
@@ -155,7 +155,7 @@ def test_desired_acceleration_is_reproduced_when_nothing_saturates(harv, method,
     model, state, u0, point, moment = _trimmed(harv)
     omega = np.array([state.p_rps, state.q_rps, state.r_rps])
     omega_cmd, gains = omega + np.radians([0.5, 0.3, -0.1]), np.array([30.0, 30.0, 30.0])
-    bounds = position_bounds(harv.limit_sets["paper"])
+    bounds = position_bounds(harv.limit_sets["paper"], HARV_EFFECTORS)
     result = allocate(model, state, moment, bounds, method, roll_vectoring, u0, point, refinements=2)
     assert not bounds.at_bound(result.u).any()
     achieved = paper_rate_dynamics(harv, omega, evaluate(model, state, result.u).moment_nm)
@@ -176,10 +176,10 @@ def _trimmed(harv, v_mps=110.0, alpha_deg=25.0, rates_dps=(0.5, 0.3, -0.1)):
 def test_wls_allocation_stays_inside_the_rate_box(harv):
     model, state, u0, point, moment = _trimmed(harv)
     limits = harv.limit_sets["paper"]
-    bounds = position_bounds(limits)
+    bounds = position_bounds(limits, HARV_EFFECTORS)
     solution = allocate(model, state, moment, bounds, "wls", True, u0, point).u
     start = np.clip(solution + np.radians([-2.0, 2.0, -2.0, 2.0, 1.0, -1.0, 1.0]), bounds.lower, bounds.upper)
-    box = rate_bounds(bounds, rate_limits(limits), start, 1.0 / 120.0)
+    box = rate_bounds(bounds, rate_limits(limits, HARV_EFFECTORS), start, 1.0 / 120.0)
     result = allocate(model, state, moment, box, "wls", True, start, evaluate(model, state, start))
     assert np.all(result.u >= box.lower) and np.all(result.u <= box.upper)
     assert np.all(np.abs(result.u - start) <= np.array([40, 40, 100, 82, 80, 80, 80]) * math.pi / 180 / 120 + 1e-15)
@@ -188,7 +188,7 @@ def test_wls_allocation_stays_inside_the_rate_box(harv):
 
 def test_wls_weights_prefer_surfaces_to_vectoring(harv):
     model, state, u0, point, moment = _trimmed(harv)
-    bounds = position_bounds(harv.limit_sets["paper"])
+    bounds = position_bounds(harv.limit_sets["paper"], HARV_EFFECTORS)
     default = allocate(model, state, moment, bounds, "wls", True, u0, point).u
     swapped = allocate(model, state, moment, bounds, "wls", True, u0, point,
                        weights=WLSWeights(surface=5.0, nozzle=1.0)).u
@@ -249,9 +249,9 @@ def test_wls_with_the_equivalent_aileron_limit_equals_the_enumerated_optimum(har
         rng = np.random.default_rng(100 + case)
         model, state, u0, point = _setup(harv, v_mps=rng.uniform(40, 150), alpha_deg=rng.uniform(10, 65))
         limits = harv.limit_sets["paper"]
-        bounds = position_bounds(limits)
+        bounds = position_bounds(limits, HARV_EFFECTORS)
         if case % 2:
-            bounds = rate_bounds(bounds, rate_limits(limits), u0, 1.0 / 10.0)
+            bounds = rate_bounds(bounds, rate_limits(limits, HARV_EFFECTORS), u0, 1.0 / 10.0)
         limit = _equivalent_aileron(model, state, point, limits).within(bounds)
         B = point.effectiveness
         # roll demands up to what the surfaces make at full differential deflection
@@ -276,7 +276,7 @@ def test_wls_with_the_equivalent_aileron_limit_equals_the_enumerated_optimum(har
 def test_daisy_chain_holds_the_total_equivalent_aileron_at_its_limit(harv, roll_vectoring):
     model, state, u0, point = _setup(harv, v_mps=70.0, alpha_deg=40.0, positions_deg=ZERO_POSITIONS)
     limits = harv.limit_sets["paper"]
-    bounds = position_bounds(limits)
+    bounds = position_bounds(limits, HARV_EFFECTORS)
     limit = _equivalent_aileron(model, state, point, limits)
     B = point.effectiveness * (1.0 / np.diag(harv.inertia_kgm2))[:, None]
     # a roll the surfaces alone can make only past the limit, with some pitch and yaw
@@ -305,7 +305,7 @@ def test_wls_where_the_aileron_has_no_roll_authority_is_the_optimum(harv, alpha_
     surface_roll = point.surface_derivatives[3, :3].tolist()
     limit = _equivalent_aileron(model, state, point, limits)
     assert limit.row[2] == 0.0 and (limit.lower, limit.upper) == (0.0, 0.0)
-    bounds = rate_bounds(position_bounds(limits), rate_limits(limits), u0, 1.0 / 10.0)
+    bounds = rate_bounds(position_bounds(limits, HARV_EFFECTORS), rate_limits(limits, HARV_EFFECTORS), u0, 1.0 / 10.0)
     B = point.effectiveness
     v = B @ np.radians([-6.0, 4.0, 10.0, 8.0, 3.0, -2.0, 4.0])
     w_u, w_v, gamma = np.ones(7), 1.0 / np.diag(harv.inertia_kgm2), 1e6

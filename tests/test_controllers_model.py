@@ -76,7 +76,7 @@ def test_thrust_vector_moments_follow_nozzle_geometry(model):
     state = make_state(positions_deg=[0.0] * 7)
     u = np.zeros(7)
     b = evaluate(model, state, u).effectiveness
-    thrust = state.thrust_left_n + state.thrust_right_n
+    thrust = state.thrust_n[0] + state.thrust_n[1]
     arm_x = -model.nozzles_from_cg_m[0, 0]           # nozzles aft of the CG
     assert b[1, 4] + b[1, 5] == pytest.approx(thrust * arm_x, rel=1e-12)      # +pitch: nose up
     assert b[2, 6] == pytest.approx(-thrust * arm_x, rel=1e-12)               # +yaw: nose LEFT

@@ -13,7 +13,7 @@ from aircraft.errors import InputError
 from aircraft.model import load_airframe
 from controllers.ndi import NDIController, NDIParams
 from controllers.types import EffectorCommands
-from test_controllers_support import make_state
+from test_controllers_support import HARV_EFFECTORS, make_state
 
 SOURCE = "runs/step.toml"
 
@@ -21,11 +21,24 @@ SOURCE = "runs/step.toml"
 class StepReference:
     """(alpha_c, beta_c, mu_c) in rad, stepping from ``before`` to ``after`` at ``t_step_s``."""
 
+    channels = ("alpha_rad", "beta_rad", "mu_rad")
+    duration_s = math.inf
+
     def __init__(self, before, after, t_step_s=1.0):
         self.before, self.after, self.t_step_s = before, after, t_step_s
 
     def at(self, t_s):
         return self.after if t_s >= self.t_step_s else self.before
+
+
+def _step(controller, reference, t_s, state):
+    """One controller step with the reference's values at ``t_s``, as the simulation passes them."""
+    return controller.step(t_s, state, dict(zip(reference.channels, reference.at(t_s))))
+
+
+def _channel(cmd, name):
+    """The command of one HARV channel (rad)."""
+    return cmd.commands[HARV_EFFECTORS.channel_index(name)]
 
 
 @pytest.fixture(scope="module")
@@ -73,7 +86,7 @@ def test_bad_parameters_are_one_line_errors_naming_file_and_key(mapping, expecte
 def test_commands_never_leave_the_limits(harv, allocator, roll_vectoring):
     params = NDIParams(allocator=allocator, roll_vectoring=roll_vectoring, aileron="constrained")
     reference = StepReference((math.radians(10.0), 0.0, 0.0), (math.radians(70.0), 0.0, math.radians(170.0)))
-    controller = NDIController(params, harv, reference)
+    controller = NDIController(params, harv)
     limits = harv.limit_sets["paper"]
     rng = np.random.default_rng(4)
     controller.reset(make_state())
@@ -81,13 +94,13 @@ def test_commands_never_leave_the_limits(harv, allocator, roll_vectoring):
         state = make_state(v_mps=rng.uniform(40, 200), alpha_deg=rng.uniform(-5, 80), beta_deg=rng.uniform(-5, 5),
                            p_dps=rng.uniform(-60, 60), q_dps=rng.uniform(-30, 30), r_dps=rng.uniform(-30, 30),
                            t_s=k / 30.0)
-        cmd = controller.step(state.t_s, state)
+        cmd = _step(controller, reference, state.t_s, state)
         assert isinstance(cmd, EffectorCommands) and cmd.throttle == 1.0
         for value, name in _effectors(cmd):
             lim = getattr(limits, name)
             assert lim.min_rad - 1e-12 <= value <= lim.max_rad + 1e-12, name
         if not roll_vectoring:
-            assert cmd.tv_roll_rad == 0.0 and cmd.extras["sat_tv_roll"] == 0.0
+            assert _channel(cmd, "tv_roll") == 0.0 and cmd.extras["sat_tv_roll"] == 0.0
         assert abs(cmd.extras["aileron_equiv_cmd_deg"]) <= 24.0 + 1e-9      # eq. 26 on the total equivalent
 
 
@@ -100,9 +113,9 @@ def test_the_constrained_aileron_limits_the_total_equivalent_unless_told_the_sur
     equivalent = {}
     for mode in ("total-equivalent", "surface"):
         params = NDIParams.from_mapping({"aileron": "constrained", "allocator": allocator, "aileron_limit": mode}, SOURCE)
-        controller = NDIController(params, harv, reference)
+        controller = NDIController(params, harv)
         controller.reset(state)
-        cmd = controller.step(0.0, state)
+        cmd = _step(controller, reference, 0.0, state)
         equivalent[mode] = cmd.extras["aileron_equiv_cmd_deg"]
         assert cmd.extras["sat_aileron"] == 1.0
     assert equivalent["total-equivalent"] == pytest.approx(24.0, abs=1e-6)
@@ -111,10 +124,10 @@ def test_the_constrained_aileron_limits_the_total_equivalent_unless_told_the_sur
 
 def test_extras_log_rates_moments_references_and_saturation(harv):
     reference = StepReference((math.radians(20.0), 0.0, 0.0), (math.radians(20.0), 0.0, 0.0))
-    controller = NDIController(NDIParams(allocator="wls"), harv, reference)
+    controller = NDIController(NDIParams(allocator="wls"), harv)
     state = make_state(alpha_deg=20.0, beta_deg=0.0, p_dps=0.0, q_dps=0.0, r_dps=0.0)
     controller.reset(state)
-    extras = controller.step(0.0, state).extras
+    extras = _step(controller, reference, 0.0, state).extras
     expected = {"p_cmd_dps", "q_cmd_dps", "r_cmd_dps", "l_req_nm", "m_req_nm", "n_req_nm", "l_ach_nm",
                 "m_ach_nm", "n_ach_nm", "alpha_ref_deg", "beta_ref_deg", "mu_ref_deg", "sat_stab",
                 "sat_aileron", "sat_rudder", "sat_tv_pitch", "sat_tv_yaw", "sat_tv_roll", "stab_left_cmd_deg",
@@ -127,20 +140,22 @@ def test_extras_log_rates_moments_references_and_saturation(harv):
 
 def _effectors(cmd):
     """(value, limit name) of every effector the plant sees, nozzles one by one."""
-    return [(cmd.stab_left_rad, "stab"), (cmd.stab_right_rad, "stab"), (cmd.aileron_rad, "aileron"),
-            (cmd.rudder_rad, "rudder"), (cmd.tv_pitch_rad - cmd.tv_roll_rad, "tv_pitch"),
-            (cmd.tv_pitch_rad + cmd.tv_roll_rad, "tv_pitch"), (cmd.tv_yaw_rad, "tv_yaw")]
+    c = {name: _channel(cmd, name) for name in ("stab_left", "stab_right", "aileron", "rudder", "tv_pitch",
+                                                 "tv_yaw", "tv_roll")}
+    return [(c["stab_left"], "stab"), (c["stab_right"], "stab"), (c["aileron"], "aileron"),
+            (c["rudder"], "rudder"), (c["tv_pitch"] - c["tv_roll"], "tv_pitch"),
+            (c["tv_pitch"] + c["tv_roll"], "tv_pitch"), (c["tv_yaw"], "tv_yaw")]
 
 
 def test_wls_commands_move_at_most_one_rate_step_from_the_previous_command(harv):
     params = NDIParams(allocator="wls", roll_vectoring=True)
     dt = 1.0 / 120.0
     reference = StepReference((math.radians(60.0), 0.0, 1.5), (math.radians(-10.0), 0.0, -1.5), t_step_s=dt)
-    controller = NDIController(params, harv, reference)       # full demand one way, then the other
+    controller = NDIController(params, harv)       # full demand one way, then the other
     state = make_state(alpha_deg=20.0)
     controller.reset(state)
-    first = controller.step(0.0, state)
-    second = controller.step(dt, make_state(alpha_deg=20.0, t_s=dt))
+    first = _step(controller, reference, 0.0, state)
+    second = _step(controller, reference, dt, make_state(alpha_deg=20.0, t_s=dt))
     limits = harv.limit_sets[params.resolved_limit_set]
     moves = [(b - a, k) for (a, k), (b, _) in zip(_effectors(first), _effectors(second))]
     assert all(abs(m) <= getattr(limits, k).rate_rps * dt + 1e-12 for m, k in moves)
@@ -150,14 +165,16 @@ def test_wls_commands_move_at_most_one_rate_step_from_the_previous_command(harv)
 @pytest.mark.parametrize("allocator", ["daisy-chain", "wls"])
 def test_saturation_flags_mark_commands_on_a_position_limit(harv, allocator):
     reference = StepReference((math.radians(80.0), 0.0, 2.5), (math.radians(80.0), 0.0, 2.5))
-    controller = NDIController(NDIParams(allocator=allocator, aileron="constrained"), harv, reference)
+    controller = NDIController(NDIParams(allocator=allocator, aileron="constrained"), harv)
     state = make_state(v_mps=60.0, alpha_deg=20.0)
     controller.reset(state)
-    cmd = controller.step(0.0, state)
+    cmd = _step(controller, reference, 0.0, state)
     limits = harv.limit_sets["paper"]
     flags = 0.0
-    for flag, value, name in (("sat_aileron", cmd.aileron_rad, "aileron"), ("sat_rudder", cmd.rudder_rad, "rudder"),
-                              ("sat_tv_yaw", cmd.tv_yaw_rad, "tv_yaw"), ("sat_stab", cmd.stab_left_rad, "stab")):
+    for flag, value, name in (("sat_aileron", _channel(cmd, "aileron"), "aileron"),
+                              ("sat_rudder", _channel(cmd, "rudder"), "rudder"),
+                              ("sat_tv_yaw", _channel(cmd, "tv_yaw"), "tv_yaw"),
+                              ("sat_stab", _channel(cmd, "stab_left"), "stab")):
         lim = getattr(limits, name)
         on_limit = min(abs(value - lim.min_rad), abs(value - lim.max_rad)) < 1e-9
         if flag != "sat_stab":           # one stabilator half on its limit is enough for the flag
@@ -171,10 +188,11 @@ def test_onboard_model_can_read_another_aero_file_than_the_plant(harv):
     params = NDIParams.from_mapping({"model_aero": "harv_polynomial.xml"}, str(aero_dir / "scenario.toml"))
     assert params.model_aero == str((aero_dir / "harv_polynomial.xml").resolve())
     reference = StepReference((math.radians(20.0), 0.0, 0.0), (math.radians(20.0), 0.0, 0.0))
-    mismatched = NDIController(params, harv, reference)
-    matched = NDIController(NDIParams(), harv, reference)
+    mismatched = NDIController(params, harv)
+    matched = NDIController(NDIParams(), harv)
     assert mismatched.model.aero.kind == "polynomial" and matched.model.aero.kind == "table"
     state = make_state(alpha_deg=37.0)
     for controller in (mismatched, matched):
         controller.reset(state)
-    assert mismatched.step(0.0, state).extras["m_req_nm"] != matched.step(0.0, state).extras["m_req_nm"]
+    assert (_step(mismatched, reference, 0.0, state).extras["m_req_nm"]
+            != _step(matched, reference, 0.0, state).extras["m_req_nm"])

@@ -12,8 +12,13 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from aircraft import aircraft_dir
+from aircraft.effectors import effector_table_path, read_effectors
 from aircraft.model import EffectorLimits as Limit, Limits
 from controllers.types import FlightState
+
+# the HARV's effector table (the on-board model's effector order)
+HARV_EFFECTORS = read_effectors(effector_table_path(aircraft_dir("f18harv")))
 
 G_MPS2 = 9.80665
 
@@ -53,9 +58,10 @@ class LinearAero:
 
 def _limits(aileron_deg: tuple[float, float]) -> Limits:
     r = math.radians
-    return Limits(index=0, stab=Limit(r(-24), r(10), r(40)), aileron=Limit(r(aileron_deg[0]), r(aileron_deg[1]), r(100)),
-                  rudder=Limit(r(-30), r(30), r(82)), tv_pitch=Limit(r(-25), r(16), r(80)),
-                  tv_yaw=Limit(r(-20), r(11), r(80)))
+    return Limits(index=0, by_key=dict(
+        stab=Limit(r(-24), r(10), r(40)), aileron=Limit(r(aileron_deg[0]), r(aileron_deg[1]), r(100)),
+        rudder=Limit(r(-30), r(30), r(82)), tv_pitch=Limit(r(-25), r(16), r(80)),
+        tv_yaw=Limit(r(-20), r(11), r(80))))
 
 
 @dataclass
@@ -77,6 +83,7 @@ class SmallAirframe:
     limit_sets: dict = field(default_factory=lambda: {
         "paper": _limits((-24, 24)), "aircraft": _limits((-25, 42)),
         "paper-free-aileron": _limits((-90, 90))})
+    effectors: object = HARV_EFFECTORS
 
     @property
     def inertia_kgm2(self) -> np.ndarray:
@@ -114,17 +121,18 @@ def make_state(v_mps=120.0, alpha_deg=20.0, beta_deg=2.0, phi_deg=25.0, theta_de
     v_body = v_mps * np.array([math.cos(a) * math.cos(b), math.sin(b), math.sin(a) * math.cos(b)])
     phi, theta, psi = (math.radians(x) for x in (phi_deg, theta_deg, psi_deg))
     _, _, gamma, chi, mu = wind_angles(dcm_body_from_ned(phi, theta, psi), v_body)
-    pos = dict(stab_left_rad=-0.05, stab_right_rad=-0.07, aileron_rad=0.02, rudder_rad=-0.01,
-               tv_pitch_left_rad=0.03, tv_pitch_right_rad=0.01, tv_yaw_rad=0.02)
+    # effector positions in effector-table order: stab_left, stab_right, aileron, rudder,
+    # tv_pitch_left, tv_pitch_right, tv_yaw
+    pos = (-0.05, -0.07, 0.02, -0.01, 0.03, 0.01, 0.02)
     if positions_deg is not None:
-        pos = {k: math.radians(d) for k, d in zip(pos, positions_deg)}
+        pos = tuple(math.radians(d) for _, d in zip(pos, positions_deg))
     rho = 0.55
     return FlightState(
         t_s=t_s, v_mps=v_mps, alpha_rad=a, beta_rad=b, mu_rad=mu, gamma_rad=gamma, chi_rad=chi,
         p_rps=math.radians(p_dps), q_rps=math.radians(q_dps), r_rps=math.radians(r_dps),
         x_m=0.0, y_m=0.0, h_m=7000.0, phi_rad=phi, theta_rad=theta, psi_rad=psi,
         qbar_pa=0.5 * rho * v_mps**2 if qbar_pa is None else qbar_pa, mach=v_mps / 310.0,
-        thrust_left_n=thrust_n[0], thrust_right_n=thrust_n[1], mass_kg=mass_kg, **pos)
+        mass_kg=mass_kg, thrust_n=(thrust_n[0], thrust_n[1]), effectors_rad=pos)
 
 
 def paper_rate_dynamics(airframe, omega_rps, moment_nm) -> np.ndarray:

@@ -6,13 +6,21 @@ import math
 import pytest
 
 import aircraft
+from aircraft.effectors import effector_table_path, read_effectors
 from controllers.types import EffectorCommands, FlightState
-from harness.adapter import FT_M, LOGGED_FIELDS, STATE_FIELDS, InitialCondition, JSBSimAdapter
+from harness.adapter import FT_M, STATE_FIELDS, InitialCondition, JSBSimAdapter
+
+HARV = read_effectors(effector_table_path(aircraft.aircraft_dir("f18harv")))
+
+
+def commands(throttle=1.0, **rad):
+    """EffectorCommands from HARV channel values by name (rad); the others zero."""
+    return EffectorCommands(tuple(rad.get(c.name, 0.0) for c in HARV.channels), throttle)
 
 
 @pytest.fixture(scope="module")
 def adapter():
-    return JSBSimAdapter(aircraft.jsbsim_root(), "f18harv", 120.0)
+    return JSBSimAdapter(aircraft.jsbsim_root(), "f18harv", 120.0, HARV)
 
 
 @pytest.mark.parametrize("alpha_deg", [0.0, 20.0, 40.0, 60.0])
@@ -45,14 +53,31 @@ def test_state_is_the_dataclass_built_normally(adapter):
 
 
 def test_logged_values_are_the_state_and_sample_quantities_they_name(adapter):
-    """The log stores ``Sample.logged`` by position: each value is the field LOGGED_FIELDS names."""
+    """The log stores ``Sample.logged`` by position: each value is the field ``logged_fields`` names
+    (a state field, a thrust per engine, an effector position, a Sample quantity or, for the
+    aircraft's signals, the JSBSim property the effector table gives)."""
     adapter.set_initial(InitialCondition(v_mps=120.0, h_m=3000.0, alpha_rad=0.2, beta_rad=0.05, p_rps=0.1))
-    adapter.write(EffectorCommands(stab_left_rad=0.05, stab_right_rad=-0.03, tv_pitch_rad=0.1, tv_roll_rad=0.02))
+    adapter.write(commands(stab_left=0.05, stab_right=-0.03, tv_pitch=0.1, tv_roll=0.02))
     adapter.step(30)
     smp = adapter.read()
-    assert len(smp.logged) == len(LOGGED_FIELDS)
-    for name, value in zip(LOGGED_FIELDS, smp.logged):
-        assert value == getattr(smp.state if name in STATE_FIELDS else smp, name), name
+    fields = adapter.logged_fields
+    assert len(smp.logged) == len(fields)
+    signals = dict(HARV.signals)
+    thrust = {f"thrust_{i}_n": x for i, x in enumerate(smp.state.thrust_n)}
+    positions = {f"{e.name}_rad": x for e, x in zip(HARV.effectors, smp.state.effectors_rad)}
+    assert len(thrust) == 2 and len(positions) == len(HARV.effectors)
+    for name, value in zip(fields, smp.logged):
+        if name in STATE_FIELDS:
+            expected = getattr(smp.state, name)
+        elif name in thrust:
+            expected = thrust[name]
+        elif name in positions:
+            expected = positions[name]
+        elif name in signals:
+            expected = adapter.fdm[signals[name]]
+        else:
+            expected = getattr(smp, name)
+        assert value == expected, name
 
 
 def test_position_is_north_east_of_the_start(adapter):
@@ -77,16 +102,19 @@ def test_trim_holds_level_flight(adapter):
 
 def test_commands_reach_the_effectors_with_their_signs(adapter):
     adapter.set_initial(InitialCondition(v_mps=150.0, h_m=5000.0, alpha_rad=0.1))
-    cmd = EffectorCommands(stab_left_rad=0.05, stab_right_rad=-0.03, aileron_rad=0.1, rudder_rad=-0.1,
-                           tv_pitch_rad=0.1, tv_yaw_rad=-0.05, tv_roll_rad=0.02, throttle=0.7)
+    cmd = commands(stab_left=0.05, stab_right=-0.03, aileron=0.1, rudder=-0.1, tv_pitch=0.1, tv_yaw=-0.05,
+                   tv_roll=0.02, throttle=0.7)
     adapter.write(cmd)
     adapter.step(240)                           # 2 s: actuators have settled
     smp = adapter.read()
     s = smp.state
-    assert [s.stab_left_rad, s.stab_right_rad, s.aileron_rad, s.rudder_rad, s.tv_yaw_rad] == \
+    pos = dict(zip(HARV.names, s.effectors_rad))
+    assert [pos["stab_left"], pos["stab_right"], pos["aileron"], pos["rudder"], pos["tv_yaw"]] == \
         pytest.approx([0.05, -0.03, 0.1, -0.1, -0.05], abs=1e-4)
-    assert [s.tv_pitch_left_rad, s.tv_pitch_right_rad] == pytest.approx([0.08, 0.12], abs=1e-4)
-    assert smp.elevator_rad == pytest.approx(0.01, abs=1e-4) and smp.stab_diff_rad == pytest.approx(0.04, abs=1e-4)
+    assert [pos["tv_pitch_left"], pos["tv_pitch_right"]] == pytest.approx([0.08, 0.12], abs=1e-4)
+    elevator_rad = smp.logged[adapter.logged_fields.index("de_deg")]      # logged in rad
+    stab_diff_rad = smp.logged[adapter.logged_fields.index("dsd_deg")]
+    assert elevator_rad == pytest.approx(0.01, abs=1e-4) and stab_diff_rad == pytest.approx(0.04, abs=1e-4)
     assert adapter.fdm["fcs/throttle-cmd-norm[1]"] == 0.7
 
 
@@ -94,7 +122,7 @@ def test_each_start_is_independent_of_earlier_flights(adapter):
     """Time restarts at 0, fuel is refilled, actuators and engines start at rest: same start, same state."""
     adapter.trim(v_mps=124.0, h_m=7620.0)
     first = adapter.read()
-    adapter.write(EffectorCommands(stab_left_rad=-0.2, rudder_rad=0.3, throttle=1.0))
+    adapter.write(commands(stab_left=-0.2, rudder=0.3, throttle=1.0))
     adapter.step(600)
     assert adapter.read().state.mass_kg < first.state.mass_kg        # fuel burnt
     adapter.trim(v_mps=124.0, h_m=7620.0)

@@ -8,7 +8,10 @@ import pytest
 import aircraft
 from harness import kinematics as kin
 from controllers.types import EffectorCommands
+from aircraft.model import load_plant
 from harness.adapter import FT_M, LBF_N, InitialCondition, JSBSimAdapter
+
+HARV = load_plant().effectors
 
 RNG = np.random.default_rng(7)
 # α up to 80°, |β| to 30°, any bank and heading, |θ| below 80° (away from the Euler singularity).
@@ -57,7 +60,7 @@ def test_velocity_in_the_wind_frame_is_along_x():
 
 def test_flight_path_and_heading_match_jsbsim_in_a_tumbling_flight():
     """JSBSim computes γ and χ from the NED velocity; with no wind they are the wind-axis angles."""
-    adapter = JSBSimAdapter(aircraft.jsbsim_root(), "f18harv", 120.0)
+    adapter = JSBSimAdapter(aircraft.jsbsim_root(), "f18harv", 120.0, HARV)
     adapter.set_initial(InitialCondition(v_mps=150.0, h_m=6000.0, alpha_rad=0.6, beta_rad=0.15,
                                          mu_rad=0.8, gamma_rad=0.3, chi_rad=-2.0, p_rps=0.8, q_rps=0.3,
                                          r_rps=-0.2))
@@ -76,9 +79,10 @@ def test_flight_path_and_heading_match_jsbsim_in_a_tumbling_flight():
 
 def test_load_factor_is_eq5_with_jsbsim_lift_drag_and_thrust():
     """n_z = (L cos α + D sin α − T_z)/(m g) (eq. 5), L and D from JSBSim's wind-axis forces, at β = 0."""
-    adapter = JSBSimAdapter(aircraft.jsbsim_root(), "f18harv", 120.0)
+    adapter = JSBSimAdapter(aircraft.jsbsim_root(), "f18harv", 120.0, HARV)
     adapter.set_initial(InitialCondition(v_mps=180.0, h_m=5000.0, alpha_rad=0.25, q_rps=0.1))
-    adapter.write(EffectorCommands(tv_pitch_rad=0.2, throttle=1.0))   # a thrust component along z
+    tv_pitch = tuple(0.2 if c.name == "tv_pitch" else 0.0 for c in HARV.channels)
+    adapter.write(EffectorCommands(tv_pitch, throttle=1.0))   # a thrust component along z
     adapter.step(60)
     f, smp = adapter.fdm, adapter.read()
     assert abs(smp.state.beta_rad) < 1e-6 and f["forces/fbz-prop-lbs"] > 100.0

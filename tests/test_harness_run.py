@@ -9,9 +9,12 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+import aircraft
+from aircraft.model import load_plant
+from harness.adapter import JSBSimAdapter
 from harness.cli import main
-from harness.loop import BASE_COLUMNS
 from harness.runlog import read_log
+from harness.simulation import LogLayout
 
 REPO = Path(__file__).resolve().parent.parent
 POLY_AERO = REPO / "aircraft" / "f18harv" / "aero" / "harv_polynomial.xml"
@@ -58,11 +61,14 @@ def logged(run_dir: Path) -> dict:
 def test_trimmed_open_loop_flight_logs_every_column_and_holds_level(tmp_path):
     meta = fly(scenario(tmp_path, LEVEL), tmp_path / "out")
     columns, table = read_log(tmp_path / "out")
+    # no [reference]: the log has no reference columns (it records only what a reference gives)
     assert columns[:25] == ("time_s", "v_mps", "alpha_deg", "beta_deg", "mu_deg", "gamma_deg", "chi_deg",
                             "p_dps", "q_dps", "r_dps", "x_m", "y_m", "h_m", "nz_g", "de_deg", "da_deg",
                             "dr_deg", "stab_left_deg", "stab_right_deg", "tv_pitch_deg", "tv_yaw_deg",
-                            "thrust_lbf", "alpha_ref_deg", "beta_ref_deg", "mu_ref_deg")
-    assert columns == tuple(c for c, _ in BASE_COLUMNS)
+                            "thrust_lbf", "phi_deg", "theta_deg", "psi_deg")
+    plant = load_plant()
+    adapter = JSBSimAdapter(aircraft.jsbsim_root(), "f18harv", 120.0, plant.effectors)
+    assert columns == LogLayout.build(adapter.logged_fields, plant.effectors, ()).columns
     assert table.shape == (241, len(columns))
     col = dict(zip(columns, table.T))
     assert np.diff(col["time_s"]) == pytest.approx(np.full(240, 1 / 120.0), abs=1e-7)   # %.9g
@@ -71,7 +77,7 @@ def test_trimmed_open_loop_flight_logs_every_column_and_holds_level(tmp_path):
     assert np.ptp(col["h_m"]) < 0.2 and np.ptp(col["alpha_deg"]) < 0.01  # trimmed: it stays put
     assert col["x_m"][-1] == pytest.approx(2 * col["v_mps"][0], rel=1e-3)  # 2 s due north
     assert 0.9 < col["nz_g"].min() <= col["nz_g"].max() < 1.0            # eq. 5: thrust carries some weight
-    assert np.isnan(col["alpha_ref_deg"]).all()                           # no [reference]
+    assert not {"alpha_ref_deg", "beta_ref_deg", "mu_ref_deg"} & set(col)   # no [reference]
     assert meta["metrics"]["max_abs_beta_deg"] < 1e-6
     assert meta["metrics"]["rms_alpha_error_deg"] is None
     assert meta["metrics"]["saturated_stab_s"] == 0.0
@@ -152,12 +158,12 @@ def test_airspeed_below_the_floor_departs(tmp_path):
 def test_a_non_finite_state_is_a_departure():
     from controllers.types import FlightState
     from harness.adapter import Sample
-    from harness.loop import DepartureLimits, departure_reason
+    from harness.simulation import DepartureLimits, departure_reason
     limits = DepartureLimits(math.radians(-14), math.radians(90), math.radians(30), 15.0)
     values = dict(t_s=1.0, v_mps=100.0, alpha_rad=0.1, beta_rad=0.0, mu_rad=0.0, gamma_rad=0.0, chi_rad=0.0,
                   p_rps=0.0, q_rps=0.0, r_rps=0.0, x_m=0.0, y_m=0.0, h_m=1000.0, phi_rad=0.0, theta_rad=0.1,
-                  psi_rad=0.0, qbar_pa=6000.0, mach=0.3, thrust_left_n=1e4, thrust_right_n=1e4, mass_kg=16000.0)
-    ok = Sample(FlightState(**values), 1.0, 1000.0, 0.0, 0.0, 0.0, 0.0, 4000.0, False)
+                  psi_rad=0.0, qbar_pa=6000.0, mach=0.3, thrust_n=(1e4, 1e4), mass_kg=16000.0)
+    ok = Sample(FlightState(**values), 1.0, 1000.0, 4000.0, False)
     assert departure_reason(ok, limits) is None
     for key in ("v_mps", "q_rps", "h_m"):
         for bad in (math.nan, math.inf):

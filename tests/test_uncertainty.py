@@ -85,7 +85,7 @@ def test_scaled_aero_multiplies_only_the_named_coefficients(aero_file):
 
 def test_the_controllers_model_carries_the_factors_and_the_plant_does_not():
     harv = load_airframe()
-    controller = NDIController(NDIParams(), harv, reference=None, aero_scale={"Cn_dr": 0.8})
+    controller = NDIController(NDIParams(), harv, aero_scale={"Cn_dr": 0.8})
     i = harv.aero.index["Cn_dr"]
     assert controller.model.aero.coefficients(25.0)[i] == pytest.approx(0.8 * harv.aero.coefficients(25.0)[i])
     assert harv.aero.coefficients(25.0)[i] != controller.model.aero.coefficients(25.0)[i]
