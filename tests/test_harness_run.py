@@ -196,7 +196,9 @@ def test_plot_draws_the_paper_figures(tmp_path):
     fly(scenario(tmp_path, FREE), tmp_path / "out")
     assert main(["plot", str(tmp_path / "out")]) == 0
     pngs = sorted(p.name for p in (tmp_path / "out").glob("*.png"))
-    assert len(pngs) == 15 and pngs[0] == "fig02_alpha.png" and pngs[-1] == "fig16_nz.png"
+    # the paper's figures 2-16 and fig17, every effector of the aircraft's effector table
+    assert len(pngs) == 16 and pngs[0] == "fig02_alpha.png" and pngs[-2] == "fig16_nz.png"
+    assert pngs[-1] == "fig17_effectors.png"
     assert all((tmp_path / "out" / p).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" for p in pngs)
     assert not list((tmp_path / "out").glob(".*"))         # no temporary files left
 

@@ -69,6 +69,7 @@ def test_harv_herbst_runs_the_study_and_writes_the_summary(tmp_path):
     for name in RUNS:
         variant, case = name.split("/")
         run_dir = next((out / "runs" / variant).glob(f"*-{case}"))
-        assert len(list(run_dir.glob("fig*.png"))) == 15  # the paper's figures 2-16
+        assert len(list(run_dir.glob("fig*.png"))) == 16  # the paper's figures 2-16 and fig17 (every effector)
+        assert (run_dir / "fig17_effectors.png").is_file()
     for variant, _, _ in VARIANTS:
         assert (out / f"cases-{variant}.png").stat().st_size > 10_000
