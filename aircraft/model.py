@@ -386,16 +386,20 @@ def _aircraft_files(folder: Path, doc: ET.Element, aero_file: Path | None, table
 
 
 def load_plant(root: str | os.PathLike | None = None, name: str = DEFAULT_AIRCRAFT,
-               effectors_file: str | os.PathLike | None = None) -> Plant:
+               effectors_file: str | os.PathLike | None = None, aero_file: str | os.PathLike | None = None) -> Plant:
     """Aircraft ``name`` under JSBSim ``root`` as the harness flies it: engines from its XML, the
-    effector table beside it (or ``effectors_file``), limit sets from its systems files."""
+    effector table beside it (or ``effectors_file``), limit sets from its systems files; its
+    files' hashes with ``aero_file`` instead of the aerodynamics file it names, when given."""
     folder = aircraft_dir(name, root)
     main = folder / f"{name}.xml"
     doc = _parse(main)
     table_file = Path(effectors_file) if effectors_file is not None else effector_table_path(folder)
     table = read_effectors(table_file)
     aero = doc.find("aerodynamics")
-    aero_file = aero_path(main) if aero is not None and aero.get("file") is not None else None
+    if aero_file is not None:
+        aero_file = Path(aero_file)
+    elif aero is not None and aero.get("file") is not None:
+        aero_file = aero_path(main)
     return Plant(name, folder, table, len(_engines(doc)), _read_limits(_system_files(folder, doc), table.limit_keys),
                  _aircraft_files(folder, doc, aero_file, table_file))
 

@@ -17,7 +17,6 @@ from collections.abc import Callable, Mapping
 import importlib
 from dataclasses import dataclass, field
 from importlib import metadata
-from pathlib import Path
 from typing import Any
 
 from aircraft.effectors import EffectorTable
@@ -91,11 +90,12 @@ def types() -> dict[str, ControllerType]:
     return dict(_TYPES)
 
 
-def get(name: str, source: str | Path) -> ControllerType:
-    """The type called ``name``; InputError naming ``source`` if there is none."""
+def get(name: str, where: str) -> ControllerType:
+    """The type called ``name``; InputError starting with ``where`` (the file and the key) if
+    there is none."""
     known = types()
     if name not in known:
-        raise InputError(f"{source}: [controller] type: expected one of {', '.join(map(repr, known))}, got "
+        raise InputError(f"{where}: expected one of {', '.join(map(repr, known))}, got "
                          f"{name!r}{did_you_mean(name, known)}")
     return known[name]
 

@@ -40,7 +40,7 @@ def _root(sc: Scenario) -> Path:
 
 def _load_plant(sc: Scenario, root: Path) -> Plant:
     """What the harness flies (effectors, engines, limit sets), with the scenario's limit properties."""
-    plant = load_plant(root, sc.aircraft.name, sc.aircraft.effectors)
+    plant = load_plant(root, sc.aircraft.name, sc.aircraft.effectors, sc.aircraft.aero)
     if not plant.limit_sets and sc.aircraft.limit_set is not None:
         raise InputError(f"{sc.source}: [aircraft] limit_set: aircraft {sc.aircraft.name!r} has no limit sets")
     return with_property_overrides(plant, sc.properties)
@@ -54,7 +54,8 @@ def limit_set(sc: Scenario, plant: Plant) -> str | None:
 def make_controller(sc: Scenario, context: registry.ControllerContext) -> Controller:
     """The ``[controller]`` of the scenario, ready for ``reset``, seeing the state through the
     scenario's measurement noise."""
-    controller = registry.get(sc.controller.type, sc.source).build(sc.controller.params, context)
+    controller = registry.get(sc.controller.type, f"{sc.source}: [controller] type").build(sc.controller.params,
+                                                                                            context)
     if sc.uncertainty.noisy:
         return NoisyMeasurements(controller, sc.uncertainty, sc.simulation.seed)
     return controller

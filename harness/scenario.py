@@ -389,7 +389,7 @@ def load_scenario(path: str | Path, overrides: Mapping[str, Any] | None = None,
     table = _effector_table(path, air)
     events, resolved["events"] = _events(path, raw.get("events", []), sim["duration_s"])
     ctrl = dict(resolved["controller"])
-    ctype = registry.get(ctrl.pop("type"), f"{path}: {via('controller', 'type')}")
+    ctype = registry.get(ctrl.pop("type"), f"{path}: {via('controller', 'type')}[controller] type")
     if ctype.needs_reference and ref_file is None:
         raise InputError(f"{path}: [reference] file: the {ctype.name} controller needs a reference trajectory file")
     params = ctype.params.from_mapping(ctrl, path, table)

@@ -66,8 +66,10 @@ class LogLayout:
     @classmethod
     def build(cls, logged_fields: Sequence[str], table: EffectorTable, ref_channels: Sequence[str]) -> LogLayout:
         """Columns of a log: the core's, the effectors', the aircraft's signals, the reference's
-        and the throttle command; in the aircraft's column order when its table gives one (then
-        what it does not list follows in this order)."""
+        and the throttle command, in this order; or, when the aircraft's table gives a column
+        order, the columns it lists (that the run has) in its order, then the reference's
+        columns it does not list. A column the order leaves out is not logged (the HARV's order
+        keeps the columns of its first golden logs, without the angular accelerations)."""
         stored = (*logged_fields, *(f"reference {c}" for c in ref_channels), THROTTLE_COLUMN)
         pairs = [*CORE_COLUMNS, *((e.column, f"{e.name}_rad") for e in table.effectors),
                  *((column, column) for column, _ in table.signals),
