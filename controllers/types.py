@@ -8,14 +8,17 @@ definitions: v, chi, gamma, alpha, beta, mu of eq. set 1.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
-from typing import Protocol
 from collections.abc import Mapping
+from dataclasses import dataclass, field
+from typing import NamedTuple, Protocol
 
 
-@dataclass(frozen=True)
-class FlightState:
-    """Aircraft state at one instant (flat Earth, x north, y east, h up), as the controller sees it."""
+class FlightState(NamedTuple):
+    """Aircraft state at one instant (flat Earth, x north, y east, h up), as the controller sees it.
+
+    A NamedTuple, immutable: ``state._replace(alpha_rad=...)`` gives a changed copy. The harness
+    builds one every step, and a tuple is built in a third of the time a frozen dataclass takes.
+    """
 
     t_s: float
     v_mps: float          # true airspeed

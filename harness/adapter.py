@@ -12,7 +12,6 @@ import functools
 import math
 import os
 import sys
-import dataclasses
 from dataclasses import dataclass
 from pathlib import Path
 from typing import NamedTuple
@@ -58,7 +57,8 @@ class _Core(NamedTuple):
 
 
 _CORE_PROPS = tuple(_Core())
-_make_core = _Core._make
+# NamedTuple(*values) without the NamedTuple's Python-level __new__ (half its cost): _Core, FlightState, Sample
+_new_tuple = tuple.__new__
 THRUST_PROP = "propulsion/engine[{}]/thrust-lbs"
 THROTTLE_PROP = "fcs/throttle-cmd-norm[{}]"
 LIMIT_SET_PROP = "fcs/limit-set"
@@ -326,27 +326,24 @@ class JSBSimAdapter:
 
     def read(self) -> Sample:
         """The current state as the controller and the log see it."""
-        c = _make_core(map(_get_double, self._core_nodes))
-        other = tuple(map(_get_double, self._other_nodes))
+        c = _new_tuple(_Core, map(_get_double, self._core_nodes))
+        other = tuple(map(_get_double, self._other_nodes))   # thrust per engine, positions, signals
         n_engines, n_eff = self.n_engines, self._n_effectors
         thrust_lbf_each, positions = other[:n_engines], other[n_engines:n_engines + n_eff]
         alpha, beta, phi, theta, psi = c.alpha_rad, c.beta_rad, c.phi_rad, c.theta_rad, c.psi_rad
         mu, gamma, chi = kin.wind_angles(phi, theta, psi, alpha, beta)
-        x_m = (c.lat_rad - self._lat0_rad) * self._north_m_per_rad     # flat Earth, see kin.local_radii_m
-        y_m = (c.lon_rad - self._lon0_rad) * self._east_m_per_rad
         mass_kg = c.mass_slug * SLUG_KG
         nz = kin.load_factor_nz(c.fz_aero_lbf * LBF_N, c.fz_prop_lbf * LBF_N, mass_kg)
         thrust_lbf = sum(thrust_lbf_each)
-        thrust_n = tuple(x * LBF_N for x in thrust_lbf_each)
-        scalars = (c.t_s, c.vt_fps * FT_M, alpha, beta, mu, gamma, chi, c.p_rps, c.q_rps, c.r_rps, x_m, y_m,
+        thrust_n = tuple(map(LBF_N.__mul__, thrust_lbf_each))
+        scalars = (c.t_s, c.vt_fps * FT_M, alpha, beta, mu, gamma, chi, c.p_rps, c.q_rps, c.r_rps,
+                   (c.lat_rad - self._lat0_rad) * self._north_m_per_rad,   # x, y: flat Earth, see kin.local_radii_m
+                   (c.lon_rad - self._lon0_rad) * self._east_m_per_rad,
                    c.h_m, phi, theta, psi, c.qbar_psf * PSF_PA, c.mach, mass_kg, c.pdot_rps2, c.qdot_rps2,
                    c.rdot_rps2)
-        # FlightState(*scalars, thrust_n, positions) without the frozen dataclass's __init__ (a third
-        # of a JSBSim step): the same object, a test checks
-        state = object.__new__(FlightState)
-        state.__dict__.update(zip(STATE_SCALARS, scalars), thrust_n=thrust_n, effectors_rad=positions)
+        state = _new_tuple(FlightState, (*scalars, thrust_n, positions))    # FlightState(...), without its __new__
         logged = (*scalars, *thrust_n, *positions, nz, thrust_lbf, *other[n_engines + n_eff:])
-        return _new_sample((state, nz, c.h_agl_ft * FT_M, thrust_lbf, c.wow != 0.0, logged))
+        return _new_tuple(Sample, (state, nz, c.h_agl_ft * FT_M, thrust_lbf, c.wow != 0.0, logged))
 
     def write(self, cmd: EffectorCommands) -> None:
         """Send the channels' commands (``cmd.commands``; none: all zero) and the throttle (every
@@ -362,7 +359,7 @@ class JSBSimAdapter:
             run()
 
 
-STATE_FIELDS = tuple(f.name for f in dataclasses.fields(FlightState))
+STATE_FIELDS = FlightState._fields
 STATE_SCALARS = STATE_FIELDS[:-2]           # all but thrust_n and effectors_rad, the tuples
 
 # Property node methods called unbound, ``map(_get_double, nodes)``: a third cheaper than calling
@@ -370,7 +367,3 @@ STATE_SCALARS = STATE_FIELDS[:-2]           # all but thrust_n and effectors_rad
 _get_double = jsbsim.FGPropertyNode.get_double_value
 _set_double = jsbsim.FGPropertyNode.set_double_value
 
-
-def _new_sample(fields: tuple) -> Sample:
-    """Sample(*fields) without the NamedTuple's Python-level ``__new__`` (half its cost)."""
-    return tuple.__new__(Sample, fields)

@@ -17,14 +17,14 @@ from __future__ import annotations
 
 import math
 import struct
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Callable, Iterator, Mapping, Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from aircraft.effectors import EffectorTable
 from aircraft.units import DEG_PER_RAD
-from controllers.types import Controller, EffectorCommands, FlightState, Reference
+from controllers.types import Controller, FlightState, Reference
 from harness.adapter import JSBSimAdapter, Sample
 
 # The harness's own columns: (column, logged quantity), in the order a log without an aircraft
@@ -202,100 +202,105 @@ class Simulation:
         self._initialised = False
         if seed is not None and hasattr(self.controller, "reseed"):
             self.controller.reseed(seed)
-        self._tick, self._step_index, self._next_event = 0, 0, 0
+        self._tick, self._next_event = 0, 0
         self._status, self._reason, self._steps = "completed", "", 0
         self._rows = self._extras = None
-        self._cmd = self._written = None
         self._applied: list[dict] = []
-        self._apply_events()                  # those at t = 0, before the first read
+        self._apply_events(0)                 # those at t = 0, before the first read
         self.sample = self.adapter.read()
         self.controller.reset(self.sample.state)
-        self._done = False
+        self._ticks = self._fly()
         return self.sample
 
-    def _apply_events(self) -> None:
-        """Set the properties of the events due on the current step."""
+    def _apply_events(self, step_index: int) -> int:
+        """Set the properties of the events due on step ``step_index``; the step of the next one
+        (-1: none left)."""
         events, fdm = self._events, self.adapter.fdm
-        while self._next_event < len(events) and events[self._next_event][0] <= self._step_index:
+        while self._next_event < len(events) and events[self._next_event][0] <= step_index:
             step, _, event = events[self._next_event]
             for prop, value in event.properties.items():
                 fdm[prop] = value
             self._applied.append({"at_s": event.at_s, "step": step, "t_s": fdm["simulation/sim-time-sec"],
                                   "properties": dict(event.properties)})
             self._next_event += 1
-
-    def _start_log(self, cmd: EffectorCommands) -> None:
-        """The log's array, once the first commands say which extras the controller logs."""
-        self._extras = tuple(cmd.extras)
-        self._rows = np.empty((self._n_ticks + 1, self._n_base + len(self._extras)))
-        # rows are packed straight into the array's memory: a third of the cost of rows[i] = ...
-        self._row_bytes, self._buffer = self._rows.shape[1] * 8, memoryview(self._rows).cast("B")
-        self._pack_base = struct.Struct(f"={self._n_base}d").pack_into
-        self._pack_extras = struct.Struct(f"={len(self._extras)}d").pack_into
+        return events[self._next_event][0] if self._next_event < len(events) else -1
 
     def step(self) -> bool:
-        """One controller period: events due, read, departure check, controller, log row, then
-        JSBSim's steps up to the next controller call. False once the flight has ended."""
-        if self._done:
-            return False
-        tick = self._tick
-        if tick:
-            self.sample = self.adapter.read()
-        smp = self.sample
-        state = smp.state
-        ref = self.reference.at(state.t_s) if self.reference is not None else self._nan_ref
-        why = departure_reason(smp, self.config.limits)
-        if why is not None:
-            self._status, self._reason = "departed", f"t={state.t_s:.3f} s: {why}"
-            if self._rows is not None:
-                self._rows[tick, :self._n_base] = (*smp.logged, *ref, self._cmd.throttle)
-                self._rows[tick, self._n_base:] = math.nan
-                self._tick += 1
-            return self._finish()
-        reference = dict(zip(self._ref_channels, ref)) if self._ref_channels else _NO_REFERENCE
-        cmd = self.controller.step(state.t_s, state, reference)
-        if self._rows is None:
-            self._start_log(cmd)
-        if cmd is not self._written:          # a controller may return the same commands object again
-            self.adapter.write(cmd)
-            self._written = cmd
-        self._cmd = cmd
-        offset = tick * self._row_bytes
-        self._pack_base(self._buffer, offset, *smp.logged, *ref, cmd.throttle)
-        extras = self._extras
-        if extras:
-            try:                              # the usual case: the same keys every step
-                self._pack_extras(self._buffer, offset + self._n_base * 8, *map(cmd.extras.__getitem__, extras))
-            except KeyError:
-                self._pack_extras(self._buffer, offset + self._n_base * 8,
-                                  *[cmd.extras.get(key, math.nan) for key in extras])
-        self._tick = tick + 1
-        if tick == self._n_ticks:
-            return self._finish()
-        run = self.adapter.fdm.run
-        next_event = self._events[self._next_event][0] if self._next_event < len(self._events) else -1
-        for _ in range(self.config.controller_every):
-            if next_event == self._step_index:
-                self._apply_events()
-                next_event = self._events[self._next_event][0] if self._next_event < len(self._events) else -1
-            run()
-            self._step_index += 1
-        self._steps += self.config.controller_every
-        if next_event == self._step_index:    # due where the next controller call is: before its read
-            self._apply_events()
-        return True
-
-    def _finish(self) -> bool:
-        self._done = True
-        return False
+        """One controller period: read, departure check, controller, log row, then JSBSim's steps
+        (and the events due on them) up to the next controller call. False once the flight has
+        ended (then nothing more happens)."""
+        return next(self._ticks, False)
 
     def run(self) -> FlightLog:
         """Fly to the end (or the departure) from where the simulation is; reset first if it never was."""
         if self.sample is None:
             self.reset()
-        while self.step():
+        for _ in self._ticks:
             pass
         return self.log()
+
+    def _fly(self) -> Iterator[bool]:
+        """The flight as a generator: one controller period per ``next``. Everything a step needs
+        is a local here, which keeps a step's overhead at a few attribute-free operations."""
+        adapter, controller, reference = self.adapter, self.controller, self.reference
+        read, write, run = adapter.read, adapter.write, adapter.fdm.run
+        limits, k, n_ticks, n_base = self.config.limits, self.config.controller_every, self._n_ticks, self._n_base
+        ref_at = reference.at if reference is not None else None
+        channels, nan_ref = self._ref_channels, self._nan_ref
+        next_event = self._apply_events(0)       # the step of the first event after t = 0 (reset applied those at 0)
+        smp, cmd, written, step_index = self.sample, None, None, 0
+        rows = None
+        for tick in range(n_ticks + 1):
+            if tick:
+                smp = self.sample = read()
+            state = smp.state
+            ref = ref_at(state.t_s) if ref_at is not None else nan_ref
+            why = departure_reason(smp, limits)
+            if why is not None:
+                self._status, self._reason = "departed", f"t={state.t_s:.3f} s: {why}"
+                if rows is not None:
+                    rows[tick, :n_base] = (*smp.logged, *ref, cmd.throttle)
+                    rows[tick, n_base:] = math.nan
+                    self._tick = tick + 1
+                return
+            cmd = controller.step(state.t_s, state, dict(zip(channels, ref)) if channels else _NO_REFERENCE)
+            if rows is None:
+                self._extras = extras = tuple(cmd.extras)
+                self._rows = rows = np.empty((n_ticks + 1, n_base + len(extras)))
+                # rows are packed straight into the array's memory: a third of the cost of rows[i] = ...
+                row_bytes, buffer = rows.shape[1] * 8, memoryview(rows).cast("B")
+                pack_base = struct.Struct(f"={n_base}d").pack_into
+                pack_extras = struct.Struct(f"={len(extras)}d").pack_into
+            if cmd is not written:            # a controller may return the same commands object again
+                write(cmd)
+                written = cmd
+            offset = tick * row_bytes
+            pack_base(buffer, offset, *smp.logged, *ref, cmd.throttle)
+            if extras:
+                try:                          # the usual case: the same keys every step
+                    pack_extras(buffer, offset + n_base * 8, *map(cmd.extras.__getitem__, extras))
+                except KeyError:
+                    pack_extras(buffer, offset + n_base * 8, *[cmd.extras.get(key, math.nan) for key in extras])
+            self._tick = tick + 1
+            if tick == n_ticks:
+                return
+            if k == 1 and next_event != step_index:    # the usual case, one step, without a loop
+                run()
+                step_index += 1
+            elif next_event < 0 or next_event >= step_index + k:     # no event in this period
+                for _ in range(k):
+                    run()
+                step_index += k
+            else:
+                for _ in range(k):
+                    if next_event == step_index:
+                        next_event = self._apply_events(step_index)
+                    run()
+                    step_index += 1
+            self._steps = step_index
+            if next_event == step_index:      # due where the next controller call is: before its read
+                next_event = self._apply_events(step_index)
+            yield True
 
     def log(self) -> FlightLog:
         """What has been flown so far."""
@@ -306,3 +311,4 @@ class Simulation:
             rows[0] = (*self.sample.logged, *ref, math.nan)
             n = 1
         return FlightLog(self.layout, rows, extras, n, self._status, self._reason, self._steps, list(self._applied))
+

@@ -14,7 +14,7 @@ p, q, r. Same seed, same draws: a Monte-Carlo batch sweeps ``simulation.seed``.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 from collections.abc import Mapping
 
 import numpy as np
@@ -120,7 +120,7 @@ class NoisyMeasurements:
 
     def step(self, t_s: float, state: FlightState, reference: Mapping[str, float]) -> EffectorCommands:
         da, db, dm, dp, dq, dr = (s * z for s, z in zip(self._sd, self._rng.standard_normal(6).tolist()))
-        measured = replace(state, alpha_rad=state.alpha_rad + da, beta_rad=state.beta_rad + db,
+        measured = state._replace(alpha_rad=state.alpha_rad + da, beta_rad=state.beta_rad + db,
                            mu_rad=state.mu_rad + dm, p_rps=state.p_rps + dp, q_rps=state.q_rps + dq,
                            r_rps=state.r_rps + dr)
         return self.controller.step(t_s, measured, reference)

@@ -114,8 +114,8 @@ def test_outer_inversion_matrix_equals_finite_difference_linearisation(model):
     _, c = outer.wind_angle_dynamics(state, evaluate(model, state, positions(state)))
     step = 1e-4
     for j, name in enumerate(("p_rps", "q_rps", "r_rps")):
-        plus = replace(state, **{name: getattr(state, name) + step})
-        minus = replace(state, **{name: getattr(state, name) - step})
+        plus = state._replace(**{name: getattr(state, name) + step})
+        minus = state._replace(**{name: getattr(state, name) - step})
         fd = (_body_rates_of_wind_angles(model, plus) - _body_rates_of_wind_angles(model, minus)) / (2 * step)
         np.testing.assert_allclose(c[:, j], fd, rtol=1e-5, atol=1e-7)
 
@@ -126,7 +126,7 @@ def test_commanded_rates_give_the_desired_wind_angle_rates(model):
     gains = np.array([7.0, 7.0, 7.0])
     command = np.array([math.radians(60.0), 0.0, state.mu_rad + math.radians(90.0)])
     rates = outer.commanded_rates(state, point, command, gains)
-    at_command = replace(state, p_rps=rates[0], q_rps=rates[1], r_rps=rates[2])
+    at_command = state._replace(p_rps=rates[0], q_rps=rates[1], r_rps=rates[2])
     desired = gains * (command - np.array([state.alpha_rad, state.beta_rad, state.mu_rad]))
     np.testing.assert_allclose(_body_rates_of_wind_angles(model, at_command), desired, rtol=1e-6)
 

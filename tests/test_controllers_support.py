@@ -139,7 +139,7 @@ def paper_rate_dynamics(airframe, omega_rps, moment_nm) -> np.ndarray:
     """p_dot, q_dot, r_dot of eq. set 1 written out (independent of controllers.inner)."""
     ix, iy, iz, ixz = airframe.ixx_kgm2, airframe.iyy_kgm2, airframe.izz_kgm2, airframe.ixz_kgm2
     p, q, r = omega_rps
-    l, m, n = moment_nm
+    l, m, n = moment_nm  # noqa: E741  (the paper's names: rolling, pitching, yawing moment)
     den = ix * iz - ixz**2
     return np.array([
         (iz * l + ixz * n + ixz * (ix - iy + iz) * p * q + (iz * (iy - iz) - ixz**2) * q * r) / den,

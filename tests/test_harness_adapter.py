@@ -1,6 +1,5 @@
 """The JSBSim adapter flying f18harv: initial conditions, trim, state read-out and commands."""
 
-import dataclasses
 import math
 
 import pytest
@@ -43,12 +42,13 @@ def test_initial_condition_round_trip_up_to_60_deg_alpha(adapter, alpha_deg):
     assert s.h_m == pytest.approx(4000.0, abs=1e-6) and s.x_m == 0.0 and s.y_m == 0.0
 
 
-def test_state_is_the_dataclass_built_normally(adapter):
+def test_state_is_the_named_tuple_built_normally(adapter):
     adapter.set_initial(InitialCondition(v_mps=120.0, h_m=3000.0, alpha_rad=0.2))
     adapter.step(10)
     s = adapter.read().state
     assert type(s) is FlightState
-    assert s == FlightState(**{f.name: getattr(s, f.name) for f in dataclasses.fields(FlightState)})
+    assert s == FlightState(**{name: getattr(s, name) for name in FlightState._fields})
+    assert len(s.effectors_rad) == len(adapter.effectors.effectors) and len(s.thrust_n) == adapter.n_engines
     assert s.mass_kg == pytest.approx(adapter.fdm["inertia/mass-slugs"] * 14.593902937)
 
 

@@ -104,8 +104,9 @@ def test_trim_force_term_is_qs_times_stabilator_tables_times_trim_deflection(air
     trimmed = PointMassModel.from_airframe(airframe, stabilator_trim_forces=True)
     x = np.array([80.0, 0.2, -0.7, 0, 0, 500.0, np.radians(alpha_deg), -0.5, -0.1, 0.05])
     xs = ca.MX.sym("x", 10)
-    out = lambda m: ca.Function("f", [xs], [ca.vertcat(
-        m.forces(xs)["lift"], m.forces(xs)["drag"], m.forces(xs)["qbar"], m.trim_stab_rad(xs))])(x)
+    def out(m):
+        return ca.Function("f", [xs], [ca.vertcat(
+            m.forces(xs)["lift"], m.forces(xs)["drag"], m.forces(xs)["qbar"], m.trim_stab_rad(xs))])(x)
     lift_on, drag_on, qbar, stab_rad = np.asarray(out(trimmed)).ravel()
     lift_off, drag_off, _, _ = np.asarray(out(model)).ravel()
     row = airframe.aero.coefficients(np.array([alpha_deg]))[0]
