@@ -97,3 +97,16 @@ def test_an_aircraft_whose_table_names_a_property_it_lacks_is_refused_with_the_p
     (tmp_path / "effectors.toml").write_text(text)
     with pytest.raises(RuntimeError, match="lacks JSBSim properties: fcs/tv-yaw-position-rad"):
         JSBSimAdapter(aircraft.jsbsim_root(), "f18harv", 120.0, read_effectors(tmp_path / "effectors.toml"))
+
+
+def test_after_a_trim_the_commands_hold_the_trim_positions_and_the_pilot_inputs_are_zero():
+    """JSBSim's trim moves its pilot inputs; the adapter folds them into the channels, so that a
+    controller's command is an absolute position and no trim offset sits on top of it."""
+    table = read_effectors(HARV_TABLE)
+    adapter = JSBSimAdapter(aircraft.jsbsim_root(), "f18harv", 120.0, table, "paper")
+    adapter.trim(150.0, 3000.0)
+    positions = adapter.read().state.effectors_rad
+    assert adapter.commands().commands == table.channels_from_positions(positions)
+    assert adapter.commands().commands[table.channel_index("tv_pitch")] != 0.0    # the trim uses the nozzles
+    for prop in ("fcs/elevator-cmd-norm", "fcs/pitch-trim-cmd-norm", "fcs/aileron-cmd-norm", "fcs/rudder-cmd-norm"):
+        assert adapter.fdm[prop] == 0.0, prop
