@@ -192,7 +192,7 @@ class JSBSimAdapter:
         self._core_nodes = tuple(pm.get_node(p, False) for p in _CORE_PROPS)
         self._other_nodes = tuple(pm.get_node(p, False) for p in (*thrust, *positions, *signals))
         self._command_nodes = tuple(pm.get_node(p, False) for p in (*commands, *throttle))
-        self._n_effectors = len(positions)
+        self._positions_end = self.n_engines + len(positions)     # in the read of the other nodes
         self._zero_commands = (0.0,) * len(commands)
         # the trim's pilot inputs fold into the channels when these command absolute positions (rad)
         self._fold_trim = all(c.unit == "rad" for c in effectors.channels)
@@ -206,10 +206,9 @@ class JSBSimAdapter:
         self._lon0_rad = 0.0
         self._ground_h_m = ground_h_m
         self._place(max(0.0, ground_h_m))
-        # what Sample.logged holds, in order: the state's scalars, thrust per engine, effector
-        # positions, then n_z, the total thrust and the aircraft's own signals
-        self.logged_fields = (*STATE_SCALARS, *(f"thrust_{i}_n" for i in range(self.n_engines)),
-                              *(f"{e.name}_rad" for e in effectors.effectors), "nz_g", "thrust_lbf",
+        # what Sample.logged holds, in order: the state's scalars, the effector positions, then n_z,
+        # the total thrust and the aircraft's own signals
+        self.logged_fields = (*STATE_SCALARS, *(f"{e.name}_rad" for e in effectors.effectors), "nz_g", "thrust_lbf",
                               *(column for column, _ in effectors.signals))
 
     def _set_limit_set(self) -> None:
@@ -328,8 +327,8 @@ class JSBSimAdapter:
         """The current state as the controller and the log see it."""
         c = _new_tuple(_Core, map(_get_double, self._core_nodes))
         other = tuple(map(_get_double, self._other_nodes))   # thrust per engine, positions, signals
-        n_engines, n_eff = self.n_engines, self._n_effectors
-        thrust_lbf_each, positions = other[:n_engines], other[n_engines:n_engines + n_eff]
+        n_engines, end = self.n_engines, self._positions_end
+        thrust_lbf_each, positions = other[:n_engines], other[n_engines:end]
         alpha, beta, phi, theta, psi = c.alpha_rad, c.beta_rad, c.phi_rad, c.theta_rad, c.psi_rad
         mu, gamma, chi = kin.wind_angles(phi, theta, psi, alpha, beta)
         mass_kg = c.mass_slug * SLUG_KG
@@ -341,8 +340,8 @@ class JSBSimAdapter:
                    (c.lon_rad - self._lon0_rad) * self._east_m_per_rad,
                    c.h_m, phi, theta, psi, c.qbar_psf * PSF_PA, c.mach, mass_kg, c.pdot_rps2, c.qdot_rps2,
                    c.rdot_rps2)
-        state = _new_tuple(FlightState, (*scalars, thrust_n, positions))    # FlightState(...), without its __new__
-        logged = (*scalars, *thrust_n, *positions, nz, thrust_lbf, *other[n_engines + n_eff:])
+        state = _new_tuple(FlightState, scalars + (thrust_n, positions))    # FlightState(...), without its __new__
+        logged = scalars + positions + (nz, thrust_lbf) + other[end:]
         return _new_tuple(Sample, (state, nz, c.h_agl_ft * FT_M, thrust_lbf, c.wow != 0.0, logged))
 
     def write(self, cmd: EffectorCommands) -> None:
