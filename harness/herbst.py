@@ -47,7 +47,9 @@ VARIANTS = (
     ("tuned-gains", "study-tuned-gains.toml", "gains 10 / 3 1/s with rate clips, HARV actuators"),
 )
 BETA_CLAIM_DEG = 1.0           # the paper's conclusion: beta within one degree
-HEADING_TOLERANCE_DEG = 10.0   # a Herbst reverses the heading; within this of the reference's
+# The end state a case must reach to have flown its reference (issue criteria): |error| at most
+END_STATE_TOLERANCES = (("heading_error_deg", 5.0, "χ", "°"), ("final_gamma_error_deg", 5.0, "γ", "°"),
+                        ("final_v_error_mps", 5.0, "v", " m/s"))
 
 # Summary columns, in order: (name, text for summary.md).
 COLUMNS = (
@@ -58,6 +60,8 @@ COLUMNS = (
     ("nz_min_g", "n_z min"), ("nz_max_g", "n_z max"),
     ("heading_change_deg", "Δχ (deg)"), ("heading_change_ref_deg", "Δχ ref (deg)"),
     ("final_speed_mps", "final v (m/s)"), ("altitude_change_m", "Δh (m)"),
+    ("heading_error_deg", "χ err (deg)"), ("final_gamma_error_deg", "final γ err (deg)"),
+    ("final_v_error_mps", "final v err (m/s)"),
     ("saturated_stab_s", "sat. stab (s)"), ("saturated_aileron_s", "sat. aileron (s)"),
     ("saturated_rudder_s", "sat. rudder (s)"), ("saturated_tv_pitch_s", "sat. δz (s)"),
     ("saturated_tv_yaw_s", "sat. δy (s)"),
@@ -162,12 +166,14 @@ def claims(rows: dict[str, dict]) -> list[str]:
         ok, text = tracked(fast)
         out.append(f"Minimum-time Herbst (WLS, roll vectoring): |β| ≤ 1° and n_z within eq. 5: {verdict(ok)} ({text}).")
     for case, row in rows.items():
-        if row.get("heading_change_deg") is None or row.get("heading_change_ref_deg") is None:
+        errors = [(row.get(key), tol, name, unit) for key, tol, name, unit in END_STATE_TOLERANCES]
+        if any(e is None for e, *_ in errors):
             continue
-        turned = (row.get("status") == "completed"
-                  and abs(row["heading_change_deg"] - row["heading_change_ref_deg"]) <= HEADING_TOLERANCE_DEG)
-        out.append(f"{case} reverses the heading as its reference does (within {HEADING_TOLERANCE_DEG:.0f}°; the "
-                   f"controller tracks α, β, μ, not the path): {verdict(turned)} ({reversal(row)}).")
+        reached = row.get("status") == "completed" and all(abs(e) <= tol for e, tol, *_ in errors)
+        bounds = ", ".join(f"|{name} error| ≤ {tol:g}{unit}" for _, tol, name, unit in errors)
+        measured = ", ".join(f"{name} {e:+.1f}{unit}" for e, _, name, unit in errors)
+        out.append(f"{case} ends where its reference ends ({bounds}; the controller tracks α, β, μ, not the "
+                   f"path): {verdict(reached)} ({measured}; {reversal(row)}).")
     return out
 
 

@@ -191,7 +191,8 @@ def run_scenario(sc: Scenario, out_dir: str | Path, plots: bool | None = None) -
         "jsbsim_steps": log.jsbsim_steps,
         "log_rows": log.n_rows,
         "flight_wall_s": fly_s,
-        "metrics": summarise(log.columns, table, period_s, limits, plant.effectors),
+        "metrics": summarise(log.columns, table, period_s, limits, plant.effectors,
+                             sc.reference.table.data if sc.reference.table is not None else None),
     }
     runlog.write_log(out_dir, log.columns, table)
     meta["wall_time_s"] = time.perf_counter() - wall0
