@@ -21,7 +21,8 @@ import numpy as np
 from aircraft.effectors import EffectorTable
 from aircraft.errors import InputError, did_you_mean
 from aircraft.model import LIMIT_SETS, Airframe, read_aero
-from controllers import inner, outer
+from aircraft.units import wrap_rad
+from controllers import authority, inner, outer
 from controllers.allocation import (ALLOCATORS, aileron_rolls, allocate, equivalent_aileron_limit, position_bounds,
                                     rate_bounds, rate_limits)
 from controllers.onboard import OnboardModel, evaluate, positions
@@ -30,6 +31,11 @@ from controllers.types import EffectorCommands, FlightState
 
 AILERON_MODES = ("unconstrained", "constrained")
 AILERON_LIMITS = ("total-equivalent", "surface")
+# "fixed": the desired-rate clips alpha_dot_max_dps, mu_dot_max_dps alone; "actuators": also the
+# rate from which the effectors can stop the aircraft on its command (controllers.authority)
+COMMAND_LIMITS = ("fixed", "actuators")
+COMMANDS = ("alpha_rad", "beta_rad", "mu_rad")
+FEEDFORWARD = ("alpha_dot_rps", "beta_dot_rps", "mu_dot_rps")
 _GAIN_KEYS = ("k_p", "k_q", "k_r", "k_alpha", "k_beta", "k_mu")
 _MAX_GAIN_PER_S = 1000.0
 _RATE_CLIP_KEYS = ("alpha_dot_max_dps", "mu_dot_max_dps")
@@ -65,6 +71,9 @@ class NDIParams:
     limit_set: str | None = None
     model_aero: str | None = None   # aero XML for the on-board model instead of the plant's (mismatch)
     throttle: float = 1.0           # unless the reference gives it (the paper's assumption 4)
+    command_limit: str = "fixed"    # "actuators": desired alpha/mu rates bounded by the effectors' authority
+    command_margin: float = 0.6     # the fraction of the stopping rate the "actuators" limit allows
+    feedforward: bool = False       # the reference's alpha_dot, beta_dot, mu_dot added to the desired rates
 
     @property
     def resolved_limit_set(self) -> str:
@@ -97,6 +106,14 @@ class NDIParams:
         for key in _RATE_CLIP_KEYS:
             if key in mapping:
                 values[key] = _positive(mapping[key], key, where, math.inf, "deg/s")
+        if "feedforward" in mapping:
+            if not isinstance(mapping["feedforward"], bool):
+                raise InputError(f"{where} feedforward must be true or false, got {mapping['feedforward']!r}")
+            values["feedforward"] = mapping["feedforward"]
+        if "command_limit" in mapping:
+            values["command_limit"] = _choice(mapping, "command_limit", COMMAND_LIMITS, where, None)
+        if "command_margin" in mapping:
+            values["command_margin"] = _positive(mapping["command_margin"], "command_margin", where, 1.0, "fraction")
         if "throttle" in mapping:
             value = mapping["throttle"]
             if isinstance(value, bool) or not isinstance(value, (int, float)) or not 0.0 <= value <= 1.0:
@@ -140,7 +157,13 @@ class NDIParams:
                   f"limit_set          one of {', '.join(map(repr, LIMIT_SETS))}; default 'paper-free-aileron' "
                   f"(unconstrained), 'paper' (constrained)",
                   "model_aero         an aero XML for the on-board model (model mismatch); default the plant's",
-                  f"throttle           a number in [0, 1] unless the reference gives it; default {u.throttle:g}"]
+                  f"throttle           a number in [0, 1] unless the reference gives it; default {u.throttle:g}",
+                  f"command_limit      one of {', '.join(map(repr, COMMAND_LIMITS))}: 'actuators' bounds the desired "
+                  f"alpha_dot, mu_dot by the rate the effectors' position and rate limits can stop; default "
+                  f"{u.command_limit!r}",
+                  f"command_margin     a fraction in (0, 1] of that stopping rate; default {u.command_margin:g}",
+                  f"feedforward        true or false: the reference's alpha_dot, beta_dot, mu_dot added to the "
+                  f"desired rates; default {u.feedforward}"]
         return lines
 
 
@@ -205,6 +228,7 @@ class NDIController:
         self._inner_gains = (params.k_p, params.k_q, params.k_r)
         self._max_wind_rates = tuple(map(math.radians, (params.alpha_dot_max_dps, math.inf, params.mu_dot_max_dps)))
         self._previous: tuple[float, np.ndarray, list[float]] | None = None   # time, active set, command
+        self._limit_by_actuators = params.command_limit == "actuators"
 
     def reset(self, initial_state: FlightState) -> None:
         self._previous = None
@@ -213,7 +237,16 @@ class NDIController:
         command = (reference["alpha_rad"], reference.get("beta_rad", 0.0), reference["mu_rad"])
         u_now = positions(state)
         point_now = evaluate(self.model, state, u_now)
-        rates_cmd = outer.commanded_rates(state, point_now, command, self._outer_gains, self._max_wind_rates)
+        max_rates = self._max_wind_rates
+        if self._limit_by_actuators:
+            box = self._position_bounds
+            pitch, roll = authority.attainable(point_now.effectiveness, self.model.inertia_kgm2, u_now, box.lower,
+                                               box.upper, self._rates, state.alpha_rad)
+            by_actuators = authority.wind_rate_bounds(pitch, roll, command[0] - state.alpha_rad,
+                                                      wrap_rad(command[2] - state.mu_rad), self.params.command_margin)
+            max_rates = tuple(map(min, max_rates, by_actuators))
+        feedforward = tuple(reference.get(key, 0.0) for key in FEEDFORWARD) if self.params.feedforward else None
+        rates_cmd = outer.commanded_rates(state, point_now, command, self._outer_gains, max_rates, feedforward)
         omega = (state.p_rps, state.q_rps, state.r_rps)
         moment_req = inner.required_moments(self.model.inertia_rows, omega, rates_cmd, self._inner_gains)
 
@@ -247,6 +280,11 @@ def _build(params: NDIParams, context: ControllerContext) -> NDIController:
     return NDIController(params, context.airframe(), aero_scale=context.model_factors)
 
 
+def _channels(params: NDIParams) -> tuple[str, ...]:
+    return (*COMMANDS, *(FEEDFORWARD if params.feedforward else ()))
+
+
 CONTROLLER_TYPE = ControllerType("ndi", NDIParams, _build, needs_reference=True,
                                  limit_set=lambda params: params.resolved_limit_set, uncertain=True,
-                                 summary="the paper's two-time-scale dynamic inversion with allocation")
+                                 summary="the paper's two-time-scale dynamic inversion with allocation",
+                                 channels=_channels)

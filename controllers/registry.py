@@ -51,7 +51,8 @@ class ControllerType:
     """One registered type. ``needs_reference``: a scenario must give a ``[reference]``;
     ``limit_set(params)``: the limit set the plant must fly with for these parameters (None: the
     scenario's); ``uncertain``: it has an on-board model and measurements that ``[uncertainty]``
-    can perturb."""
+    can perturb; ``channels(params)``: the reference channels it reads (the scenario's
+    ``[reference] channels`` gain them)."""
 
     name: str
     params: type
@@ -60,6 +61,7 @@ class ControllerType:
     limit_set: Callable[[Any], str | None] | None = None
     uncertain: bool = False
     summary: str = ""
+    channels: Callable[[Any], tuple[str, ...]] | None = None
 
 
 _TYPES: dict[str, ControllerType] = {}

@@ -30,7 +30,7 @@ from aircraft.model import LIMIT_SETS
 from controllers import registry
 from harness.simulation import Event
 from harness.uncertainty import Uncertainty
-from trajectory.reference import REFERENCE_CHANNELS, read_reference
+from trajectory.reference import RATE_CHANNELS, REFERENCE_CHANNELS, read_reference
 
 JSBSIM_ROOT = "jsbsim"      # [aircraft] root = "jsbsim": the aircraft that ship with the jsbsim package
 
@@ -105,7 +105,7 @@ SCHEMA: dict[str, dict[str, Key]] = {
     },
     "reference": {
         "file": Key("file"),
-        "channels": Key("choices", DEFAULT_REFERENCE_CHANNELS, choices=tuple(REFERENCE_CHANNELS)),
+        "channels": Key("choices", DEFAULT_REFERENCE_CHANNELS, choices=(*REFERENCE_CHANNELS, *RATE_CHANNELS)),
     },
     # JSBSim properties (numbers) set on the aircraft before the start, e.g. actuator rate limits
     # ("fcs/limits/stab-rate-dps") or bandwidths; any key that the loaded aircraft has.
@@ -399,6 +399,12 @@ def load_scenario(path: str | Path, overrides: Mapping[str, Any] | None = None,
         key = next(k for k, v in resolved["uncertainty"].items() if v)
         raise InputError(f"{path}: {via('uncertainty', key)}[uncertainty] {key}: the {ctype.name} controller has no "
                          f"on-board model or measurements to make uncertain")
+    if ctype.channels is not None and reference is not None:    # what the controller reads, the reference gives
+        given = resolved["reference"]["channels"]
+        needed = tuple(c for c in ctype.channels(params) if c not in given)
+        if needed:
+            resolved["reference"]["channels"] = (*given, *needed)
+            reference = read_reference(ref_file, resolved["reference"]["channels"])
     wanted = ctype.limit_set(params) if ctype.limit_set is not None else None
     if wanted is not None:      # the plant flies with the limits the controller allocates within
         if "limit_set" in raw.get("aircraft", {}) and air["limit_set"] != wanted:

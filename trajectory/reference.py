@@ -31,6 +31,10 @@ REFERENCE_CHANNELS = {
     "tv_yaw_rad": "tv_yaw_deg",
 }
 _WRAPPED = ("mu_rad", "chi_rad")      # interpolated the short way across +-180 deg
+# Rates of the angles, from the table by central differences (np.gradient) of the (unwrapped) angle:
+# a controller's feed-forward. Channel -> the angle channel it is the rate of.
+RATE_CHANNELS = {"alpha_dot_rps": "alpha_rad", "beta_dot_rps": "beta_rad", "mu_dot_rps": "mu_rad",
+                 "gamma_dot_rps": "gamma_rad", "chi_dot_rps": "chi_rad"}
 
 
 def sidecar_path(csv_path: str | os.PathLike) -> Path:
@@ -61,7 +65,8 @@ def _json_default(obj):
 @dataclass(frozen=True)
 class ReferenceTable:
     """A read reference: the columns as arrays (``data[name]``) and the interpolation of its
-    ``channels`` (``REFERENCE_CHANNELS``) that the controller receives."""
+    ``channels`` (``REFERENCE_CHANNELS`` and their rates, ``RATE_CHANNELS``) that the controller
+    receives."""
 
     path: Path
     data: dict[str, np.ndarray]
@@ -75,10 +80,12 @@ class ReferenceTable:
         # +-180 deg are interpolated the short way round
         columns = []
         for channel in self.channels:
-            x = self.data[REFERENCE_CHANNELS[channel]]
-            if channel in _WRAPPED:
+            angle = RATE_CHANNELS.get(channel, channel)
+            x = self.data[REFERENCE_CHANNELS[angle]]
+            if angle in _WRAPPED:
                 x = np.degrees(np.unwrap(np.radians(x)))
-            columns.append(np.radians(x) if channel.endswith("_rad") else x)
+            x = np.radians(x) if angle.endswith("_rad") else x
+            columns.append(np.gradient(x, self.time_s) if channel in RATE_CHANNELS else x)
         object.__setattr__(self, "_times", self.time_s.tolist())
         object.__setattr__(self, "_rows", np.column_stack(columns).tolist())
         object.__setattr__(self, "_wrapped", tuple(i for i, c in enumerate(self.channels) if c in _WRAPPED))

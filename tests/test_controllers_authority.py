@@ -1,0 +1,102 @@
+"""The effectors' authority (``controllers.authority``) and the DI whose desired rates it bounds
+(``[controller] command_limit = "actuators"``): the paper's gains on the HARV's rate-limited
+actuators, without the limit cycle they fly into unbounded."""
+
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from controllers.authority import Authority, attainable, stopping_rate, wind_rate_bounds
+from harness.cli import main
+
+REPO = Path(__file__).resolve().parent.parent
+MIN_TIME = REPO / "runs" / "herbst" / "scenarios" / "min-time.toml"
+
+
+def _stop_distance(rate, decel, jerk, dt=1e-5):
+    """Distance to stop from ``rate`` with the deceleration ramped at ``jerk`` up to at most
+    ``decel`` and back to zero at the stop (so that the aircraft stays on the command), integrated
+    in time: up for ``ramp`` s, held for ``hold`` s, down for ``ramp`` s."""
+    if rate * jerk <= decel * decel:
+        ramp, hold = math.sqrt(rate / jerk), 0.0
+    else:
+        ramp, hold = decel / jerk, (rate - decel * decel / jerk) / decel
+    x, v, t, total = 0.0, rate, 0.0, 2.0 * ramp + hold
+    while t < total:
+        a = jerk * min(t, ramp, total - t)
+        v -= a * dt
+        x += v * dt
+        t += dt
+    return x
+
+
+@pytest.mark.parametrize("distance, decel, jerk", [(0.001, 50.0, 50.0), (0.05, 20.0, 5.0), (0.01, 2.0, 50.0), (0.2, 2.0, 50.0), (0.5, 0.5, 2.0),
+                                                   (1.0, 5.0, 500.0)])
+def test_the_stopping_rate_stops_within_the_distance_and_no_faster_rate_does(distance, decel, jerk):
+    """Both branches (triangular and trapezoidal deceleration), against an integration of the motion."""
+    rate = stopping_rate(distance, decel, jerk)
+    assert _stop_distance(rate, decel, jerk) == pytest.approx(distance, rel=2e-3)
+    assert _stop_distance(1.05 * rate, decel, jerk) > distance
+
+
+def test_no_distance_or_no_authority_allows_no_rate():
+    assert stopping_rate(0.0, 1.0, 1.0) == 0.0 and stopping_rate(0.1, 0.0, 1.0) == 0.0
+    assert stopping_rate(0.1, 1.0, 0.0) == 0.0
+
+
+def test_attainable_authority_is_every_effector_at_the_limit_that_helps():
+    """Against a brute force over the box's corners (a linear map reaches its extremes there)."""
+    rng = np.random.default_rng(3)
+    inertia = np.diag([3e4, 2e5, 2.2e5])
+    inertia[0, 2] = inertia[2, 0] = 2e3
+    effectiveness = rng.normal(scale=1e4, size=(3, 4))
+    u = rng.uniform(-0.1, 0.1, 4)
+    lower, upper, rates = -0.3 * np.ones(4), 0.2 * np.ones(4), np.array([0.7, 0.7, 1.7, 1.4])
+    alpha = math.radians(35.0)
+    pitch, roll = attainable(effectiveness, inertia, u, lower, upper, rates, alpha)
+    corners = np.array(np.meshgrid(*[[lo, hi] for lo, hi in zip(lower, upper)])).reshape(4, -1).T
+    accel = np.linalg.solve(inertia, effectiveness @ (corners - u).T)          # (3, 16)
+    roll_axis = np.array([math.cos(alpha), 0.0, math.sin(alpha)])
+    assert pitch.accel_up_rps2 == pytest.approx(accel[1].max()) and pitch.accel_down_rps2 == pytest.approx(-accel[1].min())
+    assert roll.accel_up_rps2 == pytest.approx((roll_axis @ accel).max())
+    g = np.linalg.solve(inertia, effectiveness)
+    assert roll.jerk_rps3 == pytest.approx(np.sum(np.abs(roll_axis @ g) * rates))
+
+
+def test_the_bound_uses_the_authority_that_brakes_the_motion_towards_the_command():
+    """Moving up to a command above, the braking is the downward authority, and the other way."""
+    pitch = Authority(accel_up_rps2=4.0, accel_down_rps2=1.0, jerk_rps3=20.0)
+    roll = Authority(accel_up_rps2=2.0, accel_down_rps2=2.0, jerk_rps3=10.0)
+    up, _, _ = wind_rate_bounds(pitch, roll, 0.2, 0.0, 1.0)
+    down, _, _ = wind_rate_bounds(pitch, roll, -0.2, 0.0, 1.0)
+    assert up == pytest.approx(stopping_rate(0.2, 1.0, 20.0)) and down == pytest.approx(stopping_rate(0.2, 4.0, 20.0))
+    assert wind_rate_bounds(pitch, roll, 0.2, 0.1, 0.5)[2] == pytest.approx(0.5 * stopping_rate(0.1, 2.0, 10.0))
+    assert math.isinf(wind_rate_bounds(pitch, roll, 0.2, 0.1, 0.5)[1])
+
+
+def _fly(tmp_path, name, *overrides):
+    out = tmp_path / name
+    args = ["run", str(MIN_TIME), "--out", str(out)]
+    for o in overrides:
+        args += ["--set", o]
+    assert main(args) == 0
+    return json.loads((out / "meta.json").read_text())
+
+
+def test_the_paper_s_gains_fly_the_minimum_time_herbst_on_the_harv_s_actuators_with_the_actuator_bound(tmp_path):
+    """Unbounded, the paper's gains (30 / 7) limit-cycle on the 40 deg/s stabilators (max |beta| 12.7 deg,
+    the heading 71 deg short); with the desired rates bounded by the effectors' authority the same gains
+    fly the case to its end state: |beta| within the paper's 1 deg, heading, flight-path angle and speed
+    within 5 deg, 5 deg and 5 m/s of the reference's (measured 0.40 deg, -3.0, -3.4, +0.9)."""
+    free = _fly(tmp_path, "free")["metrics"]
+    bounded = _fly(tmp_path, "bounded", 'controller.command_limit="actuators"')
+    m = bounded["metrics"]
+    assert free["max_abs_beta_deg"] > 5.0 and abs(free["heading_error_deg"]) > 30.0     # the limit cycle
+    assert bounded["status"] == "completed"
+    assert m["max_abs_beta_deg"] < 1.0
+    assert abs(m["heading_error_deg"]) < 5.0 and abs(m["final_gamma_error_deg"]) < 5.0
+    assert abs(m["final_v_error_mps"]) < 5.0
+    assert m["rms_alpha_error_deg"] < 1.5
