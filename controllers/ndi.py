@@ -13,30 +13,23 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping
-from dataclasses import dataclass, fields, replace
-from pathlib import Path
+from dataclasses import dataclass
 
 import numpy as np
 
-from aircraft.effectors import EffectorTable
-from aircraft.errors import InputError, did_you_mean
-from aircraft.model import LIMIT_SETS, Airframe, read_aero
+from aircraft.model import Airframe
 from controllers import inner, outer
-from controllers.allocation import (ALLOCATORS, aileron_rolls, allocate, equivalent_aileron_limit, position_bounds,
-                                    rate_bounds, rate_limits)
-from controllers.onboard import OnboardModel, evaluate, positions
+from controllers.allocation import allocate
+from controllers.inversion import AILERON_LIMITS, AILERON_MODES, AllocationLimits, InversionParams, onboard_model
+from controllers.onboard import evaluate, positions
 from controllers.registry import ControllerContext, ControllerType
 from controllers.types import EffectorCommands, FlightState
 
-AILERON_MODES = ("unconstrained", "constrained")
-AILERON_LIMITS = ("total-equivalent", "surface")
-_GAIN_KEYS = ("k_p", "k_q", "k_r", "k_alpha", "k_beta", "k_mu")
-_MAX_GAIN_PER_S = 1000.0
-_RATE_CLIP_KEYS = ("alpha_dot_max_dps", "mu_dot_max_dps")
+__all__ = ["AILERON_LIMITS", "AILERON_MODES", "NDIController", "NDIParams", "PRESETS", "CONTROLLER_TYPE"]
 
 
 @dataclass(frozen=True)
-class NDIParams:
+class NDIParams(InversionParams):
     """Gains (1/s), desired-rate clips (deg/s), allocator and modes of the controller.
 
     ``aileron`` "unconstrained" or "constrained" (eq. 26) chooses the paper's gain set and, unless
@@ -50,114 +43,9 @@ class NDIParams:
     in a mapping) makes the on-board model read another aerodynamics file than the plant flies.
     """
 
-    k_p: float = 30.0
-    k_q: float = 30.0
-    k_r: float = 30.0
-    k_alpha: float = 7.0
-    k_beta: float = 7.0
-    k_mu: float = 7.0
-    alpha_dot_max_dps: float = math.inf   # clip of the desired alpha_dot (not in the paper)
-    mu_dot_max_dps: float = math.inf      # clip of the desired mu_dot (not in the paper)
-    allocator: str = "daisy-chain"
-    roll_vectoring: bool = False
-    aileron: str = "unconstrained"
-    aileron_limit: str = "total-equivalent"
-    limit_set: str | None = None
-    model_aero: str | None = None   # aero XML for the on-board model instead of the plant's (mismatch)
-    throttle: float = 1.0           # unless the reference gives it (the paper's assumption 4)
-
-    @property
-    def resolved_limit_set(self) -> str:
-        if self.limit_set is not None:
-            return self.limit_set
-        return "paper-free-aileron" if self.aileron == "unconstrained" else "paper"
-
     @classmethod
-    def preset(cls, name: str) -> NDIParams:
-        """The paper's gain sets (section 5): "unconstrained" 30 / 7, "constrained" 30 / 5."""
-        return PRESETS[name]
-
-    @classmethod
-    def from_mapping(cls, mapping: Mapping[str, object], source: str,
-                     effectors: EffectorTable | None = None) -> NDIParams:
-        """Parameters from a scenario's ``[controller]`` keys (other than ``type``), starting from
-        the preset of its ``aileron`` mode. Bad input raises ``InputError`` naming ``source`` and
-        the key."""
-        where = f"{source}: [controller]"
-        known = {f.name for f in fields(cls)}
-        for key in mapping:
-            if key not in known:
-                raise InputError(f"{where} unknown key {key!r}{did_you_mean(key, sorted(known), cutoff=0.6)}; "
-                                 f"expected one of {', '.join(sorted(known))}")
-        aileron = _choice(mapping, "aileron", AILERON_MODES, where, PRESETS["unconstrained"].aileron)
-        values: dict[str, object] = {"aileron": aileron}
-        for key in _GAIN_KEYS:
-            if key in mapping:
-                values[key] = _positive(mapping[key], key, where, _MAX_GAIN_PER_S, "1/s")
-        for key in _RATE_CLIP_KEYS:
-            if key in mapping:
-                values[key] = _positive(mapping[key], key, where, math.inf, "deg/s")
-        if "throttle" in mapping:
-            value = mapping["throttle"]
-            if isinstance(value, bool) or not isinstance(value, (int, float)) or not 0.0 <= value <= 1.0:
-                raise InputError(f"{where} throttle must be a number in [0, 1], got {value!r}")
-            values["throttle"] = float(value)
-        if "allocator" in mapping:
-            values["allocator"] = _choice(mapping, "allocator", tuple(ALLOCATORS), where, None)
-        if "aileron_limit" in mapping:
-            values["aileron_limit"] = _choice(mapping, "aileron_limit", AILERON_LIMITS, where, None)
-        if "limit_set" in mapping:
-            values["limit_set"] = _choice(mapping, "limit_set", LIMIT_SETS, where, None)
-        if "roll_vectoring" in mapping:
-            if not isinstance(mapping["roll_vectoring"], bool):
-                raise InputError(f"{where} roll_vectoring must be true or false, "
-                                 f"got {type(mapping['roll_vectoring']).__name__} {mapping['roll_vectoring']!r}")
-            values["roll_vectoring"] = mapping["roll_vectoring"]
-        if "model_aero" in mapping:
-            if not isinstance(mapping["model_aero"], str):
-                raise InputError(f"{where} model_aero must be a path (string), got {mapping['model_aero']!r}")
-            path = Path(source).parent / mapping["model_aero"]
-            if not path.is_file():
-                raise InputError(f"{where} model_aero: file not found: {path}")
-            values["model_aero"] = str(path.resolve())
-        return replace(PRESETS[aileron], **values)
-
-    @staticmethod
-    def describe() -> list[str]:
-        """One help line per key: what it expects and its default."""
-        u, c = PRESETS["unconstrained"], PRESETS["constrained"]
-        lines = [f"aileron            one of {', '.join(map(repr, AILERON_MODES))} (the paper's presets); "
-                 f"default {u.aileron!r}"]
-        for key in _GAIN_KEYS:
-            lines.append(f"{key:18s} a gain in (0, {_MAX_GAIN_PER_S:g}] 1/s; default {getattr(u, key):g} "
-                         f"(constrained: {getattr(c, key):g})")
-        for key in _RATE_CLIP_KEYS:
-            lines.append(f"{key:18s} a clip in (0, inf] deg/s of the desired rate; default inf (none)")
-        lines += [f"allocator          one of {', '.join(map(repr, ALLOCATORS))}; default {u.allocator!r}",
-                  f"roll_vectoring     true or false (differential nozzle pitch); default {u.roll_vectoring}",
-                  f"aileron_limit      one of {', '.join(map(repr, AILERON_LIMITS))} (what a constrained aileron "
-                  f"limits); default {u.aileron_limit!r}",
-                  f"limit_set          one of {', '.join(map(repr, LIMIT_SETS))}; default 'paper-free-aileron' "
-                  f"(unconstrained), 'paper' (constrained)",
-                  "model_aero         an aero XML for the on-board model (model mismatch); default the plant's",
-                  f"throttle           a number in [0, 1] unless the reference gives it; default {u.throttle:g}"]
-        return lines
-
-
-def _positive(value: object, key: str, where: str, upper: float, unit: str) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise InputError(f"{where} {key} must be a number ({unit}), got {type(value).__name__} {value!r}")
-    if not 0.0 < value <= upper:
-        raise InputError(f"{where} {key} must be > 0 and <= {upper:g} ({unit}), got {value!r}")
-    return float(value)
-
-
-def _choice(mapping: Mapping[str, object], key: str, allowed: tuple[str, ...], where: str,
-            default: str | None) -> str | None:
-    value = mapping.get(key, default)
-    if value not in allowed:
-        raise InputError(f"{where} {key} must be one of {', '.join(map(repr, allowed))}, got {value!r}")
-    return value
+    def presets(cls) -> Mapping[str, NDIParams]:
+        return PRESETS
 
 
 PRESETS = {
@@ -189,18 +77,12 @@ class NDIController:
         """``aero_scale`` ({coefficient: factor}) multiplies the on-board model's coefficients:
         its errors, in an uncertainty study; the plant is not changed."""
         self.params = params
-        aero = read_aero(params.model_aero) if params.model_aero is not None else airframe.aero
-        if aero_scale:
-            aero = aero.scaled(aero_scale)
-        self.model = OnboardModel.from_airframe(airframe, aero)
+        self.model = onboard_model(airframe, params.model_aero, aero_scale)
         self.effectors = airframe.effectors
-        self._extra_keys = (*_EXTRA_KEYS, *(f"{c.name}_cmd_deg" for c in self.effectors.channels),
-                            "aileron_equiv_cmd_deg")
-        self._allocator = ALLOCATORS[params.allocator]
-        self.limits = airframe.limit_sets[params.resolved_limit_set]
-        self._position_bounds = position_bounds(self.limits, self.effectors)
-        self._rates = rate_limits(self.limits, self.effectors)
-        self._limit_equivalent_aileron = params.aileron == "constrained" and params.aileron_limit == "total-equivalent"
+        self.allocation_limits = AllocationLimits(
+            self.effectors, airframe.limit_sets[params.resolved_limit_set], params.allocator, params.roll_vectoring,
+            params.limits_equivalent_aileron)
+        self.limits = self.allocation_limits.limits
         self._outer_gains = (params.k_alpha, params.k_beta, params.k_mu)
         self._inner_gains = (params.k_p, params.k_q, params.k_r)
         self._max_wind_rates = tuple(map(math.radians, (params.alpha_dot_max_dps, math.inf, params.mu_dot_max_dps)))
@@ -217,29 +99,21 @@ class NDIController:
         omega = (state.p_rps, state.q_rps, state.r_rps)
         moment_req = inner.required_moments(self.model.inertia_rows, omega, rates_cmd, self._inner_gains)
 
-        surface_roll = point_now.surface_derivatives[3, :3].tolist()
-        rolls = aileron_rolls(surface_roll)
-        equivalent = equivalent_aileron_limit(surface_roll, self.limits.aileron.min_rad, self.limits.aileron.max_rad)
-        limit = equivalent if self._limit_equivalent_aileron else None
-        bounds, active = self._position_bounds, None
+        aileron = self.allocation_limits.aileron(point_now)
+        previous, active = None, None
         if self._previous is not None:
             t_prev, active, u_prev = self._previous
-            if self._allocator.rate_box and t_s > t_prev:
-                bounds = rate_bounds(bounds, self._rates, u_prev, t_s - t_prev)
+            previous = (t_prev, u_prev)
+        bounds = self.allocation_limits.bounds(t_s, previous)
         result = allocate(self.model, state, moment_req, bounds, self.params.allocator,
-                          self.params.roll_vectoring, u_now, point_now, active, limit=limit)
+                          self.params.roll_vectoring, u_now, point_now, active, limit=aileron.limit)
         u = result.u.tolist()
         self._previous = (t_s, result.active, u)
 
-        commanded = self.effectors.channels_from_positions(u)
-        sl, sr, ail, rud, nl, nr, yaw = self._position_bounds.at_bound(u).tolist()
-        extras = dict(zip(self._extra_keys, (*map(math.degrees, rates_cmd), *moment_req, *result.moment_nm,
-                                        *map(math.degrees, command), *map(math.degrees, commanded),
-                                        math.degrees(equivalent.value(u)) if rolls else math.nan)))
-        ail = ail or (limit is not None and rolls and limit.at_bound(u))
-        extras.update(sat_stab=float(sl or sr), sat_aileron=float(ail), sat_rudder=float(rud),
-                      sat_tv_pitch=float(nl or nr), sat_tv_yaw=float(yaw),
-                      sat_tv_roll=float(self.params.roll_vectoring and (nl or nr)))
+        commanded, command_extras = self.allocation_limits.command_extras(u, aileron)
+        extras = dict(zip(_EXTRA_KEYS, (*map(math.degrees, rates_cmd), *moment_req, *result.moment_nm,
+                                        *map(math.degrees, command))))
+        extras.update(command_extras)
         return EffectorCommands(commanded, reference.get("throttle", self.params.throttle), extras)
 
 

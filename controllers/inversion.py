@@ -1,0 +1,265 @@
+"""What the inversion controllers (``controllers.ndi``, ``controllers.indi``) share: the keys of
+their parameters and how they are read, the on-board model, and the allocation's limits and
+logged commands.
+
+* Parameters: the gains (``k_p, k_q, k_r`` inner, ``k_alpha, k_beta, k_mu`` outer, 1/s), the clips
+  of the desired alpha_dot and mu_dot, the allocator, roll vectoring, the aileron mode and what a
+  constrained aileron limits, the limit set, an on-board aero file and the throttle.
+  ``inversion_values`` validates them from a scenario's ``[controller]`` mapping, ``describe_lines``
+  gives their help lines.
+* ``onboard_model``: the airframe's on-board model, reading ``model_aero`` instead of the plant's
+  aerodynamics when given and scaled by the drawn errors.
+* ``AllocationLimits``: the position box, the WLS rate box, the total equivalent aileron limit and
+  the logged commands and saturation flags of one allocation.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, fields, replace
+from pathlib import Path
+
+from aircraft.effectors import EffectorTable
+from aircraft.errors import InputError, did_you_mean
+from aircraft.model import LIMIT_SETS, Airframe, Limits, read_aero
+from controllers.allocation import (ALLOCATORS, Allocator, Bounds, RowLimit, aileron_rolls, equivalent_aileron_limit,
+                                    position_bounds, rate_bounds, rate_limits)
+from controllers.onboard import ModelPoint, OnboardModel
+
+AILERON_MODES = ("unconstrained", "constrained")
+AILERON_LIMITS = ("total-equivalent", "surface")
+GAIN_KEYS = ("k_p", "k_q", "k_r", "k_alpha", "k_beta", "k_mu")
+MAX_GAIN_PER_S = 1000.0
+RATE_CLIP_KEYS = ("alpha_dot_max_dps", "mu_dot_max_dps")
+
+
+def resolved_limit_set(limit_set: str | None, aileron: str) -> str:
+    """The limit set flown: ``limit_set`` if given, else the aileron mode's."""
+    if limit_set is not None:
+        return limit_set
+    return "paper-free-aileron" if aileron == "unconstrained" else "paper"
+
+
+def check_keys(mapping: Mapping[str, object], known: set[str], where: str) -> None:
+    """InputError for the first key of ``mapping`` that is not in ``known``."""
+    for key in mapping:
+        if key not in known:
+            raise InputError(f"{where} unknown key {key!r}{did_you_mean(key, sorted(known), cutoff=0.6)}; "
+                             f"expected one of {', '.join(sorted(known))}")
+
+
+def positive(value: object, key: str, where: str, upper: float, unit: str) -> float:
+    """``value`` as a float in (0, upper], else InputError."""
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise InputError(f"{where} {key} must be a number ({unit}), got {type(value).__name__} {value!r}")
+    if not 0.0 < value <= upper:
+        raise InputError(f"{where} {key} must be > 0 and <= {upper:g} ({unit}), got {value!r}")
+    return float(value)
+
+
+def choice(mapping: Mapping[str, object], key: str, allowed: tuple[str, ...], where: str,
+           default: str | None) -> str | None:
+    """``mapping[key]`` (or ``default``) if it is one of ``allowed``, else InputError."""
+    value = mapping.get(key, default)
+    if value not in allowed:
+        raise InputError(f"{where} {key} must be one of {', '.join(map(repr, allowed))}, got {value!r}")
+    return value
+
+
+def inversion_values(mapping: Mapping[str, object], source: str, where: str) -> dict[str, object]:
+    """The shared keys of ``mapping`` that are given (all but ``aileron``), validated, as
+    {field: value}; ``model_aero`` resolved against the folder of ``source``."""
+    values: dict[str, object] = {}
+    for key in GAIN_KEYS:
+        if key in mapping:
+            values[key] = positive(mapping[key], key, where, MAX_GAIN_PER_S, "1/s")
+    for key in RATE_CLIP_KEYS:
+        if key in mapping:
+            values[key] = positive(mapping[key], key, where, math.inf, "deg/s")
+    if "throttle" in mapping:
+        value = mapping["throttle"]
+        if isinstance(value, bool) or not isinstance(value, (int, float)) or not 0.0 <= value <= 1.0:
+            raise InputError(f"{where} throttle must be a number in [0, 1], got {value!r}")
+        values["throttle"] = float(value)
+    if "allocator" in mapping:
+        values["allocator"] = choice(mapping, "allocator", tuple(ALLOCATORS), where, None)
+    if "aileron_limit" in mapping:
+        values["aileron_limit"] = choice(mapping, "aileron_limit", AILERON_LIMITS, where, None)
+    if "limit_set" in mapping:
+        values["limit_set"] = choice(mapping, "limit_set", LIMIT_SETS, where, None)
+    if "roll_vectoring" in mapping:
+        if not isinstance(mapping["roll_vectoring"], bool):
+            raise InputError(f"{where} roll_vectoring must be true or false, "
+                             f"got {type(mapping['roll_vectoring']).__name__} {mapping['roll_vectoring']!r}")
+        values["roll_vectoring"] = mapping["roll_vectoring"]
+    if "model_aero" in mapping:
+        if not isinstance(mapping["model_aero"], str):
+            raise InputError(f"{where} model_aero must be a path (string), got {mapping['model_aero']!r}")
+        path = Path(source).parent / mapping["model_aero"]
+        if not path.is_file():
+            raise InputError(f"{where} model_aero: file not found: {path}")
+        values["model_aero"] = str(path.resolve())
+    return values
+
+
+def describe_lines(unconstrained: InversionParams, constrained: InversionParams) -> list[str]:
+    """Help lines of the shared keys, with the defaults of the two presets."""
+    u, c = unconstrained, constrained
+    lines = [f"aileron            one of {', '.join(map(repr, AILERON_MODES))} (the paper's presets); "
+             f"default {u.aileron!r}"]
+    for key in GAIN_KEYS:
+        lines.append(f"{key:18s} a gain in (0, {MAX_GAIN_PER_S:g}] 1/s; default {getattr(u, key):g} "
+                     f"(constrained: {getattr(c, key):g})")
+    for key in RATE_CLIP_KEYS:
+        lines.append(f"{key:18s} a clip in (0, inf] deg/s of the desired rate; default inf (none)")
+    lines += [f"allocator          one of {', '.join(map(repr, ALLOCATORS))}; default {u.allocator!r}",
+              f"roll_vectoring     true or false (differential nozzle pitch); default {u.roll_vectoring}",
+              f"aileron_limit      one of {', '.join(map(repr, AILERON_LIMITS))} (what a constrained aileron "
+              f"limits); default {u.aileron_limit!r}",
+              f"limit_set          one of {', '.join(map(repr, LIMIT_SETS))}; default 'paper-free-aileron' "
+              f"(unconstrained), 'paper' (constrained)",
+              "model_aero         an aero XML for the on-board model (model mismatch); default the plant's",
+              f"throttle           a number in [0, 1] unless the reference gives it; default {u.throttle:g}"]
+    return lines
+
+
+@dataclass(frozen=True)
+class InversionParams:
+    """The parameters the inversion controllers share (see ``controllers.ndi.NDIParams``): gains
+    (1/s), desired-rate clips (deg/s), allocator and modes. A controller's parameters subclass it
+    with their presets (``presets()``: "unconstrained" and "constrained") and their own keys
+    (``own_values``, ``own_describe``)."""
+
+    k_p: float = 30.0
+    k_q: float = 30.0
+    k_r: float = 30.0
+    k_alpha: float = 7.0
+    k_beta: float = 7.0
+    k_mu: float = 7.0
+    alpha_dot_max_dps: float = math.inf   # clip of the desired alpha_dot (not in the paper)
+    mu_dot_max_dps: float = math.inf      # clip of the desired mu_dot (not in the paper)
+    allocator: str = "daisy-chain"
+    roll_vectoring: bool = False
+    aileron: str = "unconstrained"
+    aileron_limit: str = "total-equivalent"
+    limit_set: str | None = None
+    model_aero: str | None = None   # aero XML for the on-board model instead of the plant's (mismatch)
+    throttle: float = 1.0           # unless the reference gives it (the paper's assumption 4)
+
+    @property
+    def resolved_limit_set(self) -> str:
+        return resolved_limit_set(self.limit_set, self.aileron)
+
+    @property
+    def limits_equivalent_aileron(self) -> bool:
+        """Whether the allocation limits the total equivalent aileron (constrained, "total-equivalent")."""
+        return self.aileron == "constrained" and self.aileron_limit == "total-equivalent"
+
+    @classmethod
+    def presets(cls) -> Mapping[str, InversionParams]:
+        """{"unconstrained": ..., "constrained": ...}: the parameters each aileron mode starts from."""
+        raise NotImplementedError
+
+    @classmethod
+    def preset(cls, name: str) -> InversionParams:
+        """The paper's gain sets (section 5): "unconstrained" 30 / 7, "constrained" 30 / 5."""
+        return cls.presets()[name]
+
+    @classmethod
+    def own_values(cls, mapping: Mapping[str, object], where: str) -> dict[str, object]:
+        """The subclass's own keys of ``mapping``, validated (none here)."""
+        return {}
+
+    @classmethod
+    def own_describe(cls) -> list[str]:
+        """Help lines of the subclass's own keys (none here)."""
+        return []
+
+    @classmethod
+    def from_mapping(cls, mapping: Mapping[str, object], source: str,
+                     effectors: EffectorTable | None = None) -> InversionParams:
+        """Parameters from a scenario's ``[controller]`` keys (other than ``type``), starting from
+        the preset of its ``aileron`` mode. Bad input raises ``InputError`` naming ``source`` and
+        the key."""
+        where = f"{source}: [controller]"
+        presets = cls.presets()
+        check_keys(mapping, {f.name for f in fields(cls)}, where)
+        aileron = choice(mapping, "aileron", AILERON_MODES, where, presets["unconstrained"].aileron)
+        values: dict[str, object] = {"aileron": aileron, **inversion_values(mapping, source, where),
+                                     **cls.own_values(mapping, where)}
+        return replace(presets[aileron], **values)
+
+    @classmethod
+    def describe(cls) -> list[str]:
+        """One help line per key: what it expects and its default."""
+        return describe_lines(cls.preset("unconstrained"), cls.preset("constrained")) + cls.own_describe()
+
+
+def onboard_model(airframe: Airframe, model_aero: str | None,
+                  aero_scale: Mapping[str, float] | None = None) -> OnboardModel:
+    """The on-board model: the airframe's, with ``model_aero``'s aerodynamics instead of the
+    plant's when given, its coefficients multiplied by ``aero_scale`` ({coefficient: factor})."""
+    aero = read_aero(model_aero) if model_aero is not None else airframe.aero
+    if aero_scale:
+        aero = aero.scaled(aero_scale)
+    return OnboardModel.from_airframe(airframe, aero)
+
+
+@dataclass(frozen=True)
+class AileronLimit:
+    """The total equivalent aileron at one model point: whether the aileron rolls at all, the
+    equivalent-aileron row, and the limit the allocation gets (None when it is not limited)."""
+
+    rolls: bool
+    equivalent: RowLimit
+    limit: RowLimit | None
+
+
+class AllocationLimits:
+    """The limits one inversion controller allocates within, built once from its parameters.
+
+    ``bounds`` is the position box, narrowed for an allocator with a rate box to what the rates
+    allow from the previous command; ``aileron`` the total equivalent aileron limit at a model
+    point; ``command_extras`` the logged commands (``<channel>_cmd_deg``), the total equivalent
+    aileron of the command (``aileron_equiv_cmd_deg``) and the saturation flags (``sat_*``).
+    """
+
+    def __init__(self, effectors: EffectorTable, limits: Limits, allocator: str, roll_vectoring: bool,
+                 limit_equivalent_aileron: bool):
+        self.effectors = effectors
+        self.limits = limits
+        self.allocator: Allocator = ALLOCATORS[allocator]
+        self.roll_vectoring = roll_vectoring
+        self.position = position_bounds(limits, effectors)
+        self.rates = rate_limits(limits, effectors)
+        self.limit_equivalent_aileron = limit_equivalent_aileron
+        self.extra_keys = (*(f"{c.name}_cmd_deg" for c in effectors.channels), "aileron_equiv_cmd_deg")
+
+    def bounds(self, t_s: float, previous: tuple[float, Sequence[float]] | None) -> Bounds:
+        """The box for a command at ``t_s``; ``previous`` is (time, command) of the last one."""
+        bounds = self.position
+        if previous is not None:
+            t_prev, u_prev = previous
+            if self.allocator.rate_box and t_s > t_prev:
+                bounds = rate_bounds(bounds, self.rates, u_prev, t_s - t_prev)
+        return bounds
+
+    def aileron(self, point: ModelPoint) -> AileronLimit:
+        """The total equivalent aileron at ``point`` and, when constrained so, its limit."""
+        surface_roll = point.surface_derivatives[3, :3].tolist()
+        rolls = aileron_rolls(surface_roll)
+        equivalent = equivalent_aileron_limit(surface_roll, self.limits.aileron.min_rad, self.limits.aileron.max_rad)
+        return AileronLimit(rolls, equivalent, equivalent if self.limit_equivalent_aileron else None)
+
+    def command_extras(self, u: list[float], aileron: AileronLimit) -> tuple[tuple[float, ...], dict[str, float]]:
+        """The channel commands of the effector positions ``u`` and their logged extras."""
+        commanded = self.effectors.channels_from_positions(u)
+        sl, sr, ail, rud, nl, nr, yaw = self.position.at_bound(u).tolist()
+        extras = dict(zip(self.extra_keys, (*map(math.degrees, commanded),
+                                            math.degrees(aileron.equivalent.value(u)) if aileron.rolls else math.nan)))
+        ail = ail or (aileron.limit is not None and aileron.rolls and aileron.limit.at_bound(u))
+        extras.update(sat_stab=float(sl or sr), sat_aileron=float(ail), sat_rudder=float(rud),
+                      sat_tv_pitch=float(nl or nr), sat_tv_yaw=float(yaw),
+                      sat_tv_roll=float(self.roll_vectoring and (nl or nr)))
+        return commanded, extras
