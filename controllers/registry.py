@@ -24,7 +24,7 @@ from aircraft.errors import InputError, did_you_mean
 from controllers.types import Controller, EffectorCommands
 
 ENTRY_POINT_GROUP = "harv.controllers"
-BUILTIN = ("controllers.openloop", "controllers.ndi")    # modules with a CONTROLLER_TYPE, in help order
+BUILTIN = ("controllers.openloop", "controllers.ndi", "controllers.indi")   # with a CONTROLLER_TYPE, in help order
 
 
 @dataclass(frozen=True)
