@@ -131,9 +131,10 @@ def test_the_log_records_the_channels_the_reference_gives(tmp_path):
     assert json.loads((tmp_path / "out" / "meta.json").read_text())["status"] == "completed"
     columns, table = read_log(tmp_path / "out")
     assert {"alpha_ref_deg", "mu_ref_deg", "chi_ref_deg", "v_ref_mps"} <= set(columns)
-    # no beta column from the harness: the reference does not give it (the DI controller logs its
-    # own beta command, 0, under its own name, which only a harness column of that name would rename)
-    assert "ctrl_alpha_ref_deg" in columns and "ctrl_beta_ref_deg" not in columns
+    # beta joins: the DI reads it (its type names the channels it reads); gamma nobody asked for
+    assert "beta_ref_deg" in columns and "gamma_ref_deg" not in columns
+    meta = json.loads((tmp_path / "out" / "meta.json").read_text())
+    assert meta["scenario"]["reference"]["channels"] == ["alpha_rad", "mu_rad", "chi_rad", "v_mps", "beta_rad"]
     col = {c: table[:, i] for i, c in enumerate(columns)}
     ref = np.genfromtxt(REFERENCE, delimiter=",", names=True)
     assert col["v_ref_mps"][0] == pytest.approx(ref["v_mps"][0], rel=1e-9)
