@@ -18,7 +18,7 @@ from harness.run import run_scenario
 from harness.scenario import load_scenario
 
 GOLDEN = Path(__file__).parent / "golden"
-GOLDEN_EVERY_S = 0.1   # golden logs keep one row in twelve of the 120 Hz log
+GOLDEN_EVERY_S = 0.1   # golden logs keep one row in twelve of the 120 Hz log (and the last); interp_bound.csv covers the rest
 STUDY = default_study_dir()
 # "<variant>/<case>" -> the batch run of the shipped study (scenario file and overrides)
 RUNS = {f"{variant}/{Path(run['scenario']).stem}": run
