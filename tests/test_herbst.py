@@ -52,17 +52,51 @@ def test_the_same_case_gives_identical_bytes_twice_and_on_both_executors(tmp_pat
         assert filecmp.cmp(logs[0], other, shallow=False), other
 
 
+# What each shipped case does, as the study at this commit finds it (README, results): the paper's gains
+# limit-cycle on the HARV's rate limits (two cases depart), ideal actuators and tuned gains complete.
+EXPECTED_STATUS = {"paper/paper-unconstrained": "departed", "paper/paper-roll-vectoring": "departed"}
+# Claims whose verdict is part of the study's finding: (variant, the claim's opening words, verdict)
+EXPECTED_CLAIMS = [
+    ("paper", "Unconstrained aileron", "DOES NOT HOLD"),
+    ("ideal-actuators", "Unconstrained aileron", "HOLDS"),
+    ("ideal-actuators", "Roll vectoring with WLS", "HOLDS"),
+    ("ideal-actuators", "Minimum-time Herbst", "HOLDS"),
+    ("ideal-actuators", "min-time ends where its reference ends", "HOLDS"),
+    ("tuned-gains", "Roll vectoring with WLS", "HOLDS"),
+    ("tuned-gains", "min-time ends where its reference ends", "DOES NOT HOLD"),    # 9.9 deg short
+    *((variant, f"{case} ends where its reference ends", "DOES NOT HOLD")      # the reference is not flyable
+      for variant, _, _ in VARIANTS for case in ("paper-unconstrained", "paper-constrained", "paper-roll-vectoring")),
+]
+
+
+def _claims(text: str) -> dict[str, list[str]]:
+    """summary.md's claim lines by variant."""
+    out, variant = {}, None
+    for line in text.split("## The paper's claims", 1)[1].splitlines():
+        if line and not line.startswith("- ") and line.endswith(":"):
+            variant = line.split(" (", 1)[0]
+            out[variant] = []
+        elif line.startswith("- ") and variant is not None:
+            out[variant].append(line[2:])
+    return out
+
+
 def test_harv_herbst_runs_the_study_and_writes_the_summary(tmp_path):
     out = tmp_path / "study"
     result = subprocess.run([sys.executable, "-m", "harness.cli", "herbst", "--out", str(out), "--jobs", "2"],
                             capture_output=True, text=True, timeout=600)
-    assert result.returncode in (0, 1), result.stderr
+    assert result.returncode == 0, result.stderr        # a departure is a finding, not a failure of the study
     summary = pd.read_csv(out / "summary.csv")
     assert sorted(summary["variant"] + "/" + summary["case"]) == sorted(RUNS)
-    assert set(summary["status"]) <= {"completed", "departed", "failed"}
+    status = dict(zip(summary["variant"] + "/" + summary["case"], summary["status"]))
+    assert status == {name: EXPECTED_STATUS.get(name, "completed") for name in RUNS}
     text = (out / "summary.md").read_text()
     verdicts = sum(text.count(v) for v in (": HOLDS", ": DOES NOT HOLD", ": CANNOT BE JUDGED"))
-    assert verdicts == 8 * len(VARIANTS)  # four tracking claims and a heading claim per case, each variant
+    assert verdicts == 8 * len(VARIANTS)  # four tracking claims and an end-state claim per case, each variant
+    claims = _claims(text)
+    for variant, opening, verdict in EXPECTED_CLAIMS:
+        line = next(c for c in claims[variant] if c.startswith(opening))
+        assert f": {verdict} (" in line, line
     assert "| variant | case |" in text and "## The paper's claims" in text and "| variant | case |" in result.stdout
     for name in ("paper-collocation", "min-time-collocation"):  # references computed afresh
         assert (out / "spec" / "optimise" / f"{name}.csv").is_file() and (out / "spec" / "optimise" / f"{name}.json").is_file()
