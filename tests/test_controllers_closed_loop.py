@@ -69,14 +69,18 @@ file = "reference.csv"
 
 
 def step_response(log, column, t0, t1, start, target):
-    """Rise time 10-90 % (s), overshoot (deg), final error (mean over the last second, deg)."""
+    """Rise time 10-90 % (s), overshoot (deg), final error (mean over the last second, deg); inf
+    for what the flight never reached (it departed, or did not get there), so that a bad
+    controller fails the expectation with its numbers rather than the set-up with an IndexError."""
     seg = log[(log.time_s >= t0) & (log.time_s < t1)]
+    if seg.empty:
+        return math.inf, math.inf, math.inf
     progress = (seg[column] - start) / (target - start)
-    t10 = seg.time_s[progress >= 0.1].iloc[0]
-    t90 = seg.time_s[progress >= 0.9].iloc[0]
+    reached_10, reached_90 = seg.time_s[progress >= 0.1], seg.time_s[progress >= 0.9]
+    rise = reached_90.iloc[0] - reached_10.iloc[0] if len(reached_90) else math.inf
     overshoot = max(0.0, float(((seg[column] - target) * math.copysign(1.0, target - start)).max()))
     final = seg[seg.time_s >= t1 - 1.0]
-    return t90 - t10, overshoot, float((final[column] - target).abs().mean())
+    return rise, overshoot, float((final[column] - target).abs().mean()) if len(final) else math.inf
 
 
 def effort(log):

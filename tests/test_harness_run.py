@@ -230,6 +230,11 @@ def test_ndi_controller_tracks_the_reference_table_and_logs_its_outputs(tmp_path
         math.sqrt(np.mean((col["alpha_deg"] - col["alpha_ref_deg"]) ** 2)), rel=1e-6)
     assert meta["metrics"]["rms_mu_error_deg"] is not None
     assert col["throttle_cmd"] == pytest.approx(1.0)                           # paper's assumption 4
+    # it tracks: the pull-up (alpha_ref +5.9 deg in the second) is followed, alpha up by more than 3 deg,
+    # the error below 6 deg at every step (measured 5.0: the 40 deg/s stabilators lag a 10 deg/s
+    # pull-up), beta within the paper's 1 deg (0.53); a sign or gain error leaves these by degrees
+    assert col["alpha_deg"][-1] > col["alpha_deg"][0] + 3.0
+    assert meta["metrics"]["max_alpha_error_deg"] < 6.0 and meta["metrics"]["max_abs_beta_deg"] < 1.0
 
 
 def test_aircraft_root_and_name_select_another_jsbsim_root(tmp_path):
