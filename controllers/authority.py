@@ -9,8 +9,9 @@ desired alpha_dot and mu_dot by the stopping rate keeps every demand one the eff
 back; near the command the loop's own gain rules. The numbers come from the on-board model's
 effectiveness at this state, so the bound follows dynamic pressure, thrust and alpha.
 
-Axes: body pitch for alpha (alpha_dot ~ q at small beta) and the stability-axis roll
-(cos(alpha) p + sin(alpha) r) for mu. Attainable acceleration along an axis d: every effector moved
+Axes: body pitch for alpha (alpha_dot ~ q at small beta), the stability-axis roll
+(cos(alpha) p + sin(alpha) r) for mu and the stability-axis yaw (sin(alpha) p - cos(alpha) r,
+beta_dot's rate part) for beta. Attainable acceleration along an axis d: every effector moved
 to whichever limit helps, ``sum_j max(g_j (lo_j - u_j), g_j (hi_j - u_j))`` with g = d . I^-1 B; the
 jerk: every effector at its rate limit the helpful way, ``sum_j |g_j| rate_j``. Both ignore what
 the other axes need of the same effectors, which is what the margin is for.
@@ -36,19 +37,20 @@ class Authority(NamedTuple):
 
 def attainable(effectiveness: np.ndarray, inertia_kgm2: np.ndarray, u_now: Sequence[float],
                lower: Sequence[float], upper: Sequence[float], rates_rps: Sequence[float],
-               alpha_rad: float) -> tuple[Authority, Authority]:
-    """(pitch, stability-axis roll) authority of effectors at ``u_now`` (rad) within the box
+               alpha_rad: float) -> tuple[Authority, Authority, Authority]:
+    """(pitch, stability-axis roll, stability-axis yaw) authority of effectors at ``u_now`` (rad) within the box
     ``lower``..``upper`` and moving at most ``rates_rps``, with ``effectiveness`` the model's
     d moment / d u (3 x n, N m per rad) and the body inertia tensor."""
     per_effector = np.linalg.solve(inertia_kgm2, effectiveness)          # angular accel per rad, (3, n)
     down, up = np.asarray(lower) - np.asarray(u_now), np.asarray(upper) - np.asarray(u_now)
     rates = np.asarray(rates_rps)
     out = []
-    for axis in ((0.0, 1.0, 0.0), (math.cos(alpha_rad), 0.0, math.sin(alpha_rad))):
+    ca, sa = math.cos(alpha_rad), math.sin(alpha_rad)
+    for axis in ((0.0, 1.0, 0.0), (ca, 0.0, sa), (sa, 0.0, -ca)):
         g = np.asarray(axis) @ per_effector
         out.append(Authority(float(np.sum(np.maximum(g * down, g * up))),
                              float(-np.sum(np.minimum(g * down, g * up))), float(np.sum(np.abs(g) * rates))))
-    return out[0], out[1]
+    return out[0], out[1], out[2]
 
 
 def stopping_rate(distance_rad: float, decel_rps2: float, jerk_rps3: float) -> float:
@@ -64,12 +66,13 @@ def stopping_rate(distance_rad: float, decel_rps2: float, jerk_rps3: float) -> f
     return -a * a / (2.0 * j) + math.sqrt(a ** 4 / (4.0 * j * j) + 2.0 * distance_rad * a)
 
 
-def wind_rate_bounds(pitch: Authority, roll: Authority, alpha_error_rad: float, mu_error_rad: float,
-                     margin: float) -> tuple[float, float, float]:
+def wind_rate_bounds(pitch: Authority, roll: Authority, yaw: Authority, alpha_error_rad: float,
+                     beta_error_rad: float, mu_error_rad: float, margin: float) -> tuple[float, float, float]:
     """Bounds (rad/s) of the desired (alpha_dot, beta_dot, mu_dot): ``margin`` times the rate from
-    which the authority opposing the motion towards the command stops on it (beta is not bounded:
-    its command and error stay near zero)."""
+    which the authority opposing the motion towards the command stops on it."""
     alpha_decel = pitch.accel_down_rps2 if alpha_error_rad > 0.0 else pitch.accel_up_rps2
     mu_decel = roll.accel_down_rps2 if mu_error_rad > 0.0 else roll.accel_up_rps2
-    return (margin * stopping_rate(abs(alpha_error_rad), alpha_decel, pitch.jerk_rps3), math.inf,
+    beta_decel = yaw.accel_down_rps2 if beta_error_rad > 0.0 else yaw.accel_up_rps2
+    return (margin * stopping_rate(abs(alpha_error_rad), alpha_decel, pitch.jerk_rps3),
+            margin * stopping_rate(abs(beta_error_rad), beta_decel, yaw.jerk_rps3),
             margin * stopping_rate(abs(mu_error_rad), mu_decel, roll.jerk_rps3))

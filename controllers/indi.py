@@ -170,6 +170,7 @@ class INDIController:
 
     def reset(self, initial_state: FlightState) -> None:
         self._previous = None
+        self.outer.reset()
         self.filter.reset(self.measured(initial_state))
         self.filtered = None
 

@@ -311,6 +311,7 @@ class OuterLoop:
         self.by_actuators = params.command_limit == "actuators"
         self.margin = params.command_margin
         self.feedforward = params.feedforward
+        self._fed: tuple[float, tuple[float, ...]] | None = None
 
     def rates(self, model: OnboardModel, state: FlightState, point: ModelPoint, u_now: Sequence[float],
               reference: Mapping[str, float]) -> tuple[tuple[float, float, float], tuple[float, float, float]]:
@@ -320,10 +321,33 @@ class OuterLoop:
         max_rates = self.clips
         if self.by_actuators:
             box = self.limits.position
-            pitch, roll = authority.attainable(point.effectiveness, model.inertia_kgm2, u_now, box.lower, box.upper,
-                                               self.limits.rates, state.alpha_rad)
-            bound = authority.wind_rate_bounds(pitch, roll, command[0] - state.alpha_rad,
-                                               wrap_rad(command[2] - state.mu_rad), self.margin)
+            pitch, roll, yaw = authority.attainable(point.effectiveness, model.inertia_kgm2, u_now, box.lower,
+                                                    box.upper, self.limits.rates, state.alpha_rad)
+            bound = authority.wind_rate_bounds(pitch, roll, yaw, command[0] - state.alpha_rad,
+                                               command[1] - state.beta_rad, wrap_rad(command[2] - state.mu_rad),
+                                               self.margin)
             max_rates = tuple(map(min, max_rates, bound))
-        feedforward = tuple(reference.get(key, 0.0) for key in FEEDFORWARD) if self.feedforward else None
+        feedforward = None
+        if self.feedforward:
+            feedforward = tuple(reference.get(key, 0.0) for key in FEEDFORWARD)
+            if self.by_actuators:       # the reference's rates change no faster than the effectors can follow
+                feedforward = self._follow(feedforward, (pitch, yaw, roll), state.t_s)
         return command, outer.commanded_rates(state, point, command, self.gains, max_rates, feedforward)
+
+    def reset(self) -> None:
+        self._fed = None        # (time, rates) fed forward last
+
+    def _follow(self, wanted: tuple[float, ...], axes: tuple, t_s: float) -> tuple[float, ...]:
+        """The fed-forward rates moved towards ``wanted`` by at most margin x the attainable
+        acceleration of each axis (pitch for alpha, yaw for beta, roll for mu) since the last step;
+        from zero, the aircraft's rates at the start."""
+        if self._fed is None:
+            self._fed = (t_s, (0.0, 0.0, 0.0))
+        t_prev, fed = self._fed
+        dt = t_s - t_prev
+        out = []
+        for w, f, axis in zip(wanted, fed, axes):
+            up, down = self.margin * axis.accel_up_rps2 * dt, self.margin * axis.accel_down_rps2 * dt
+            out.append(f + min(max(w - f, -down), up))
+        self._fed = (t_s, tuple(out))
+        return self._fed[1]

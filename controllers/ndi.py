@@ -90,6 +90,7 @@ class NDIController:
 
     def reset(self, initial_state: FlightState) -> None:
         self._previous = None
+        self.outer.reset()
 
     def step(self, t_s: float, state: FlightState, reference: Mapping[str, float]) -> EffectorCommands:
         u_now = positions(state)

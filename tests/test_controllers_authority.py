@@ -9,7 +9,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from aircraft.model import load_airframe
 from controllers.authority import Authority, attainable, stopping_rate, wind_rate_bounds
+from controllers.inversion import AllocationLimits, OuterLoop
+from controllers.ndi import NDIParams
 from harness.cli import main
 
 REPO = Path(__file__).resolve().parent.parent
@@ -56,12 +59,14 @@ def test_attainable_authority_is_every_effector_at_the_limit_that_helps():
     u = rng.uniform(-0.1, 0.1, 4)
     lower, upper, rates = -0.3 * np.ones(4), 0.2 * np.ones(4), np.array([0.7, 0.7, 1.7, 1.4])
     alpha = math.radians(35.0)
-    pitch, roll = attainable(effectiveness, inertia, u, lower, upper, rates, alpha)
+    pitch, roll, yaw = attainable(effectiveness, inertia, u, lower, upper, rates, alpha)
     corners = np.array(np.meshgrid(*[[lo, hi] for lo, hi in zip(lower, upper)])).reshape(4, -1).T
     accel = np.linalg.solve(inertia, effectiveness @ (corners - u).T)          # (3, 16)
     roll_axis = np.array([math.cos(alpha), 0.0, math.sin(alpha)])
+    yaw_axis = np.array([math.sin(alpha), 0.0, -math.cos(alpha)])     # beta_dot ~ p sin(alpha) - r cos(alpha)
     assert pitch.accel_up_rps2 == pytest.approx(accel[1].max()) and pitch.accel_down_rps2 == pytest.approx(-accel[1].min())
     assert roll.accel_up_rps2 == pytest.approx((roll_axis @ accel).max())
+    assert yaw.accel_down_rps2 == pytest.approx(-(yaw_axis @ accel).min())
     g = np.linalg.solve(inertia, effectiveness)
     assert roll.jerk_rps3 == pytest.approx(np.sum(np.abs(roll_axis @ g) * rates))
 
@@ -70,11 +75,12 @@ def test_the_bound_uses_the_authority_that_brakes_the_motion_towards_the_command
     """Moving up to a command above, the braking is the downward authority, and the other way."""
     pitch = Authority(accel_up_rps2=4.0, accel_down_rps2=1.0, jerk_rps3=20.0)
     roll = Authority(accel_up_rps2=2.0, accel_down_rps2=2.0, jerk_rps3=10.0)
-    up, _, _ = wind_rate_bounds(pitch, roll, 0.2, 0.0, 1.0)
-    down, _, _ = wind_rate_bounds(pitch, roll, -0.2, 0.0, 1.0)
+    yaw = Authority(accel_up_rps2=3.0, accel_down_rps2=0.5, jerk_rps3=5.0)
+    up, _, _ = wind_rate_bounds(pitch, roll, yaw, 0.2, 0.0, 0.0, 1.0)
+    down, _, _ = wind_rate_bounds(pitch, roll, yaw, -0.2, 0.0, 0.0, 1.0)
     assert up == pytest.approx(stopping_rate(0.2, 1.0, 20.0)) and down == pytest.approx(stopping_rate(0.2, 4.0, 20.0))
-    assert wind_rate_bounds(pitch, roll, 0.2, 0.1, 0.5)[2] == pytest.approx(0.5 * stopping_rate(0.1, 2.0, 10.0))
-    assert math.isinf(wind_rate_bounds(pitch, roll, 0.2, 0.1, 0.5)[1])
+    assert wind_rate_bounds(pitch, roll, yaw, 0.2, 0.0, 0.1, 0.5)[2] == pytest.approx(0.5 * stopping_rate(0.1, 2.0, 10.0))
+    assert wind_rate_bounds(pitch, roll, yaw, 0.0, 0.02, 0.0, 0.5)[1] == pytest.approx(0.5 * stopping_rate(0.02, 0.5, 5.0))
 
 
 def _fly(tmp_path, name, *overrides):
@@ -100,3 +106,17 @@ def test_the_paper_s_gains_fly_the_minimum_time_herbst_on_the_harv_s_actuators_w
     assert abs(m["heading_error_deg"]) < 5.0 and abs(m["final_gamma_error_deg"]) < 5.0
     assert abs(m["final_v_error_mps"]) < 5.0
     assert m["rms_alpha_error_deg"] < 1.5
+
+
+def test_the_fed_forward_rates_change_no_faster_than_the_effectors_can_follow():
+    """With the actuator bound, the reference's rates are fed forward through a rate limiter at
+    margin x the attainable acceleration of each axis, starting from zero (the aircraft at rest)."""
+    airframe = load_airframe()
+    params = NDIParams(command_limit="actuators", feedforward=True, command_margin=0.5)
+    loop = OuterLoop(params, AllocationLimits(airframe.effectors, airframe.limit_sets["paper"], "wls", True, True))
+    loop.reset()
+    axes = (Authority(2.0, 1.0, 9.0), Authority(4.0, 4.0, 9.0), Authority(3.0, 3.0, 9.0))   # pitch, yaw, roll
+    assert loop._follow((1.0, 0.0, -1.0), axes, 0.0) == (0.0, 0.0, 0.0)
+    assert loop._follow((1.0, 0.0, -1.0), axes, 0.1) == pytest.approx((0.1, 0.0, -0.15))     # 0.5 x 2, 0.5 x 3
+    assert loop._follow((-1.0, 0.0, -1.0), axes, 0.2) == pytest.approx((0.05, 0.0, -0.3))    # down at 0.5 x 1
+    assert loop._follow((0.06, 0.0, -0.31), axes, 10.0) == pytest.approx((0.06, 0.0, -0.31))  # reached
