@@ -3,7 +3,8 @@
 1. The optimal references are computed again (``trajectory``, collocation) with the settings
    recorded in the sidecars of the references the study's scenarios name.
 2. The cases (``runs/herbst/scenarios/*.toml``) are flown, the DI controller in the loop, as one
-   batch per variant (``VARIANTS``): as the paper sets them (its gains on the HARV's actuator
+   batch per variant (``VARIANTS``): with the project's recommended controller and sensor noise
+   (``study-harv.toml``, the headline), as the paper sets them (its gains on the HARV's actuator
    rates, ``study.toml``), with ideal actuators, and with gains the actuators can follow.
 3. Each run gets its figures (the paper's figs. 2-16); each variant a side-by-side figure of its
    cases; ``summary.csv`` / ``summary.md`` have one row per case and variant, and the paper's
@@ -42,6 +43,8 @@ from trajectory.reference import read_reference, write_reference
 STUDY_SPEC = "study.toml"
 # (variant, batch spec in the study folder, what it is)
 VARIANTS = (
+    ("harv", "study-harv.toml", "the recommended controller on the HARV's actuators, with sensor noise: gains "
+     "10 / 5 1/s, desired rates bounded by the effectors' authority, the reference's rates fed forward"),
     ("paper", STUDY_SPEC, "the paper's gains on the HARV's actuator rates"),
     ("ideal-actuators", "study-ideal-actuators.toml", "the paper's gains, actuators without rate limits or lag"),
     ("tuned-gains", "study-tuned-gains.toml", "gains 10 / 3 1/s with rate clips, HARV actuators"),

@@ -53,10 +53,15 @@ def test_the_same_case_gives_identical_bytes_twice_and_on_both_executors(tmp_pat
 
 
 # What each shipped case does, as the study at this commit finds it (README, results): the paper's gains
-# limit-cycle on the HARV's rate limits (two cases depart), ideal actuators and tuned gains complete.
+# limit-cycle on the HARV's rate limits (two cases depart); the recommended controller, ideal actuators
+# and tuned gains complete.
 EXPECTED_STATUS = {"paper/paper-unconstrained": "departed", "paper/paper-roll-vectoring": "departed"}
 # Claims whose verdict is part of the study's finding: (variant, the claim's opening words, verdict)
 EXPECTED_CLAIMS = [
+    ("harv", "Unconstrained aileron", "HOLDS"),
+    ("harv", "Roll vectoring with WLS", "HOLDS"),
+    ("harv", "Minimum-time Herbst", "HOLDS"),
+    ("harv", "min-time ends where its reference ends", "HOLDS"),
     ("paper", "Unconstrained aileron", "DOES NOT HOLD"),
     ("ideal-actuators", "Unconstrained aileron", "HOLDS"),
     ("ideal-actuators", "Roll vectoring with WLS", "HOLDS"),
