@@ -181,6 +181,8 @@ def reference_lines(optimise_dir: Path) -> list[str]:
     """One line per reference table: what the controller was asked to fly."""
     lines = []
     for table in sorted(optimise_dir.glob("*.csv")):
+        if table.name.endswith(".margins.csv"):         # a table's per-row moment margins
+            continue
         meta = json.loads(table.with_suffix(".json").read_text())
         ref = pd.read_csv(table)
         chi = np.degrees(np.unwrap(np.radians(ref["chi_deg"].to_numpy())))

@@ -3,7 +3,10 @@
 ``herbst`` writes FILE.csv (``trajectory.reference.COLUMNS``) and FILE.json; bad input exits 2
 with one line, a solver failure exits 1 with the solver's status and writes nothing.
 ``--[no-]vector-force`` and ``--[no-]trim-forces`` choose the point-mass formulation
-(``HerbstConfig.vector_force``, ``stabilator_trim_forces``; defaults per problem).
+(``HerbstConfig.vector_force``, ``stabilator_trim_forces``; defaults per problem);
+``--moment-feasibility`` the moment-feasible one (``trajectory.feasibility``). Every table gets
+its moment margins: FILE.margins.csv per row, the summary in FILE.json (``moment_margins``);
+``annotate FILE.csv ...`` adds them to tables written before.
 """
 
 from __future__ import annotations
@@ -19,6 +22,7 @@ from aircraft.errors import InputError
 from aircraft.model import load_airframe
 from trajectory import bryson
 from trajectory import collocation as col
+from trajectory.feasibility import annotate_reference
 from trajectory.herbst_problems import PROBLEMS, HerbstConfig
 from trajectory.herbst_solve import SolverFailure, solve_collocation
 from trajectory.reference import write_reference
@@ -55,12 +59,28 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     herbst.add_argument("--trim-forces", action=argparse.BooleanOptionalAction, default=None,
                         help="lift and drag of the trimming stabilator in the point-mass forces; "
                              "needs the trim constraint (default: paper off, min-time on)")
+    herbst.add_argument("--moment-feasibility", action=argparse.BooleanOptionalAction,
+                        default=None,
+                        help="moment-feasible reference: pitch trimmable by the stabilator with "
+                             "margin, roll and yaw moments of the mu profile attainable, thrust "
+                             "along body x, trim forces (default off: the paper's formulation)")
+    herbst.add_argument("--moment-margin", type=float, default=None,
+                        help="margin of --moment-feasibility: stabilator-range share kept to "
+                             "either limit, 1 - largest needed/available roll-yaw (default 0.1)")
+    herbst.add_argument("--stage1-target", type=float, nargs=2, default=None,
+                        metavar=("V_MPS", "GAMMA_DEG"), help="paper stage-1 target (30 60)")
     herbst.add_argument("--max-iter", type=int, default=3000,
                         help="iteration limit: IPOPT's, or per stage for steepest descent")
     herbst.add_argument("--sd-intervals", type=int, default=100,
                         help="steepest descent: RK4 intervals per stage (default 100)")
     herbst.add_argument("--dt-s", type=float, default=0.05, help="output time step, s")
     herbst.set_defaults(func=_herbst)
+
+    annotate = sub.add_parser("annotate", help="moment margins of written reference tables",
+                              description="Write FILE.margins.csv and the sidecar's "
+                                          "moment_margins for each reference FILE.csv.")
+    annotate.add_argument("tables", nargs="+", help="reference tables (FILE.csv)")
+    annotate.set_defaults(func=_annotate)
 
     bryson = sub.add_parser("bryson", help="Bryson's minimum-time-to-climb (collocation check)")
     bryson.add_argument("--intervals", type=int, default=40, help="collocation intervals")
@@ -73,7 +93,11 @@ def _config(args: argparse.Namespace) -> HerbstConfig:
     for key, value in (("final_speed_mps", args.final_speed_mps),
                        ("min_end_speed_mps", args.min_end_speed_mps),
                        ("n_intervals", args.intervals), ("vector_force", args.vector_force),
-                       ("stabilator_trim_forces", args.trim_forces)):
+                       ("stabilator_trim_forces", args.trim_forces),
+                       ("moment_feasibility", args.moment_feasibility),
+                       ("moment_margin", args.moment_margin),
+                       ("stage1_target", tuple(args.stage1_target) if args.stage1_target
+                        else None)):
         if value is not None:
             overrides[key] = value
     if args.trim_constraint is not None:
@@ -119,10 +143,31 @@ def _herbst(args: argparse.Namespace) -> int:
         print(f"harv: {err}", file=sys.stderr)
         return 1
     write_reference(out, table, meta)
+    margins = annotate_reference(out)     # FILE.margins.csv, from the table as written
     cost = meta["cost"]
     print(f"wrote {out} ({len(table)} rows) and {out.with_suffix('.json').name}: "
           f"{meta['solver']['status']}, final time {cost['final_time_s']:.3f} s, "
           f"wall {meta['wall_time_s']['total']:.2f} s")
+    print(_margin_line(margins))
+    return 0
+
+
+def _margin_line(entry: dict) -> str:
+    s = entry["summary"]
+    return (f"moment margins (per row: FILE.margins.csv): pitch (stabilator) worst "
+            f"{s['pitch_stab']['worst']:+.3f} of the range, infeasible "
+            f"{100 * s['pitch_stab']['infeasible_fraction']:.1f} % of the time; lateral "
+            f"needed/available worst {s['lateral']['worst']:.2f}, infeasible "
+            f"{100 * s['lateral']['infeasible_fraction']:.1f} %")
+
+
+def _annotate(args: argparse.Namespace) -> int:
+    for name in args.tables:
+        path = Path(name)
+        if path.suffix != ".csv":
+            raise InputError(f"{path}: expected a reference table FILE.csv")
+        entry = annotate_reference(path)
+        print(f"{path}: " + _margin_line(entry))
     return 0
 
 

@@ -2,9 +2,10 @@
 
 A ``Problem`` is a chain of ``Phase``s. Each phase has its own states, controls, autonomous dynamics
 ``xdot = f(x, u)`` (physical units, CasADi symbols in and out), a free duration within bounds, simple
-bounds on states and controls, optional path constraints ``lb <= g(x, u) <= ub`` and an optional
-running cost. Each interval of a phase carries states and controls at both ends and at its midpoint;
-the Hermite-Simpson defects are
+bounds on states and controls, optional path constraints ``lb <= g(x, u) <= ub`` (and
+``lb <= g(x, u, x', x'') <= ub`` on the state interpolant's derivatives, ``rate_path``) and an
+optional running cost. Each interval of a phase carries states and controls at both ends and at
+its midpoint; the Hermite-Simpson defects are
 
     x_m = (x_k + x_k+1)/2 + h/8 (f_k - f_k+1),      x_k+1 = x_k + h/6 (f_k + 4 f_m + f_k+1).
 
@@ -64,6 +65,12 @@ class Phase:
     path_ub: Sequence[float] = ()
     path_scale: Sequence[float] | None = None
     running_cost: Callable[[ca.MX, ca.MX], ca.MX] | None = None   # integrated over the phase
+    # lb <= g(x, u, x', x'') <= ub with x', x'' the slope and curvature of the cubic Hermite
+    # state interpolant: at both ends and the midpoint of every interval (one-sided at the
+    # nodes, where x'' jumps); SX symbols
+    rate_path: Callable[[ca.SX, ca.SX, ca.SX, ca.SX], ca.SX] | None = None
+    rate_path_lb: Sequence[float] = ()
+    rate_path_ub: Sequence[float] = ()
 
     @property
     def nx(self) -> int:
@@ -223,6 +230,20 @@ def solve(problem: Problem) -> Solution:
             g.append(ca.vec(gp))
             lbg.append(np.tile(np.asarray(phase.path_lb, dtype=float) / gs, m))
             ubg.append(np.tile(np.asarray(phase.path_ub, dtype=float) / gs, m))
+        if phase.rate_path is not None:
+            # SX (spline look-ups as call nodes): its Hessian is far cheaper than the MX graph's
+            xp, dp, ddp = (ca.SX.sym(k, phase.nx) for k in ("x", "xd", "xdd"))
+            up = ca.SX.sym("u", phase.nu)
+            rate_path = ca.Function("rate_path", [xp, up, dp, ddp], [phase.rate_path(xp, up, dp, ddp)])
+            uk, um, uk1 = u[:, 0:-1:2], u[:, 1::2], u[:, 2::2]
+            chord = (xk1 - xk) / h
+            slopes = ca.horzcat(fk, 1.5 * chord - 0.25 * (fk + fk1), fk1)
+            curv = ca.horzcat((6 * chord - 4 * fk - 2 * fk1) / h, (fk1 - fk) / h,
+                              (-6 * chord + 2 * fk + 4 * fk1) / h)
+            gr = rate_path.map(3 * n)(ca.horzcat(xk, xm, xk1), ca.horzcat(uk, um, uk1), slopes, curv)
+            g.append(ca.vec(gr))
+            lbg.append(np.tile(np.asarray(phase.rate_path_lb, dtype=float), 3 * n))
+            ubg.append(np.tile(np.asarray(phase.rate_path_ub, dtype=float), 3 * n))
         running = ca.MX(0.0)
         if phase.running_cost is not None:
             xp, up = ca.MX.sym("x", phase.nx), ca.MX.sym("u", phase.nu)

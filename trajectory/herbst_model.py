@@ -235,11 +235,15 @@ class PointMassModel:
         """Pitching moment about the CG (N m, nose up +) at symmetric stabilator ``stab_rad``."""
         return self._moment(x, self._flow(x), stab_rad)
 
-    def trim_margins(self, x: Expr) -> Expr:
+    def trim_margins(self, x: Expr, margin: float = 0.0) -> Expr:
         """(M(stab_min), -M(stab_max)) / (m g c): both >= 0 iff a stabilator within its limits
-        balances the pitching moment at the trajectory's alpha, speed and pitch vector."""
+        balances the pitching moment at the trajectory's alpha, speed and pitch vector. With
+        ``margin`` (a fraction of the stabilator's range) the limits move inwards by that share:
+        both >= 0 iff the trimming stabilator keeps ``margin`` of the range to either limit
+        (the moment is affine in the stabilator, so this is exact)."""
         ref = self.mass_kg * G0_MPS2 * self.chord_m
         lo, hi = self.stab_limits_rad
+        lo, hi = lo + margin * (hi - lo), hi - margin * (hi - lo)
         flow = self._flow(x)
         return ca.vertcat(self._moment(x, flow, lo) / ref, -self._moment(x, flow, hi) / ref)
 

@@ -28,6 +28,16 @@ stabilator_trim_forces true): flown in JSBSim with ideal actuators it reverses t
 paper problem keeps the paper's: with the stage-1 target (30 m/s at gamma 60 deg) the trimmed
 formulation leaves the stabilator no authority.
 
+``moment_feasibility`` (either problem; default off, so that ``paper`` stays the paper's): the
+flyable formulation (vector_force false, stabilator_trim_forces true, trim constraint) with the
+pitch trim kept ``moment_margin`` of the stabilator range from either limit, and the roll and yaw
+moments that the alpha, mu, gamma, chi profile needs (body rates and their rates from the
+collocation's state interpolant) attainable by the lateral effectors with needed / available at
+most 1 - ``lateral_margin`` (default: ``moment_margin``); see ``trajectory.feasibility``. The
+paper's stage targets stay: the solution meets the stage-1 target (30 m/s at gamma 60 deg)
+pushing to alpha -10 deg after overshooting to gamma 78 deg, since at 30 m/s the stabilator trims
+alpha >= 0 only with less than 7 % of its range left.
+
 Both: vector angle limits (eq. 3) and rates (eq. 4) from the aircraft's limit set, -2 <= n_z <= 4.3
 (eq. 5), |alpha'| and |mu'| bounded (defaults 30 deg/s: the DI outer loop must follow them), the
 flight starts in level equilibrium (gamma' = 0, mu = 0, vectors neutral), h >= h0 (h0 is the ground
@@ -79,12 +89,18 @@ class HerbstConfig:
     stabilator_trim_forces: bool = False                      # min-time default: True
     rate_weight: float = 1.0
     max_iterations: int = 3000                                # IPOPT iteration limit
+    moment_feasibility: bool = False                          # trajectory.feasibility constraints
+    moment_margin: float = 0.1                                # their margin (fraction)
+    lateral_margin: float | None = None                       # roll/yaw's (None: moment_margin)
 
     @classmethod
     def for_problem(cls, problem: str, **overrides: Any) -> HerbstConfig:
         if problem not in PROBLEMS:
             raise InputError(f"problem {problem!r}: unknown, expected one of {', '.join(PROBLEMS)}")
         base = cls(problem=problem)
+        if overrides.get("moment_feasibility"):
+            base = replace(base, vector_force=False, stabilator_trim_forces=True,
+                           trim_constraint=True)
         if problem == "min-time":
             base = replace(base, alpha_bounds_deg=(-14.0, 70.0), n_intervals=40, rate_weight=0.01,
                            vector_force=False, stabilator_trim_forces=True)
@@ -126,6 +142,14 @@ class HerbstConfig:
         for key in ("vector_force", "stabilator_trim_forces"):
             if not isinstance(getattr(self, key), bool):
                 bad(key, f"= {getattr(self, key)!r}: expected true or false")
+        if not isinstance(self.moment_feasibility, bool):
+            bad("moment_feasibility", f"= {self.moment_feasibility!r}: expected true or false")
+        if self.moment_feasibility:
+            from trajectory.feasibility import check_config
+            check_config(source, self.vector_force, self.stabilator_trim_forces, self.moment_margin,
+                         lateral_margin(self))
+            if not self.use_trim_constraint:
+                bad("moment_feasibility", "needs the pitch-trim constraint (trim_constraint)")
         if self.stabilator_trim_forces and not self.use_trim_constraint:
             bad("stabilator_trim_forces", "needs the pitch-trim constraint (trim_constraint), "
                 "which keeps the trimming stabilator within its limits")
@@ -165,10 +189,35 @@ def _bounds(cfg: HerbstConfig, model: PointMassModel, limits) -> dict:
                 control_ub=rate_max, path_lb=path_lb, path_ub=path_ub)
 
 
+def pitch_margin(cfg: HerbstConfig) -> float:
+    """The stabilator-range share the pitch-trim constraint keeps to either limit."""
+    return cfg.moment_margin if cfg.moment_feasibility else 0.0
+
+
+def lateral_margin(cfg: HerbstConfig) -> float:
+    """1 - the largest needed/available roll-yaw ratio the constraint allows."""
+    return cfg.moment_margin if cfg.lateral_margin is None else cfg.lateral_margin
+
+
 def _path(cfg: HerbstConfig, model: PointMassModel):
     if cfg.use_trim_constraint:
-        return lambda x, u: ca.vertcat(model.load_factor(x), model.trim_margins(x))
+        margin = pitch_margin(cfg)
+        return lambda x, u: ca.vertcat(model.load_factor(x), model.trim_margins(x, margin))
     return lambda x, u: model.load_factor(x)
+
+
+def _rate_path(cfg: HerbstConfig, model: PointMassModel, lateral):
+    """The roll/yaw constraint (``feasibility.LateralModel.constraints``), or None."""
+    if not cfg.moment_feasibility:
+        return None, (), ()
+    if lateral is None:
+        raise ValueError("moment_feasibility needs the lateral model (feasibility.LateralModel)")
+
+    def g(x, u, x_dot, x_ddot):
+        return lateral.constraints(model, x, x_dot, x_ddot, model.trim_stab_rad(x),
+                                   lateral_margin(cfg))
+
+    return g, [-np.inf] * 10, [0.0] * 10
 
 
 def initial_state(cfg: HerbstConfig, model: PointMassModel) -> np.ndarray:
@@ -256,8 +305,9 @@ def guess_stages(cfg: HerbstConfig, x0: np.ndarray) -> list[_GuessStage]:
 STATE_SCALE = [100.0, 1.0, 1.0, 1000.0, 1000.0, 1000.0, 1.0, 1.0, 0.3, 0.3]
 
 
-def build(cfg: HerbstConfig, model: PointMassModel, limits: Limits) -> col.Problem:
-    """The collocation problem of ``cfg`` (``limits``: the aircraft's ``Limits`` set)."""
+def build(cfg: HerbstConfig, model: PointMassModel, limits: Limits, lateral=None) -> col.Problem:
+    """The collocation problem of ``cfg`` (``limits``: the aircraft's ``Limits`` set; ``lateral``:
+    the ``feasibility.LateralModel`` that ``moment_feasibility`` needs)."""
     cfg.validate()
     if model.stabilator_trim_forces != cfg.stabilator_trim_forces:
         raise ValueError("model and config disagree on stabilator_trim_forces (use cfg.model)")
@@ -265,6 +315,7 @@ def build(cfg: HerbstConfig, model: PointMassModel, limits: Limits) -> col.Probl
     x0 = initial_state(cfg, model)
     control_scale = rate_limits(cfg, limits)
     path = _path(cfg, model)
+    rate_path, rate_lb, rate_ub = _rate_path(cfg, model, lateral)
 
     def rate_cost(x, u):
         return cfg.rate_weight * ca.sumsqr(u / ca.DM(control_scale))
@@ -278,6 +329,7 @@ def build(cfg: HerbstConfig, model: PointMassModel, limits: Limits) -> col.Probl
                         state_lb=b["state_lb"], state_ub=b["state_ub"],
                         control_lb=b["control_lb"], control_ub=b["control_ub"],
                         path=path, path_lb=b["path_lb"], path_ub=b["path_ub"],
+                        rate_path=rate_path, rate_path_lb=rate_lb, rate_path_ub=rate_ub,
                         running_cost=rate_cost)
               for name, guess in zip(names, guesses)]
 

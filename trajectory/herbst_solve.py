@@ -19,6 +19,7 @@ import pandas as pd
 from aircraft.units import RAD_PER_DEG
 from trajectory import collocation as col
 from trajectory import herbst_problems as hp
+from trajectory.feasibility import LateralModel, annotation
 from trajectory.herbst_model import CONTROLS, IX, STATES, PointMassModel
 from trajectory.reference import COLUMNS
 
@@ -160,7 +161,9 @@ def solve_collocation(cfg: hp.HerbstConfig, af: Airframe,
     start = time.perf_counter()
     model = cfg.model(af)
     limits = af.limit_sets[cfg.limit_set]
-    problem = hp.build(cfg, model, limits)
+    lateral = (LateralModel(af, cfg.limit_set, nozzles_free=not cfg.vector_force)
+               if cfg.moment_feasibility else None)
+    problem = hp.build(cfg, model, limits, lateral)
     sol = col.solve(problem)
     if not sol.success:
         raise SolverFailure(sol.status, f"after {sol.iterations} iterations")
@@ -170,6 +173,8 @@ def solve_collocation(cfg: hp.HerbstConfig, af: Airframe,
         resim.append(np.max(np.abs(x_sim - phase.x), axis=0))
     traj = clip_to_bounds(sample_collocation(sol, dt_s), problem.phases[0])
     wall = time.perf_counter() - start
+    table = make_table(model, traj)
+    _, margin_entry = annotation(table, cfg.__dict__, af)     # the CLI writes the per-row table
     ends_x = [p.x[-1] for p in sol.phases]
     ends_u = [p.u[-1] for p in sol.phases]
     meta = {
@@ -190,5 +195,6 @@ def solve_collocation(cfg: hp.HerbstConfig, af: Airframe,
         "model_fit_error": model.fit_error,
         "model_files": model.files,
         "dt_s": dt_s,
+        "moment_margins": margin_entry,
     }
-    return make_table(model, traj), meta, sol
+    return table, meta, sol

@@ -1,0 +1,167 @@
+"""Moment feasibility: the margins of a reference recomputed from its output table (numpy, linear
+tables, finite differences) against the collocation's constraints (CasADi, splines), constraints
+where they bind, and the shipped paper references (original and moment-feasible)."""
+
+import json
+from pathlib import Path
+
+import casadi as ca
+import numpy as np
+import pandas as pd
+import pytest
+
+from aircraft.errors import InputError
+from aircraft.model import load_airframe
+from harness.cli import main
+from trajectory import feasibility as fz
+from trajectory import herbst_problems as hp
+from trajectory.herbst_solve import solve_collocation
+
+SHIPPED = Path(__file__).resolve().parents[1] / "runs" / "optimise"
+TOL = fz.TOLERANCE
+
+
+@pytest.fixture(scope="module")
+def airframe():
+    return load_airframe()
+
+
+def _solve(airframe, **overrides):
+    # min-time, moment-feasible, coarse mesh (12 intervals: 5-15 s each)
+    cfg = hp.HerbstConfig.for_problem("min-time", moment_feasibility=True, n_intervals=12,
+                                      **overrides)
+    table, meta, sol = solve_collocation(cfg, airframe)
+    margins = fz.moment_margins(table, airframe, cfg.limit_set, nozzles_free=True)
+    return cfg, table, meta, sol, margins
+
+
+@pytest.fixture(scope="module")
+def pitch_bound(airframe):
+    """Pitch margin 0.35 of the stabilator range: the end state binds it (0.31 without)."""
+    return _solve(airframe, moment_margin=0.35)
+
+
+@pytest.fixture(scope="module")
+def lateral_bound(airframe):
+    """Roll-yaw needed/available at most 0.25: binds (0.42 at the default margin)."""
+    return _solve(airframe, lateral_margin=0.75)
+
+
+def _node_values(cfg, sol, airframe):
+    """The solver's own constraint functions at the interval midpoints: times, pitch margin
+    fraction, lateral ratio (slopes and curvatures from the cubic state interpolant)."""
+    model = cfg.model(airframe)
+    lat = fz.LateralModel(airframe, cfg.limit_set, nozzles_free=True)
+    x, xd, xdd = (ca.SX.sym(k, 10) for k in ("x", "xd", "xdd"))
+    lo, hi = model.stab_limits_rad
+    stab = model.trim_stab_rad(x)
+    f = ca.Function("f", [x, xd, xdd], [ca.fmin(stab - lo, hi - stab) / (hi - lo),
+                                        lat.ratio(model, x, xd, xdd, stab)])
+    t, pitch, ratio = [], [], []
+    for ph in sol.phases:
+        n, h = ph.phase.n_intervals, ph.duration_s / ph.phase.n_intervals
+        for k in range(n):
+            x0, x1, f0, f1 = ph.x[2 * k], ph.x[2 * k + 2], ph.xdot[2 * k], ph.xdot[2 * k + 2]
+            # the interval's midpoint, where the curvature is continuous (it jumps at nodes)
+            xm = 0.5 * (x0 + x1) + h / 8 * (f0 - f1)
+            slope = 1.5 * (x1 - x0) / h - 0.25 * (f0 + f1)
+            p, r = (float(v) for v in f(xm, slope, (f1 - f0) / h))
+            t.append(ph.t_s[2 * k + 1])
+            pitch.append(p)
+            ratio.append(r)
+    return np.array(t), np.array(pitch), np.array(ratio)
+
+
+def test_margins_from_the_table_agree_with_the_solver_constraints(pitch_bound, airframe):
+    # recomputed from the output table (linear tables, exact ISA, finite differences) against
+    # the solver's functions at the interval midpoints (splines through the same breakpoints,
+    # smooth ISA, the collocation's own derivatives): pitch within 0.012 of the range (0.4 deg,
+    # the Cm spline's fit error; 0.008 seen), the lateral ratio within 0.02 (0.005 seen)
+    cfg, table, _, sol, margins = pitch_bound
+    t, pitch, ratio = _node_values(cfg, sol, airframe)
+    inner = (t > 0.3) & (t < t[-1] - 0.3)   # finite differences are one-sided at the ends
+    tab_pitch = np.interp(t, margins["time_s"], margins["pitch_margin_frac"])
+    tab_ratio = np.interp(t, margins["time_s"], margins["lateral_ratio"])
+    assert np.max(np.abs(tab_pitch - pitch)) < 0.012
+    assert np.max(np.abs(tab_ratio - ratio)[inner]) < 0.02
+    assert ratio.max() > 0.1                 # not a trivially small demand
+
+
+def test_pitch_margin_constraint_binds_and_the_table_sits_on_it(pitch_bound):
+    _, _, meta, _, margins = pitch_bound
+    worst = margins["pitch_margin_frac"].min()
+    assert worst == pytest.approx(0.35, abs=0.01)
+    # the sidecar's summary is the same recomputation
+    assert meta["moment_margins"]["summary"]["pitch_stab"]["worst"] == pytest.approx(worst, abs=1e-3)
+
+
+def test_lateral_constraint_binds_and_the_table_sits_on_it(lateral_bound):
+    _, _, meta, _, margins = lateral_bound
+    assert margins["lateral_ratio"].max() == pytest.approx(0.25, abs=0.02)
+    assert meta["constraint_violations"]["mu_rate_rps"] <= 1e-6
+
+
+def test_feasible_solve_reports_no_infeasibility(pitch_bound, lateral_bound):
+    for _, table, meta, _, margins in (pitch_bound, lateral_bound):
+        s = fz.summary(margins, nozzles_free=True)
+        for axis in ("pitch_stab", "lateral", "roll", "yaw"):
+            assert s[axis]["infeasible_fraction"] == 0.0, axis
+        assert table[["tv_pitch_deg", "tv_yaw_deg"]].abs().to_numpy().max() < 1e-9
+        assert meta["config"]["moment_feasibility"] is True
+
+
+def test_paper_original_is_untrimmable_for_most_of_its_length(airframe):
+    # the shipped paper reference, re-annotated from its table: the notes' 92 %
+    table = pd.read_csv(SHIPPED / "paper-collocation.csv")
+    margins = fz.moment_margins(table, airframe, "paper", nozzles_free=False)
+    s = fz.summary(margins, nozzles_free=False)
+    assert 0.85 < s["pitch_stab"]["infeasible_fraction"] < 0.97
+    assert s["lateral"]["infeasible_fraction"] > 0.5      # the yaw vector used as a force
+
+
+def test_paper_feasible_reference_reports_no_infeasibility(airframe):
+    # the shipped moment-feasible paper reference, recomputed from its table (its solve takes
+    # minutes: not repeated here), keeps the paper's stage targets
+    table = pd.read_csv(SHIPPED / "paper-feasible-collocation.csv")
+    meta = json.loads((SHIPPED / "paper-feasible-collocation.json").read_text())
+    assert meta["config"]["moment_feasibility"] is True
+    margins = fz.moment_margins(table, airframe, "paper", nozzles_free=True)
+    s = fz.summary(margins, nozzles_free=True)
+    for axis in ("pitch_stab", "lateral"):
+        assert s[axis]["infeasible_fraction"] == 0.0, axis
+    assert s["pitch_stab"]["worst"] > meta["config"]["moment_margin"] - 0.015
+    ends = meta["stage_end_states"]
+    assert ends[0]["v_mps"] == pytest.approx(30.0) and ends[1]["v_mps"] == pytest.approx(32.0)
+    assert np.degrees(ends[0]["gamma_rad"]) == pytest.approx(60.0, abs=0.01)
+
+
+def test_gauge_is_the_scaling_to_the_zonotope_boundary():
+    # effectors (1, 0) in [-1, 2] and (1, 1) in [-1, 1]: n = 0 needs e2 = 0, so along (1, 0)
+    # the attainable set ends at (2, 0): the demand (1, 0) is half of it
+    cols, boxes = [(1.0, 0.0), (1.0, 1.0)], [(-1.0, 2.0), (-1.0, 1.0)]
+    terms = fz._gauge_terms((1.0, 0.0), cols, boxes, abs)
+    assert max(p / h for p, h in terms) == pytest.approx(0.5)
+    terms = fz._gauge_terms((3.0, 1.0), cols, boxes, abs)       # a corner: e1 = 2, e2 = 1
+    assert max(p / h for p, h in terms) == pytest.approx(1.0)
+
+
+def test_moment_feasibility_needs_the_flyable_formulation():
+    with pytest.raises(InputError, match="vector_force"):
+        hp.HerbstConfig.for_problem("paper", moment_feasibility=True, vector_force=True).validate()
+    with pytest.raises(InputError, match="moment_margin"):
+        hp.HerbstConfig.for_problem("paper", moment_feasibility=True, moment_margin=0.6).validate()
+    assert hp.HerbstConfig.for_problem("paper").moment_feasibility is False
+
+
+def test_cli_annotate_writes_margins_next_to_the_table(tmp_path):
+    for suffix in (".csv", ".json"):
+        (tmp_path / f"min-time{suffix}").write_bytes(
+            (SHIPPED / f"min-time-collocation{suffix}").read_bytes())
+    assert main(["optimise", "annotate", str(tmp_path / "min-time.csv")]) == 0
+    margins = pd.read_csv(tmp_path / "min-time.margins.csv")
+    meta = json.loads((tmp_path / "min-time.json").read_text())
+    assert list(margins.columns) == list(fz.MARGIN_COLUMNS)
+    assert len(margins) == len(pd.read_csv(tmp_path / "min-time.csv"))
+    assert meta["moment_margins"]["nozzles_free_for_moment"] is True
+    assert meta["solver"]["status"] == "Solve_Succeeded"          # the rest kept
+    assert meta["moment_margins"]["summary"]["pitch_stab"]["infeasible_fraction"] == 0.0
