@@ -43,8 +43,7 @@ from trajectory.reference import read_reference, write_reference
 STUDY_SPEC = "study.toml"
 # (variant, batch spec in the study folder, what it is)
 VARIANTS = (
-    ("harv", "study-harv.toml", "the recommended controller on the HARV's actuators, with sensor noise: gains "
-     "10 / 5 1/s, desired rates bounded by the effectors' authority, the reference's rates fed forward"),
+    ("harv", "study-harv.toml", "the recommended controller, HARV actuators, sensor noise"),
     ("paper", STUDY_SPEC, "the paper's gains on the HARV's actuator rates"),
     ("ideal-actuators", "study-ideal-actuators.toml", "the paper's gains, actuators without rate limits or lag"),
     ("tuned-gains", "study-tuned-gains.toml", "gains 10 / 3 1/s with rate clips, HARV actuators"),
