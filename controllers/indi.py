@@ -33,8 +33,7 @@ import numpy as np
 from aircraft.errors import InputError
 from aircraft.model import Airframe
 from controllers.allocation import allocate
-from controllers.inversion import (AllocationLimits, InversionParams, OuterLoop, onboard_model, positive,
-                                   reference_channels)
+from controllers.inversion import InversionController, InversionParams, positive, reference_channels
 from controllers.onboard import evaluate, positions
 from controllers.registry import ControllerContext, ControllerType
 from controllers.types import EffectorCommands, FlightState
@@ -131,7 +130,7 @@ _EXTRA_KEYS = ("p_cmd_dps", "q_cmd_dps", "r_cmd_dps", "pdot_des_dps2", "qdot_des
                "dl_ach_nm", "dm_ach_nm", "dn_ach_nm")
 
 
-class INDIController:
+class INDIController(InversionController):
     """Incremental nonlinear dynamic inversion (``controllers.types.Controller``).
 
     Holds what persists between steps: the filter (``filter``: one ``LowPass2`` over the three
@@ -150,18 +149,11 @@ class INDIController:
                  aero_scale: Mapping[str, float] | None = None):
         """``dt_s`` is the controller period (the filter's sample time); ``aero_scale``
         ({coefficient: factor}) multiplies the on-board model's coefficients (its errors)."""
-        self.params = params
-        self.model = onboard_model(airframe, params.model_aero, aero_scale)
-        self.effectors = airframe.effectors
-        self.allocation_limits = AllocationLimits(
-            self.effectors, airframe.limit_sets[params.resolved_limit_set], params.allocator, params.roll_vectoring,
-            params.limits_equivalent_aileron)
+        super().__init__(params, airframe, aero_scale)
         self.filter = LowPass2(params.filter_hz, dt_s, 3 + len(self.effectors.effectors))
         self.filtered: list[float] | None = None
         self._inertia = self.model.inertia_kgm2
-        self.outer = OuterLoop(params, self.allocation_limits)
-        self._inner_gains = np.array((params.k_p, params.k_q, params.k_r))
-        self._previous: tuple[float, np.ndarray, list[float]] | None = None   # time, active set, command
+        self._inner_gains = np.array(self._inner_gains)
 
     @staticmethod
     def measured(state: FlightState) -> tuple[float, ...]:
@@ -169,8 +161,7 @@ class INDIController:
         return (state.pdot_rps2, state.qdot_rps2, state.rdot_rps2, *state.effectors_rad)
 
     def reset(self, initial_state: FlightState) -> None:
-        self._previous = None
-        self.outer.reset()
+        super().reset(initial_state)
         self.filter.reset(self.measured(initial_state))
         self.filtered = None
 

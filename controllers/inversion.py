@@ -23,6 +23,8 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, fields, replace
 from pathlib import Path
 
+import numpy as np
+
 from aircraft.effectors import EffectorTable
 from aircraft.errors import InputError, did_you_mean
 from aircraft.model import LIMIT_SETS, Airframe, Limits, read_aero
@@ -351,3 +353,25 @@ class OuterLoop:
             out.append(f + min(max(w - f, -down), up))
         self._fed = (t_s, tuple(out))
         return self._fed[1]
+
+
+class InversionController:
+    """What the DI and INDI controllers hold alike: their parameters, the on-board model (with
+    ``model_aero`` and the drawn errors), the effector table, the allocation's limits, the outer
+    loop and the previous allocation (time, WLS working set, command) that warm-starts the next."""
+
+    def __init__(self, params: InversionParams, airframe: Airframe, aero_scale: Mapping[str, float] | None = None):
+        self.params = params
+        self.model = onboard_model(airframe, params.model_aero, aero_scale)
+        self.effectors = airframe.effectors
+        self.allocation_limits = AllocationLimits(
+            self.effectors, airframe.limit_sets[params.resolved_limit_set], params.allocator, params.roll_vectoring,
+            params.limits_equivalent_aileron)
+        self.limits = self.allocation_limits.limits
+        self.outer = OuterLoop(params, self.allocation_limits)
+        self._inner_gains = (params.k_p, params.k_q, params.k_r)
+        self._previous: tuple[float, np.ndarray, list[float]] | None = None   # time, active set, command
+
+    def reset(self, initial_state: FlightState) -> None:
+        self._previous = None
+        self.outer.reset()

@@ -15,13 +15,12 @@ import math
 from collections.abc import Mapping
 from dataclasses import dataclass
 
-import numpy as np
 
 from aircraft.model import Airframe
 from controllers import inner
 from controllers.allocation import allocate
-from controllers.inversion import (AILERON_LIMITS, AILERON_MODES, AllocationLimits, InversionParams, OuterLoop,
-                                   onboard_model, reference_channels)
+from controllers.inversion import (AILERON_LIMITS, AILERON_MODES, InversionController, InversionParams,
+                                   reference_channels)
 from controllers.onboard import evaluate, positions
 from controllers.registry import ControllerContext, ControllerType
 from controllers.types import EffectorCommands, FlightState
@@ -58,7 +57,7 @@ _EXTRA_KEYS = ("p_cmd_dps", "q_cmd_dps", "r_cmd_dps", "l_req_nm", "m_req_nm", "n
                "l_ach_nm", "m_ach_nm", "n_ach_nm", "alpha_ref_deg", "beta_ref_deg", "mu_ref_deg")
 
 
-class NDIController:
+class NDIController(InversionController):
     """Two-time-scale dynamic inversion (``controllers.types.Controller``).
 
     Holds only what must persist between steps: the WLS active set (warm start), the previous
@@ -77,20 +76,7 @@ class NDIController:
     def __init__(self, params: NDIParams, airframe: Airframe, aero_scale: Mapping[str, float] | None = None):
         """``aero_scale`` ({coefficient: factor}) multiplies the on-board model's coefficients:
         its errors, in an uncertainty study; the plant is not changed."""
-        self.params = params
-        self.model = onboard_model(airframe, params.model_aero, aero_scale)
-        self.effectors = airframe.effectors
-        self.allocation_limits = AllocationLimits(
-            self.effectors, airframe.limit_sets[params.resolved_limit_set], params.allocator, params.roll_vectoring,
-            params.limits_equivalent_aileron)
-        self.limits = self.allocation_limits.limits
-        self.outer = OuterLoop(params, self.allocation_limits)
-        self._inner_gains = (params.k_p, params.k_q, params.k_r)
-        self._previous: tuple[float, np.ndarray, list[float]] | None = None   # time, active set, command
-
-    def reset(self, initial_state: FlightState) -> None:
-        self._previous = None
-        self.outer.reset()
+        super().__init__(params, airframe, aero_scale)
 
     def step(self, t_s: float, state: FlightState, reference: Mapping[str, float]) -> EffectorCommands:
         u_now = positions(state)

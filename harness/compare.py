@@ -130,13 +130,18 @@ def _status_text(status: tuple[str, str]) -> str:
     return f"{status[0]} ({status[1]})" if status[1] else status[0]
 
 
+def _read_csv(path: Path, what: str) -> pd.DataFrame:
+    """``path`` read as CSV; InputError naming it as not ``what`` when it cannot be."""
+    try:
+        return pd.read_csv(path)
+    except (pd.errors.ParserError, pd.errors.EmptyDataError, UnicodeDecodeError) as err:
+        raise InputError(f"{path}: not {what} ({str(err).splitlines()[0]})") from None
+
+
 def _read_log(path: Path) -> pd.DataFrame:
     if not path.is_file():
         raise InputError(f"{path}: log not found")
-    try:
-        log = pd.read_csv(path)
-    except (pd.errors.ParserError, pd.errors.EmptyDataError, UnicodeDecodeError) as err:
-        raise InputError(f"{path}: not a CSV log ({str(err).splitlines()[0]})") from None
+    log = _read_csv(path, "a CSV log")
     if "time_s" not in log.columns:
         raise InputError(f"{path}: no time_s column")
     t = log["time_s"].to_numpy(dtype=float)
@@ -228,10 +233,7 @@ def _read_bounds(golden_dir: Path, t_gold: np.ndarray, channels: list[str]) -> d
     path = golden_dir / BOUNDS
     if not path.is_file():
         raise InputError(f"{path}: not found (the golden's interpolation bounds; regenerate the golden)")
-    try:
-        table = pd.read_csv(path)
-    except (pd.errors.ParserError, pd.errors.EmptyDataError, UnicodeDecodeError) as err:
-        raise InputError(f"{path}: not a CSV file ({str(err).splitlines()[0]})") from None
+    table = _read_csv(path, "a CSV file")
     missing = [c for c in ("t_from_s", "t_to_s", *channels) if c not in table.columns]
     if missing:
         raise InputError(f"{path}: missing columns {', '.join(missing)}")
