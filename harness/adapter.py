@@ -334,14 +334,14 @@ class JSBSimAdapter:
         mass_kg = c.mass_slug * SLUG_KG
         nz = kin.load_factor_nz(c.fz_aero_lbf * LBF_N, c.fz_prop_lbf * LBF_N, mass_kg)
         thrust_lbf = sum(thrust_lbf_each)
-        thrust_n = tuple(map(LBF_N.__mul__, thrust_lbf_each))
+        thrust_n = tuple([x * LBF_N for x in thrust_lbf_each])
         scalars = (c.t_s, c.vt_fps * FT_M, alpha, beta, mu, gamma, chi, c.p_rps, c.q_rps, c.r_rps,
                    (c.lat_rad - self._lat0_rad) * self._north_m_per_rad,   # x, y: flat Earth, see kin.local_radii_m
                    (c.lon_rad - self._lon0_rad) * self._east_m_per_rad,
                    c.h_m, phi, theta, psi, c.qbar_psf * PSF_PA, c.mach, mass_kg, c.pdot_rps2, c.qdot_rps2,
                    c.rdot_rps2)
         state = _new_tuple(FlightState, scalars + (thrust_n, positions))    # FlightState(...), without its __new__
-        logged = scalars + positions + (nz, thrust_lbf) + other[end:]
+        logged = (*scalars, *positions, nz, thrust_lbf, *other[end:])
         return _new_tuple(Sample, (state, nz, c.h_agl_ft * FT_M, thrust_lbf, c.wow != 0.0, logged))
 
     def write(self, cmd: EffectorCommands) -> None:
