@@ -5,6 +5,8 @@ from __future__ import annotations
 import argparse
 
 from aircraft import aerobuild
+from aircraft.errors import InputError
+from aircraft.files import check_out_file, check_writable
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -14,13 +16,19 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "build", help="write a JSBSim <aerodynamics> file from a CSV of coefficients versus alpha",
         description=aerobuild.__doc__.split("\n\n")[0])
     build.add_argument("csv", help="coefficient table (alpha_deg + the 33 columns of harv_aero_alpha.csv)")
-    build.add_argument("xml", help="aerodynamics file to write, e.g. aircraft/f18harv/aero/mytables.xml")
+    build.add_argument("xml", help="aerodynamics file to write, e.g. aircraft/f18harv/aero/mytables.xml; "
+                                   "must not exist, unless --force")
+    build.add_argument("--force", action="store_true", help="replace XML if it exists")
     build.add_argument("--kind", choices=("table", "polynomial"), default="table",
                        help="tables as given (default) or least-squares polynomials in alpha")
     build.set_defaults(func=_build)
 
 
 def _build(args: argparse.Namespace) -> int:
+    xml = check_out_file(args.xml, args.force, "the XML file")
+    if not xml.parent.is_dir():
+        raise InputError(f"{xml}: folder {xml.parent} does not exist")
+    check_writable(xml.parent, xml)
     fit = aerobuild.build(args.csv, args.xml, args.kind)
     print(f"wrote {args.xml} ({args.kind})")
     if fit is not None:

@@ -81,10 +81,16 @@ def read_table(path: Path, commands: tuple[str, ...]) -> tuple[tuple[str, ...], 
     """(command columns, rows of (time_s, values...)) from a CSV command table whose columns are
     among ``commands``."""
     try:
-        with open(path, newline="") as fh:
+        with open(path, newline="", encoding="utf-8-sig") as fh:
             lines = list(csv.reader(fh))
     except FileNotFoundError:
         raise InputError(f"{path}: command table not found") from None
+    except IsADirectoryError:
+        raise InputError(f"{path}: a folder, not a command table") from None
+    except UnicodeDecodeError as err:
+        raise InputError(f"{path}: not UTF-8 text ({err.reason} at byte {err.start})") from None
+    except csv.Error as err:
+        raise InputError(f"{path}: not a readable CSV table ({err})") from None
     if not lines or not lines[0] or lines[0][0].strip() != "time_s":
         raise InputError(f"{path}: line 1: expected a header starting with time_s")
     header = tuple(h.strip() for h in lines[0][1:])

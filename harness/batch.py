@@ -13,14 +13,15 @@ holds ``log.csv`` and ``meta.json``; ``DIR/batch.json`` the run list; ``DIR/summ
 per finished run, rewritten as runs finish. Executors: ``local`` (one forked process per run, at
 most ``jobs`` at a time) or ``dask`` (a LocalCluster, or an existing scheduler whose workers share
 this file system). A run that crashes is "failed" with its error; a worker that dies marks its
-run "failed"; Ctrl-C stops, keeping finished runs; ``--resume`` runs what is not finished (runs
-without a meta.json, or "failed"). The LocalCluster's workers run with ``DASK_CONFIG``; an existing
-cluster's workers keep their own configuration (set the same keys there for flat memory).
+run "failed"; Ctrl-C stops, keeping finished runs (exit 130); ``--resume`` runs what is not finished
+(runs without a meta.json, or "failed"). ``--out`` must not exist or be empty; ``--resume`` completes
+the batch begun there, ``--force`` removes the folder first and starts afresh. The LocalCluster's
+workers run with ``DASK_CONFIG``; an existing cluster's workers keep their own configuration (set
+the same keys there for flat memory).
 """
 
 from __future__ import annotations
 
-import contextlib
 import csv
 import io
 import itertools
@@ -28,17 +29,20 @@ import json
 import multiprocessing
 import multiprocessing.connection
 import os
+import shutil
 import signal
 import sys
 import time
 import tomllib
 import traceback
 import uuid
+from collections.abc import Callable
 from pathlib import Path
 from typing import TYPE_CHECKING
 
 from aircraft.errors import InputError, did_you_mean
-from aircraft.files import atomic_write
+from aircraft.files import atomic_write, check_out_dir, remove_partial_dirs
+from aircraft.interrupts import sigint_held
 from harness import runlog
 from harness.metrics import METRIC_NAMES
 from harness.run import check_scenario_properties, run_scenario
@@ -78,14 +82,20 @@ def _flatten(table: dict, where: str, prefix: str = "") -> dict:
     return out
 
 
-def expand_spec(spec_path: Path) -> list[dict]:
-    """The runs of a spec, each {"id", "scenario" (absolute path), "overrides"}, every one validated."""
+def expand_spec(spec_path: Path, extra_overrides: Callable[[Path], dict] | None = None) -> list[dict]:
+    """The runs of a spec, each {"id", "scenario" (absolute path), "overrides"}, every one validated.
+    ``extra_overrides(scenario path)``: overrides added to every run of that scenario (after the
+    spec's own; their paths absolute)."""
     spec_path = Path(spec_path).resolve()
     try:
-        spec = tomllib.loads(spec_path.read_text())
+        spec = tomllib.loads(spec_path.read_text(encoding="utf-8"))
     except FileNotFoundError:
         raise InputError(f"{spec_path}: batch spec not found") from None
-    except tomllib.TOMLDecodeError as err:
+    except IsADirectoryError:
+        raise InputError(f"{spec_path}: a folder, not a batch spec") from None
+    except NotADirectoryError:
+        raise InputError(f"{spec_path}: batch spec not found (a file in its path is not a folder)") from None
+    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as err:
         raise InputError(f"{spec_path}: not valid TOML: {err}") from None
     for key in spec:
         if key not in SPEC_KEYS:
@@ -115,6 +125,8 @@ def expand_spec(spec_path: Path) -> list[dict]:
                 if both:
                     raise InputError(f"{spec_path}: {sorted(both)[0]}: given in [sweep] and in [[overrides]]")
                 overrides = {**dict(zip(sweep, point)), **extra}
+                if extra_overrides is not None:
+                    overrides.update(extra_overrides(path))
                 run_id = f"{len(runs) + 1:04d}-{path.stem}"
                 sc = load_scenario(path, overrides, override_base=spec_path.parent,
                                    override_origin=f"{spec_path.name} run {run_id}")
@@ -131,7 +143,7 @@ def execute(run: dict, out_dir: str) -> dict:
     try:
         sc = load_scenario(run["scenario"], run["overrides"], override_base=Path(run["override_base"]),
                            override_origin=f"run {run['id']}")
-        meta = run_scenario(sc, run_dir)
+        meta = run_scenario(sc, run_dir, force=True)     # an unfinished or failed run's folder is the batch's
     except Exception as err:    # a crashed run is recorded, and the batch goes on
         meta = {"status": "failed", "reason": f"{type(err).__name__}: {err}".splitlines()[0],
                 "traceback": traceback.format_exc(), "scenario_file": run["scenario"],
@@ -171,20 +183,8 @@ def write_summary(out_dir: Path, runs: list[dict], rows: dict[str, dict]) -> Non
 
 def _child(run: dict, out_dir: str) -> None:
     signal.signal(signal.SIGINT, signal.SIG_DFL)   # Ctrl-C ends an unfinished run without a meta.json
-    signal.pthread_sigmask(signal.SIG_UNBLOCK, {signal.SIGINT})     # held by _sigint_held in the parent
+    signal.pthread_sigmask(signal.SIG_UNBLOCK, {signal.SIGINT})     # held by sigint_held in the parent
     execute(run, out_dir)
-
-
-@contextlib.contextmanager
-def _sigint_held():
-    """SIGINT blocked inside: a Ctrl-C that lands during a fork would otherwise raise
-    KeyboardInterrupt inside an at-fork hook (logging's), where Python prints and drops it, and the
-    batch would go on. Held, it is raised on leaving, once the new run is in the books."""
-    held = signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT})
-    try:
-        yield
-    finally:
-        signal.pthread_sigmask(signal.SIG_SETMASK, held)
 
 
 def _exit_reason(code: int) -> str:
@@ -202,7 +202,10 @@ def _run_local(todo: list[dict], out_dir: Path, jobs: int, finished) -> None:
             while pending and len(running) < jobs:
                 run = pending.pop()
                 proc = ctx.Process(target=_child, args=(run, str(out_dir)), name=f"harv-{run['id']}")
-                with _sigint_held():
+                # SIGINT held: a Ctrl-C that lands during a fork would otherwise raise KeyboardInterrupt
+                # inside an at-fork hook (logging's), where Python prints and drops it, and the batch
+                # would go on. Held, it is raised on leaving, once the new run is in the books.
+                with sigint_held():
                     proc.start()
                     running[proc.sentinel] = (proc, run)
             for sentinel in multiprocessing.connection.wait(list(running)):
@@ -267,20 +270,40 @@ def _run_dask(todo: list[dict], out_dir: Path, jobs: int, scheduler: str | None,
 
 
 def run_batch(spec: str | Path, out_dir: Path, jobs: int | None = None, executor: str = "local",
-              scheduler: str | None = None, resume: bool = False) -> int:
-    """Run a spec into ``out_dir``. Returns 0 if no run failed, 1 if some did, 130 on Ctrl-C."""
+              scheduler: str | None = None, resume: bool = False, force: bool = False,
+              extra_overrides: Callable[[Path], dict] | None = None, reraise: bool = False) -> int:
+    """Run a spec into ``out_dir``. Returns 0 if no run failed, 1 if some did, 130 on Ctrl-C (with
+    ``reraise``: KeyboardInterrupt once the summary of the finished runs is written). ``out_dir``
+    must not hold files (``aircraft.files.check_out_dir``), unless ``resume`` (the same batch
+    begun there) or ``force`` (removed first). ``extra_overrides(scenario path)`` adds overrides to
+    every run of a scenario (``expand_spec``)."""
     if jobs is not None and jobs < 1:
         raise InputError(f"--jobs {jobs}: expected a positive number of parallel runs")
     if scheduler and executor != "dask":
         raise InputError("--scheduler: only with --executor dask")
-    runs = expand_spec(Path(spec))
+    if resume and force:
+        raise InputError("--resume and --force: choose one (complete the batch in --out, or replace it)")
+    runs = expand_spec(Path(spec), extra_overrides)
     out_dir = Path(out_dir)
     batch_file = out_dir / BATCH_FILE
-    if batch_file.exists():
-        if not resume:
-            raise InputError(f"{out_dir}: already holds a batch; use --resume to complete it or another --out")
-        if json.loads(batch_file.read_text())["runs"] != runs:
+    if resume and batch_file.is_file():
+        try:
+            begun = json.loads(batch_file.read_text())["runs"]
+        except (OSError, ValueError, KeyError, TypeError):
+            raise InputError(f"{batch_file}: not a batch file harv wrote; --force to replace the folder") from None
+        if begun != runs:
             raise InputError(f"{batch_file}: the spec's runs differ from the batch begun in this folder")
+        remove_partial_dirs(out_dir)        # runs cut short by a Ctrl-C or a killed worker
+    else:
+        try:
+            check_out_dir(out_dir, force)
+        except InputError as err:
+            if batch_file.is_file():
+                raise InputError(f"{out_dir}: already holds a batch; --resume to complete it, --force to start "
+                                 f"it afresh, or another --out") from None
+            raise err from None
+        if force and out_dir.is_dir():
+            shutil.rmtree(out_dir)
     jobs = jobs or os.cpu_count() or 1
     rows: dict[str, dict] = {}
     todo = []
@@ -319,10 +342,14 @@ def run_batch(spec: str | Path, out_dir: Path, jobs: int | None = None, executor
                 if run["id"] not in rows and meta is not None and meta.get("status") in FINISHED:
                     rows[run["id"]] = summary_row(run, meta)
             write_summary(out_dir, runs, rows)
+            remove_partial_dirs(out_dir)
+            if reraise:
+                raise
             done = sum(1 for r in rows.values() if r["status"] in FINISHED)
             print(f"harv batch: interrupted; {done} of {len(runs)} runs finished in {out_dir}; "
                   f"complete them with --resume", file=sys.stderr)
             return 130
+    remove_partial_dirs(out_dir)       # a killed worker's unfinished run
     counts = {s: sum(1 for r in rows.values() if r["status"] == s) for s in ("completed", "departed", "failed")}
     print(f"harv batch: {len(runs)} runs: " + ", ".join(f"{n} {s}" for s, n in counts.items())
           + f"; {out_dir / SUMMARY_FILE}")

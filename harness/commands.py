@@ -4,7 +4,10 @@ from __future__ import annotations
 
 import argparse
 import os
+import sys
 from pathlib import Path
+
+from aircraft.interrupts import INTERRUPTED
 
 from harness import batch as batch_module
 from harness.batch import run_batch
@@ -18,7 +21,11 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                                 epilog="scenario keys (TOML; relative paths from the scenario file):\n"
                                        + describe_schema())
     run.add_argument("scenario", help="scenario file (TOML)")
-    run.add_argument("--out", required=True, metavar="DIR", help="output folder")
+    run.add_argument("--out", required=True, metavar="DIR",
+                     help="output folder: must not exist or be empty (unless --force); the run is written into a "
+                          "temporary folder beside it, renamed to DIR when complete")
+    run.add_argument("--force", action="store_true",
+                     help="replace DIR if it already holds files (once the run is complete)")
     run.add_argument("--set", action="append", default=[], metavar="SECTION.KEY=VALUE", dest="overrides",
                      help="override a scenario key (value read as TOML, else as a string); repeatable")
     run.add_argument("--aero", metavar="FILE", help="fly with this aerodynamics file (= --set aircraft.aero=FILE)")
@@ -29,17 +36,23 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                                   formatter_class=argparse.RawDescriptionHelpFormatter,
                                   description=batch_module.__doc__)
     batch.add_argument("spec", help="batch spec (TOML)")
-    batch.add_argument("--out", required=True, metavar="DIR", help="output folder (one sub-folder per run)")
+    batch.add_argument("--out", required=True, metavar="DIR",
+                       help="output folder (one sub-folder per run): must not exist or be empty, "
+                            "unless --resume or --force")
     batch.add_argument("--jobs", type=int, default=None, metavar="N", help="parallel runs (default: CPU cores)")
     batch.add_argument("--executor", choices=("local", "dask"), default="local",
                        help="local process pool (default) or Dask distributed")
     batch.add_argument("--scheduler", metavar="ADDRESS", help="existing Dask scheduler (with --executor dask)")
     batch.add_argument("--resume", action="store_true", help="complete an interrupted batch in DIR")
+    batch.add_argument("--force", action="store_true",
+                       help="remove DIR first if it already holds files, and start afresh")
     batch.set_defaults(func=_batch)
 
     plot = subparsers.add_parser("plot", help="draw a run's figures (the paper's figs. 2-16) as PNG files")
     plot.add_argument("run_dir", metavar="DIR", help="a run folder (log.csv and meta.json)")
-    plot.add_argument("--out", metavar="FOLDER", help="where the PNGs go (default: DIR)")
+    plot.add_argument("--out", metavar="FOLDER",
+                      help="where the PNGs go (default: DIR); figures of the same names there are replaced, "
+                           "nothing else is touched")
     plot.set_defaults(func=_plot)
 
 
@@ -48,7 +61,11 @@ def _run(args: argparse.Namespace) -> int:
     if args.aero:
         overrides["aircraft.aero"] = args.aero
     scenario = load_scenario(args.scenario, overrides)
-    meta = run_scenario(scenario, Path(args.out), plots=True if args.plots else None)
+    try:
+        meta = run_scenario(scenario, Path(args.out), plots=True if args.plots else None, force=args.force)
+    except KeyboardInterrupt:
+        print(f"harv run: interrupted; {args.out} left as it was", file=sys.stderr)
+        return INTERRUPTED
     beta = meta["metrics"]["max_abs_beta_deg"]
     print(f"{meta['status']}{': ' + meta['reason'] if meta['reason'] else ''}; {meta['log_rows']} rows, "
           f"{meta['jsbsim_steps']} steps in {meta['wall_time_s']:.2f} s; max |beta| "
@@ -58,7 +75,7 @@ def _run(args: argparse.Namespace) -> int:
 
 def _batch(args: argparse.Namespace) -> int:
     return run_batch(args.spec, Path(args.out), jobs=args.jobs, executor=args.executor,
-                     scheduler=args.scheduler, resume=args.resume)
+                     scheduler=args.scheduler, resume=args.resume, force=args.force)
 
 
 def _plot(args: argparse.Namespace) -> int:

@@ -9,10 +9,17 @@
    cases; ``summary.csv`` / ``summary.md`` have one row per case and variant, and the paper's
    claims checked for each variant.
 
-Layout of ``--out DIR``: ``spec/herbst/`` (the specs and scenarios, copied), ``spec/optimise/``
-(the references computed now; the scenarios name them as ``../../optimise/<file>``),
-``runs/<variant>/`` (one batch: a folder per case), ``summary.csv``, ``summary.md``,
-``cases-<variant>.png``.
+Layout of ``--out DIR``: ``spec/herbst/`` (the study folder, copied as a record), ``spec/optimise/``
+(the references computed now), ``runs/<variant>/`` (one batch: a folder per case), ``summary.csv``,
+``summary.md``, ``cases-<variant>.png``. The flights fly the study's own scenario files, so that
+their relative paths (aero files, effector tables, ...) mean what they mean to ``harv run``; only
+their ``[reference] file`` is replaced by the reference computed now (an override each run's
+``meta.json`` and the batch's ``batch.json`` record). A reference must have the JSON sidecar that
+``harv optimise`` writes beside it (the study solves that problem again).
+
+``DIR`` must not exist or be empty; ``--force`` removes it first. Ctrl-C stops the study with exit
+status 130 and keeps what had finished (the references solved, the runs flown); a rerun then needs
+``--force``.
 """
 
 from __future__ import annotations
@@ -31,13 +38,14 @@ import pandas as pd
 
 import aircraft
 from aircraft.errors import InputError
-from aircraft.files import atomic_write
+from aircraft.files import atomic_write, check_out_dir, make_dirs, staged_dir
+from aircraft.interrupts import INTERRUPTED
 from aircraft.model import load_airframe
 from harness import runlog
-from harness.batch import expand_spec, run_batch
+from harness.batch import BATCH_FILE, expand_spec, run_batch
 from trajectory.herbst_problems import NZ_BOUNDS_G, HerbstConfig
 from trajectory.herbst_solve import SolverFailure, solve_collocation
-from trajectory.reference import read_reference, write_reference
+from trajectory.reference import read_reference, sidecar_path, write_reference
 
 STUDY_SPEC = "study.toml"
 # (variant, batch spec in the study folder, what it is)
@@ -254,25 +262,38 @@ def plot_cases(path: Path, run_dirs: list[Path], title: str) -> Path:
     return save_png(fig, path)
 
 
-def _reference_files(scenarios: list[Path]) -> list[str]:
-    names = []
+def _references(scenarios: list[Path]) -> dict[Path, str]:
+    """{reference file (absolute) -> its name under spec/optimise/}: the references the study's
+    scenarios name, relative to each scenario file as ``harv run`` reads them."""
+    refs: dict[Path, str] = {}
     for path in scenarios:
-        ref = tomllib.loads(path.read_text()).get("reference", {}).get("file")
-        if ref is None or Path(ref).parent != Path("../../optimise"):
-            raise InputError(f"{path}: [reference] file: the study's scenarios name their reference as "
-                             f"'../../optimise/<file>.csv', found {ref!r}")
-        names.append(Path(ref).name)
-    return sorted(set(names))
+        ref = tomllib.loads(path.read_text(encoding="utf-8")).get("reference", {}).get("file")
+        if not isinstance(ref, str):
+            raise InputError(f"{path}: [reference] file: the study's scenarios fly a reference, found {ref!r}")
+        ref_path = (path.parent / ref).resolve()
+        clash = [other for other, name in refs.items() if name == ref_path.name and other != ref_path]
+        if clash:
+            raise InputError(f"{path}: [reference] file: {ref_path} and {clash[0]} have the same name; "
+                             f"the study computes each reference afresh under one name")
+        if not sidecar_path(ref_path).is_file():
+            raise InputError(f"{path}: [reference] file: {ref_path} has no sidecar {sidecar_path(ref_path).name} "
+                             f"recording how it was solved")
+        refs[ref_path] = ref_path.name
+    return refs
 
 
 def compute_reference(sidecar: Path, out_csv: Path) -> dict:
     """Solve again the problem a reference sidecar records, into ``out_csv`` (+ its sidecar)."""
-    recorded = json.loads(sidecar.read_text())
+    try:
+        recorded = json.loads(sidecar.read_text(encoding="utf-8"))
+        config = {k: tuple(v) if isinstance(v, list) else v for k, v in recorded["config"].items()}
+        problem = config.pop("problem")
+    except (OSError, ValueError, KeyError, TypeError, AttributeError) as err:
+        raise InputError(f"{sidecar}: not a reference sidecar harv wrote ({type(err).__name__}: {err})") from None
     if recorded.get("method") != "collocation":
         raise InputError(f"{sidecar}: method {recorded.get('method')!r}: the study recomputes collocation "
                          f"references only")
-    config = {k: tuple(v) if isinstance(v, list) else v for k, v in recorded["config"].items()}
-    cfg = HerbstConfig.for_problem(config.pop("problem"), **config)
+    cfg = HerbstConfig.for_problem(problem, **config)
     cfg.validate(str(sidecar))
     table, meta, _ = solve_collocation(cfg, load_airframe(), dt_s=recorded.get("dt_s", 0.05))
     write_reference(out_csv, table, meta)
@@ -280,44 +301,68 @@ def compute_reference(sidecar: Path, out_csv: Path) -> dict:
 
 
 def run_study(out_dir: Path, jobs: int | None = None, executor: str = "local",
-              study_dir: Path | None = None) -> list[dict]:
-    """Run the whole study into ``out_dir``; returns the summary rows."""
+              study_dir: Path | None = None, force: bool = False) -> list[dict]:
+    """Run the whole study into ``out_dir``; returns the summary rows. ``out_dir`` must not hold
+    files (``aircraft.files.check_out_dir``) unless ``force``: then it is removed once the study's
+    inputs are checked, and the study starts afresh."""
     from harness.plots import plot_run     # matplotlib: loaded only when figures are drawn
 
     if jobs is not None and jobs < 1:
         raise InputError(f"harv herbst: --jobs {jobs}: expected a positive number of parallel runs")
     study_dir = Path(study_dir or default_study_dir())
+    if not study_dir.is_dir():
+        raise InputError(f"{study_dir}: --study: not a folder")
     out_dir = Path(out_dir)
-    if out_dir.exists() and (not out_dir.is_dir() or any(out_dir.iterdir())):
-        raise InputError(f"{out_dir}: already holds files (an earlier study?); remove it or give another --out")
+    try:
+        check_out_dir(out_dir, force)
+    except InputError:
+        if out_dir.is_dir() and not force:
+            raise InputError(f"{out_dir}: already holds files (an earlier study?); --force to replace it, "
+                             f"or another --out") from None
+        raise
+    if Path(study_dir).resolve().is_relative_to(out_dir.resolve()):
+        raise InputError(f"{out_dir}: --out holds the study folder {study_dir}")
     scenarios = [Path(r["scenario"]) for _, spec, _ in VARIANTS for r in expand_spec(study_dir / spec)]
-    references = _reference_files(scenarios)
-    spec_copy = out_dir / "spec" / "herbst"
-    shutil.copytree(study_dir, spec_copy, ignore=shutil.ignore_patterns("out"))
-    (out_dir / "spec" / "optimise").mkdir()
-    for name in references:
-        shipped = (scenarios[0].parent / "../../optimise" / name).resolve()
-        meta = compute_reference(shipped.with_suffix(".json"), out_dir / "spec" / "optimise" / name)
+    references = _references(scenarios)
+    if force and out_dir.is_dir():
+        shutil.rmtree(out_dir)
+    optimise_dir = out_dir / "spec" / "optimise"
+    with staged_dir(out_dir / "spec" / "herbst") as spec_copy:    # a record of the study, as given
+        shutil.copytree(study_dir, spec_copy, ignore=shutil.ignore_patterns("out"), dirs_exist_ok=True)
+    make_dirs(optimise_dir)
+    for shipped, name in references.items():
+        meta = compute_reference(sidecar_path(shipped), optimise_dir / name)
         print(f"harv herbst: reference {name}: {meta['solver']['status']}, "
               f"{meta['cost']['final_time_s']:.2f} s manoeuvre, solved in {meta['wall_time_s']['total']:.1f} s")
+
+    def fresh_reference(scenario: Path) -> dict:
+        """The flights read the references computed now; every other path of a scenario is its own."""
+        ref = tomllib.loads(scenario.read_text(encoding="utf-8"))["reference"]["file"]
+        return {"reference.file": str(optimise_dir.resolve() / references[(scenario.parent / ref).resolve()])}
+
     rows = []
     for variant, spec, text in VARIANTS:
         runs_dir = out_dir / "runs" / variant
-        run_batch(spec_copy / spec, runs_dir, jobs=jobs, executor=executor)
-        run_dirs = [runs_dir / r["id"] for r in expand_spec(spec_copy / spec)]
+        run_batch(study_dir / spec, runs_dir, jobs=jobs, executor=executor, extra_overrides=fresh_reference,
+                  reraise=True)
+        run_dirs = [runs_dir / r["id"] for r in json.loads((runs_dir / BATCH_FILE).read_text())["runs"]]
         for run_dir in run_dirs:
             if (run_dir / runlog.LOG_NAME).is_file():
                 plot_run(run_dir)
         rows += [case_metrics(d, variant) for d in run_dirs]
         plot_cases(out_dir / f"cases-{variant}.png", run_dirs, f"{variant}: {text}")
-    write_summary(out_dir, rows, reference_lines(out_dir / "spec" / "optimise"))
+    write_summary(out_dir, rows, reference_lines(optimise_dir))
     return rows
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
     p = subparsers.add_parser("herbst", help="the Herbst study: optimal references, closed-loop flights, summary",
                               description=__doc__.split("\n\n")[0])
-    p.add_argument("--out", default="runs/out/herbst", metavar="DIR", help="output folder (default runs/out/herbst)")
+    p.add_argument("--out", default="runs/out/herbst", metavar="DIR",
+                   help="output folder (default runs/out/herbst): must not exist or be empty, unless --force")
+    p.add_argument("--force", action="store_true",
+                   help="remove DIR first if it already holds files (an earlier or interrupted study), "
+                        "and start afresh")
     p.add_argument("--jobs", type=int, default=None, metavar="N", help="parallel runs (default: CPU cores)")
     p.add_argument("--executor", choices=("local", "dask"), default="local", help="batch executor")
     p.add_argument("--study", default=None, metavar="DIR", help="study folder (default: runs/herbst of the checkout)")
@@ -327,10 +372,14 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 def _herbst(args: argparse.Namespace) -> int:
     out = Path(args.out)
     try:
-        rows = run_study(out, args.jobs, args.executor, Path(args.study) if args.study else None)
+        rows = run_study(out, args.jobs, args.executor, Path(args.study) if args.study else None, args.force)
     except SolverFailure as err:
-        print(f"harv herbst: a reference could not be computed: {err}; {out} holds what was done", file=sys.stderr)
+        print(f"harv herbst: a reference could not be computed: {err}; {out} holds what was done "
+              f"(--force to start again)", file=sys.stderr)
         return 1
+    except KeyboardInterrupt:
+        print(f"harv herbst: interrupted; {out} holds what had finished (--force to start again)", file=sys.stderr)
+        return INTERRUPTED
     print((out / "summary.md").read_text())
     print(f"harv herbst: results in {out} (summary.md, summary.csv, cases-<variant>.png, runs/<variant>/<case>/)")
     return 0 if all(r["status"] != "failed" for r in rows) else 1

@@ -1,6 +1,8 @@
 """One scenario flown end to end: aircraft, reference, controller and initial condition wired
-together, the loop flown, and ``log.csv`` + ``meta.json`` written. Nothing is written before the
-flight is over, so a bad input leaves the output folder untouched."""
+together, the loop flown, and ``log.csv`` + ``meta.json`` written. The run is written into a
+temporary folder beside the output folder (made first, so that an unwritable place fails before the
+flight), which becomes the output folder when the run is complete: a bad input, a crash or a Ctrl-C
+leaves the output folder as it was."""
 
 from __future__ import annotations
 
@@ -13,6 +15,7 @@ from pathlib import Path
 
 import aircraft
 from aircraft.errors import InputError
+from aircraft.files import staged_dir
 from aircraft.model import Plant, load_airframe, load_plant, with_property_overrides
 from aircraft.swap import aero_override_root
 from controllers import registry
@@ -140,12 +143,16 @@ def build_simulation(sc: Scenario, root: Path, jsb_root: Path, plant: Plant) -> 
     return simulation, model_factors
 
 
-def run_scenario(sc: Scenario, out_dir: str | Path, plots: bool | None = None) -> dict:
-    """Fly ``sc`` and write ``out_dir/log.csv`` and ``out_dir/meta.json``; returns the meta data."""
+def run_scenario(sc: Scenario, out_dir: str | Path, plots: bool | None = None, force: bool = False) -> dict:
+    """Fly ``sc`` and write ``out_dir/log.csv`` and ``out_dir/meta.json``; returns the meta data.
+    ``out_dir`` must not hold files (``aircraft.files.check_out_dir``) unless ``force``, which
+    replaces it once the run is complete."""
     wall0 = time.perf_counter()
-    out_dir = Path(out_dir)
-    if out_dir.exists() and not out_dir.is_dir():
-        raise InputError(f"{out_dir}: --out names a file, not a folder")
+    with staged_dir(out_dir, force) as stage:
+        return _fly(sc, stage, plots, wall0)
+
+
+def _fly(sc: Scenario, out_dir: Path, plots: bool | None, wall0: float) -> dict:
     root = _root(sc)
     plant = _load_plant(sc, root)
     sim = sc.simulation

@@ -13,6 +13,7 @@ from pathlib import Path
 
 import numpy as np
 
+from aircraft.errors import InputError
 from aircraft.files import atomic_write
 
 LOG_NAME = "log.csv"
@@ -31,10 +32,15 @@ def write_log(out_dir: Path, columns: tuple[str, ...], table: np.ndarray) -> Pat
 def read_log(run_dir: Path) -> tuple[tuple[str, ...], np.ndarray]:
     """(columns, table) of a run's ``log.csv``."""
     path = Path(run_dir) / LOG_NAME
-    with open(path) as fh:
-        columns = tuple(fh.readline().strip().split(","))
-    table = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
-    return columns, table.reshape(-1, len(columns))
+    try:
+        with open(path, encoding="utf-8") as fh:
+            columns = tuple(fh.readline().strip().split(","))
+        table = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2, encoding="utf-8")
+        return columns, table.reshape(-1, len(columns))
+    except FileNotFoundError:
+        raise InputError(f"{path}: run log not found") from None
+    except (UnicodeDecodeError, ValueError) as err:
+        raise InputError(f"{path}: not a run log harv wrote ({str(err).splitlines()[0]})") from None
 
 
 def _jsonable(x):

@@ -25,6 +25,7 @@ from pathlib import Path
 import casadi as ca
 import numpy as np
 
+from aircraft.errors import InputError
 from aircraft.units import FT_M, G0_MPS2, LBF_N
 from trajectory import collocation as col
 from trajectory.atmosphere import SmoothAtmosphere
@@ -48,10 +49,17 @@ class ThrustTable:
     @classmethod
     def read(cls, path: str | Path) -> ThrustTable:
         path = Path(path)
-        with path.open() as fh:
-            header = fh.readline().strip().split(",")
-        mach = np.array([float(name.lstrip("M")) for name in header[1:]])
-        data = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
+        try:
+            with path.open(encoding="utf-8") as fh:
+                header = fh.readline().strip().split(",")
+            mach = np.array([float(name.lstrip("M")) for name in header[1:]])
+            data = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2, encoding="utf-8")
+        except (UnicodeDecodeError, ValueError) as err:
+            raise InputError(f"{path}: not a thrust table (altitude, then M<mach> columns): "
+                             f"{str(err).splitlines()[0]}") from None
+        if data.shape[1] != len(mach) + 1 or len(mach) < 2 or len(data) < 2:
+            raise InputError(f"{path}: not a thrust table: expected at least 2 rows and 2 M<mach> columns, "
+                             f"one value per column")
         return cls(alt_ft=data[:, 0], mach=mach, thrust_lbf=data[:, 1:])
 
 

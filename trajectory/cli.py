@@ -1,7 +1,9 @@
 """``harv optimise herbst|bryson``: the optimal Herbst reference table, and the collocation check.
 
-``herbst`` writes FILE.csv (``trajectory.reference.COLUMNS``) and FILE.json; bad input exits 2
-with one line, a solver failure exits 1 with the solver's status and writes nothing.
+``herbst`` writes FILE.csv (``trajectory.reference.COLUMNS``) and FILE.json (both or neither; an
+existing FILE is replaced only with ``--force``, and where they go is checked before the solve); bad
+input exits 2 with one line, a solver failure exits 1 with the solver's status and writes nothing,
+Ctrl-C exits 130 and writes nothing.
 ``--[no-]vector-force`` and ``--[no-]trim-forces`` choose the point-mass formulation
 (``HerbstConfig.vector_force``, ``stabilator_trim_forces``; defaults per problem).
 """
@@ -16,12 +18,14 @@ from pathlib import Path
 import numpy as np
 
 from aircraft.errors import InputError
+from aircraft.files import check_out_file, check_writable
+from aircraft.interrupts import INTERRUPTED
 from aircraft.model import load_airframe
 from trajectory import bryson
 from trajectory import collocation as col
 from trajectory.herbst_problems import PROBLEMS, HerbstConfig
 from trajectory.herbst_solve import SolverFailure, solve_collocation
-from trajectory.reference import write_reference
+from trajectory.reference import sidecar_path, write_reference
 from trajectory.steepest_descent import DescentSettings, solve_steepest_descent
 
 METHODS = ("collocation", "steepest-descent")
@@ -36,7 +40,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                         help=f"solution method: {', '.join(METHODS)} (default collocation)")
     herbst.add_argument("--problem", default="paper",
                         help=f"{' or '.join(PROBLEMS)} (default paper)")
-    herbst.add_argument("--out", required=True, help="reference table to write (FILE.csv)")
+    herbst.add_argument("--out", required=True, metavar="FILE.csv",
+                        help="reference table to write (and FILE.json beside it); must not exist, unless --force")
+    herbst.add_argument("--force", action="store_true", help="replace FILE.csv and FILE.json if they exist")
     herbst.add_argument("--h0-m", type=float, default=0.0, help="start altitude, m (0 = sea level)")
     herbst.add_argument("--v0-mps", type=float, default=100.0, help="start speed, m/s")
     herbst.add_argument("--final-speed-mps", type=float, default=None,
@@ -94,6 +100,9 @@ def _herbst(args: argparse.Namespace) -> int:
         raise InputError(f"{out}: --out must name a .csv file")
     if not out.parent.is_dir():
         raise InputError(f"{out}: folder {out.parent} does not exist")
+    check_out_file(out, args.force)
+    check_out_file(sidecar_path(out), args.force, "--out's sidecar")
+    check_writable(out.parent, out)     # before the solve, not after it
     if not 0.0 < args.dt_s <= 1.0:
         raise InputError(f"harv optimise herbst: --dt-s {args.dt_s}: expected 0 < dt <= 1")
     cfg = _config(args)
@@ -118,6 +127,9 @@ def _herbst(args: argparse.Namespace) -> int:
     except SolverFailure as err:
         print(f"harv: {err}", file=sys.stderr)
         return 1
+    except KeyboardInterrupt:
+        print(f"harv optimise: interrupted; nothing written to {out}", file=sys.stderr)
+        return INTERRUPTED
     write_reference(out, table, meta)
     cost = meta["cost"]
     print(f"wrote {out} ({len(table)} rows) and {out.with_suffix('.json').name}: "

@@ -29,6 +29,8 @@ import numpy as np
 from numpy.typing import ArrayLike
 from scipy.integrate import solve_ivp
 
+from aircraft.interrupts import interrupt_kept
+
 Dynamics = Callable[[ca.MX, ca.MX], ca.MX]
 
 
@@ -254,8 +256,9 @@ def solve(problem: Problem) -> Solution:
     start = time.perf_counter()
     solver = ca.nlpsol("collocation", "ipopt", nlp, opts)
     lbg_all, ubg_all = np.concatenate(lbg), np.concatenate(ubg)
-    result = solver(x0=np.concatenate(w0), lbx=np.concatenate(lbw), ubx=np.concatenate(ubw),
-                    lbg=lbg_all, ubg=ubg_all)
+    with interrupt_kept():      # IPOPT would report a Ctrl-C as "NonIpopt_Exception_Thrown"
+        result = solver(x0=np.concatenate(w0), lbx=np.concatenate(lbw), ubx=np.concatenate(ubw),
+                        lbg=lbg_all, ubg=ubg_all)
     wall = time.perf_counter() - start
     stats = solver.stats()
 

@@ -19,6 +19,7 @@ import pandas as pd
 
 from aircraft.errors import InputError
 from aircraft.files import atomic_write
+from aircraft.interrupts import sigint_held
 from aircraft.units import wrap_rad
 
 COLUMNS = ("time_s", "alpha_deg", "mu_deg", "beta_deg", "v_mps", "gamma_deg", "chi_deg", "x_m",
@@ -48,8 +49,14 @@ def write_reference(path: str | os.PathLike, table: pd.DataFrame, meta: dict) ->
         raise ValueError(f"reference table columns {tuple(table.columns)} != {COLUMNS}")
     if not path.parent.is_dir():
         raise InputError(f"{path}: folder {path.parent} does not exist")
-    atomic_write(sidecar_path(path), lambda fh: fh.write(json.dumps(meta, indent=2, default=_json_default) + "\n"))
-    atomic_write(path, lambda fh: table.to_csv(fh, index=False, float_format="%.9g", lineterminator="\n"))
+    text = json.dumps(meta, indent=2, default=_json_default) + "\n"
+    with sigint_held():     # both files or neither (each is written whole, through a temporary file)
+        atomic_write(sidecar_path(path), lambda fh: fh.write(text))
+        try:
+            atomic_write(path, lambda fh: table.to_csv(fh, index=False, float_format="%.9g", lineterminator="\n"))
+        except BaseException:
+            sidecar_path(path).unlink(missing_ok=True)
+            raise
 
 
 def _json_default(obj):
