@@ -21,6 +21,7 @@ import pytest
 from aircraft import jsbsim_root
 from harness.cli import main
 from harness.herbst import VARIANTS
+from processes import children
 
 REPO = jsbsim_root()
 AERO_XML = REPO / "aircraft" / "f18harv" / "aero" / "harv_tables.xml"
@@ -82,17 +83,6 @@ def maps(pid: int) -> str:
             return fh.read()
     except OSError:
         return ""
-
-
-def children(pid: int) -> list[int]:
-    kids = []
-    for tid in os.listdir(f"/proc/{pid}/task"):
-        try:
-            with open(f"/proc/{pid}/task/{tid}/children") as fh:
-                kids += [int(k) for k in fh.read().split()]
-        except OSError:
-            pass
-    return kids
 
 
 def interrupt(proc: subprocess.Popen) -> tuple[int, str]:

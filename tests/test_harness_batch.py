@@ -13,6 +13,7 @@ from pathlib import Path
 import pytest
 
 from harness.cli import main
+from processes import children
 
 REPO = Path(__file__).resolve().parent.parent
 
@@ -111,18 +112,6 @@ def test_the_local_cluster_workers_run_with_the_bounded_dask_settings():
 LONG_S = 1500.0
 
 
-def _children(pid: int) -> list[int]:
-    """The child processes of ``pid`` now (threads and children may end while they are read)."""
-    kids = []
-    for tid in os.listdir(f"/proc/{pid}/task"):
-        try:
-            with open(f"/proc/{pid}/task/{tid}/children") as fh:
-                kids += [int(k) for k in fh.read().split()]
-        except OSError:
-            pass
-    return kids
-
-
 def _as_from_a_terminal() -> None:
     """Ctrl-C at a terminal reaches a foreground job with SIGINT at its default; a CI runner may start
     the tests as a background job of a non-interactive shell, which leaves SIGINT ignored (inherited)."""
@@ -145,8 +134,8 @@ def _wait_for(condition, timeout_s: float = 60.0) -> None:
 def test_a_killed_worker_marks_its_run_failed(tmp_path):
     spec = write(tmp_path, 'scenarios = ["level.toml"]\n[sweep]\ninitial.h_m = [3000.0, 4000.0]\n', LONG_S)
     proc = _start_batch(spec, tmp_path / "out", "--jobs", "2")
-    _wait_for(lambda: _children(proc.pid))
-    os.kill(_children(proc.pid)[0], signal.SIGKILL)
+    _wait_for(lambda: children(proc.pid))
+    os.kill(children(proc.pid)[0], signal.SIGKILL)
     _, err = proc.communicate(timeout=120)
     assert proc.returncode == 1, err
     rows = summary(tmp_path / "out")
@@ -205,7 +194,7 @@ def _dask_workers(pid: int) -> list[int]:
                 return fh.read().decode(errors="replace")
         except OSError:           # the process ended after it was listed
             return ""
-    return [k for k in _children(pid) if "spawn_main" in cmdline(k)]
+    return [k for k in children(pid) if "spawn_main" in cmdline(k)]
 
 
 def _flying(pids: list[int]) -> list[int]:
