@@ -143,7 +143,7 @@ def describe_lines(unconstrained: InversionParams, constrained: InversionParams)
               "model_aero         an aero XML for the on-board model (model mismatch); default the plant's",
               f"throttle           a number in [0, 1] unless the reference gives it; default {u.throttle:g}",
               f"command_limit      one of {', '.join(map(repr, COMMAND_LIMITS))}: 'actuators' bounds the desired "
-              f"alpha_dot, mu_dot by the rate the effectors' position and rate limits can stop; default "
+              f"alpha_dot, beta_dot, mu_dot by the rate the effectors' position and rate limits can stop; default "
               f"{u.command_limit!r}",
               f"command_margin     a fraction in (0, 1] of that stopping rate; default {u.command_margin:g}",
               f"feedforward        true or false: the reference's alpha_dot, beta_dot, mu_dot added to the "
