@@ -17,7 +17,8 @@ import sys
 from aircraft.errors import InputError
 from aircraft.interrupts import INTERRUPTED, sigint_held
 
-SUBCOMMAND_MODULES = ("aircraft.cli", "harness.commands", "trajectory.cli", "harness.compare", "harness.herbst")
+SUBCOMMAND_MODULES = ("aircraft.cli", "harness.commands", "trajectory.cli", "harness.compare", "harness.herbst",
+                      "harness.acmi")
 
 
 def build_parser() -> argparse.ArgumentParser:
