@@ -32,7 +32,6 @@ import numpy as np
 
 from aircraft.errors import InputError
 from aircraft.model import Airframe
-from controllers.allocation import allocate
 from controllers.inversion import InversionController, InversionParams, positive, reference_channels
 from controllers.onboard import evaluate, positions
 from controllers.registry import ControllerContext, ControllerType
@@ -177,16 +176,7 @@ class INDIController(InversionController):
         d_moment = self._inertia @ (nu - omega_dot_f)
 
         point_f = evaluate(self.model, state, u_f)
-        aileron = self.allocation_limits.aileron(point_f)
-        previous, active = None, None
-        if self._previous is not None:
-            t_prev, active, u_prev = self._previous
-            previous = (t_prev, u_prev)
-        bounds = self.allocation_limits.bounds(t_s, previous)
-        result = allocate(self.model, state, point_f.moment_nm + d_moment, bounds, self.params.allocator,
-                          self.params.roll_vectoring, u_f, point_f, active, limit=aileron.limit)
-        u = result.u.tolist()
-        self._previous = (t_s, result.active, u)
+        result, aileron, u = self.allocate(t_s, state, point_f.moment_nm + d_moment, u_f, point_f)
 
         commanded, command_extras = self.allocation_limits.command_extras(u, aileron)
         achieved = np.array(result.moment_nm) - point_f.moment_nm

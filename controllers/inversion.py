@@ -28,8 +28,8 @@ import numpy as np
 from aircraft.effectors import EffectorTable
 from aircraft.errors import InputError, did_you_mean
 from aircraft.model import LIMIT_SETS, Airframe, Limits, read_aero
-from controllers.allocation import (ALLOCATORS, Allocator, Bounds, RowLimit, aileron_rolls, equivalent_aileron_limit,
-                                    position_bounds, rate_bounds, rate_limits)
+from controllers.allocation import (ALLOCATORS, Allocation, Allocator, Bounds, RowLimit, aileron_rolls, allocate,
+                                    equivalent_aileron_limit, position_bounds, rate_bounds, rate_limits)
 from aircraft.units import wrap_rad
 from controllers import authority, outer
 from controllers.onboard import ModelPoint, OnboardModel
@@ -375,3 +375,21 @@ class InversionController:
     def reset(self, initial_state: FlightState) -> None:
         self._previous = None
         self.outer.reset()
+
+    def allocate(self, t_s: float, state: FlightState, moment_req_nm, u_lin: np.ndarray,
+                 point: ModelPoint) -> tuple[Allocation, AileronLimit, list[float]]:
+        """Allocate ``moment_req_nm`` from the linearisation point ``u_lin`` (``point``) within the
+        position box, the rate box from the previous command and the total equivalent aileron limit,
+        warm-started from the previous working set; remembers this command. Returns the allocation,
+        the aileron limit at ``point`` and the command as a list."""
+        aileron = self.allocation_limits.aileron(point)
+        previous, active = None, None
+        if self._previous is not None:
+            t_prev, active, u_prev = self._previous
+            previous = (t_prev, u_prev)
+        bounds = self.allocation_limits.bounds(t_s, previous)
+        result = allocate(self.model, state, moment_req_nm, bounds, self.params.allocator,
+                          self.params.roll_vectoring, u_lin, point, active, limit=aileron.limit)
+        u = result.u.tolist()
+        self._previous = (t_s, result.active, u)
+        return result, aileron, u

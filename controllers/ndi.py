@@ -18,7 +18,6 @@ from dataclasses import dataclass
 
 from aircraft.model import Airframe
 from controllers import inner
-from controllers.allocation import allocate
 from controllers.inversion import (AILERON_LIMITS, AILERON_MODES, InversionController, InversionParams,
                                    reference_channels)
 from controllers.onboard import evaluate, positions
@@ -85,16 +84,7 @@ class NDIController(InversionController):
         omega = (state.p_rps, state.q_rps, state.r_rps)
         moment_req = inner.required_moments(self.model.inertia_rows, omega, rates_cmd, self._inner_gains)
 
-        aileron = self.allocation_limits.aileron(point_now)
-        previous, active = None, None
-        if self._previous is not None:
-            t_prev, active, u_prev = self._previous
-            previous = (t_prev, u_prev)
-        bounds = self.allocation_limits.bounds(t_s, previous)
-        result = allocate(self.model, state, moment_req, bounds, self.params.allocator,
-                          self.params.roll_vectoring, u_now, point_now, active, limit=aileron.limit)
-        u = result.u.tolist()
-        self._previous = (t_s, result.active, u)
+        result, aileron, u = self.allocate(t_s, state, moment_req, u_now, point_now)
 
         commanded, command_extras = self.allocation_limits.command_extras(u, aileron)
         extras = dict(zip(_EXTRA_KEYS, (*map(math.degrees, rates_cmd), *moment_req, *result.moment_nm,

@@ -17,7 +17,7 @@ from __future__ import annotations
 import math
 import tomllib
 from collections.abc import Mapping
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
@@ -403,8 +403,13 @@ def load_scenario(path: str | Path, overrides: Mapping[str, Any] | None = None,
         given = resolved["reference"]["channels"]
         needed = tuple(c for c in ctype.channels(params) if c not in given)
         if needed:
+            columns = [REFERENCE_CHANNELS[RATE_CHANNELS.get(c, c)] for c in needed]
+            missing = [c for c in columns if c not in reference.data]
+            if missing:
+                raise InputError(f"{ref_file}: missing columns {', '.join(missing)} "
+                                 f"(the {ctype.name} controller reads them)")
             resolved["reference"]["channels"] = (*given, *needed)
-            reference = read_reference(ref_file, resolved["reference"]["channels"])
+            reference = replace(reference, channels=resolved["reference"]["channels"])   # the table read once
     wanted = ctype.limit_set(params) if ctype.limit_set is not None else None
     if wanted is not None:      # the plant flies with the limits the controller allocates within
         if "limit_set" in raw.get("aircraft", {}) and air["limit_set"] != wanted:
