@@ -19,6 +19,8 @@ from aircraft.files import staged_dir
 from aircraft.model import Plant, load_airframe, load_plant, with_property_overrides
 from aircraft.swap import aero_override_root
 from controllers import registry
+from controllers.guidance import GuidedController
+from controllers.onboard import OnboardModel
 from controllers.types import Controller
 from harness import runlog
 from harness.adapter import (ICMismatchError, InitialCondition, JSBSimAdapter, TrimError, UnknownPropertyError,
@@ -55,10 +57,13 @@ def limit_set(sc: Scenario, plant: Plant) -> str | None:
 
 
 def make_controller(sc: Scenario, context: registry.ControllerContext) -> Controller:
-    """The ``[controller]`` of the scenario, ready for ``reset``, seeing the state through the
-    scenario's measurement noise."""
+    """The ``[controller]`` of the scenario, ready for ``reset``, its alpha and mu commands through
+    the guidance loop when ``[guidance]`` enables it, seeing the state through the scenario's
+    measurement noise."""
     controller = registry.get(sc.controller.type, f"{sc.source}: [controller] type").build(sc.controller.params,
                                                                                             context)
+    if sc.guidance.enabled:
+        controller = GuidedController(controller, sc.guidance, OnboardModel.from_airframe(context.airframe()))
     if sc.uncertainty.noisy:
         return NoisyMeasurements(controller, sc.uncertainty, sc.simulation.seed)
     return controller

@@ -5,7 +5,8 @@ or ``trim = true``), ``[simulation]`` (duration_s, rate_hz, controller_every, se
 limits and the ground's altitude), ``[controller]`` (``type``, a name of ``controllers.registry``,
 and that type's parameters), ``[reference]`` (file and the channels it gives), ``[properties]``
 (JSBSim properties set at the start), ``[[events]]`` (JSBSim properties set at a time, ``at_s``),
-``[uncertainty]`` (``harness.uncertainty``), ``[output]`` (plots). Every problem is one
+``[uncertainty]`` (``harness.uncertainty``), ``[guidance]`` (``controllers.guidance``), ``[output]``
+(plots). Every problem is one
 ``InputError`` line naming the file, the key and what was expected. Relative paths are relative
 to the scenario file (to the working folder for ``--set`` overrides of schema keys; a
 controller's own path keys, such as the open-loop ``table``, are always relative to the scenario
@@ -28,6 +29,8 @@ from aircraft.effectors import EffectorTable, effector_table_path, read_effector
 from aircraft.errors import InputError, did_you_mean
 from aircraft.model import LIMIT_SETS
 from controllers import registry
+from controllers.guidance import CHANNELS as GUIDANCE_CHANNELS
+from controllers.guidance import GuidanceParams
 from harness.simulation import Event
 from harness.uncertainty import Uncertainty
 from trajectory.reference import RATE_CHANNELS, REFERENCE_CHANNELS, read_reference
@@ -114,6 +117,8 @@ SCHEMA: dict[str, dict[str, Key]] = {
     "events": {},
     # on-board model errors and measurement noise (standard deviations), see harness.uncertainty
     "uncertainty": {},
+    # the guidance loop on the reference's flight path, see controllers.guidance
+    "guidance": {},
     "output": {
         "plots": Key("bool", False),
     },
@@ -198,6 +203,7 @@ class Scenario:
     output: OutputConfig
     properties: dict[str, float]
     uncertainty: Uncertainty
+    guidance: GuidanceParams
     events: tuple[Event, ...]
     resolved: dict = field(repr=False, compare=False)   # every key with its value, paths absolute
     overrides: dict = field(default_factory=dict, compare=False)
@@ -220,6 +226,8 @@ def describe_schema() -> str:
             for name, ctype in registry.types().items():
                 lines.append(f"  type = {name!r}: {ctype.summary}")
                 lines += [f"    {line}" for line in ctype.params.describe()]
+        if section == "guidance":
+            lines += [f"  {line}" for line in GuidanceParams.describe()]
         if section == "events":
             lines.append("  at_s               the time (s) in [0, duration_s], rounded to the nearest step")
             lines.append('  properties         a table of "<jsbsim/property>" = number, set at that step')
@@ -337,8 +345,8 @@ def load_scenario(path: str | Path, overrides: Mapping[str, Any] | None = None,
         out: dict[str, Any] = {}
         for key, value in table.items():
             if key not in keys:
-                if section in ("controller", "uncertainty"):
-                    out[key] = value        # the controller's own parameter, or checked by Uncertainty
+                if section in ("controller", "uncertainty", "guidance"):
+                    out[key] = value        # the controller's own, or checked by Uncertainty / GuidanceParams
                     continue
                 if section == "properties":  # checked against the aircraft when it is loaded
                     out[key] = _property_value(f"{path}: [properties]", key, value)
@@ -361,7 +369,14 @@ def load_scenario(path: str | Path, overrides: Mapping[str, Any] | None = None,
                              f"or set trim = false")
         for key in TRIM_SETS:
             ini[key] = None
+    guidance = GuidanceParams.from_mapping(resolved["guidance"], str(path),
+                                           {key: via("guidance", key) for key in resolved["guidance"]})
     ref_file = resolved["reference"]["file"]
+    if guidance.enabled:
+        if ref_file is None:
+            raise InputError(f"{path}: [guidance] enabled: the guidance loop needs a [reference] file")
+        channels = resolved["reference"]["channels"]
+        resolved["reference"]["channels"] = (*channels, *(c for c in GUIDANCE_CHANNELS if c not in channels))
     reference = read_reference(ref_file, resolved["reference"]["channels"]) if ref_file is not None else None
     if ini["from_reference"]:
         if ini["trim"]:
@@ -399,6 +414,9 @@ def load_scenario(path: str | Path, overrides: Mapping[str, Any] | None = None,
         key = next(k for k, v in resolved["uncertainty"].items() if v)
         raise InputError(f"{path}: {via('uncertainty', key)}[uncertainty] {key}: the {ctype.name} controller has no "
                          f"on-board model or measurements to make uncertain")
+    if guidance.enabled and not ctype.needs_reference:
+        raise InputError(f"{path}: [guidance] enabled: the {ctype.name} controller tracks no alpha and mu "
+                         f"for the guidance loop to correct")
     if ctype.channels is not None and reference is not None:    # what the controller reads, the reference gives
         given = resolved["reference"]["channels"]
         needed = tuple(c for c in ctype.channels(params) if c not in given)
@@ -433,6 +451,7 @@ def load_scenario(path: str | Path, overrides: Mapping[str, Any] | None = None,
         output=OutputConfig(**resolved["output"]),
         properties=dict(resolved["properties"]),
         uncertainty=uncertainty,
+        guidance=guidance,
         events=events,
         resolved={s: (paths_as_str(v) if isinstance(v, dict) else v) for s, v in resolved.items()},
         overrides=overrides,

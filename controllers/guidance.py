@@ -1,0 +1,131 @@
+"""The guidance loop: the slowest of three time scales (Snell, Enns & Garrard, "Nonlinear
+inversion flight control for a supermaneuverable aircraft", JGCD 1992), closed on the reference's
+flight path (gamma, chi) by correcting the alpha and mu commands that the attitude loops track.
+
+Point mass in wind axes at beta = 0 (eq. set 1): the normal force F (lift and the thrust's
+component normal to the velocity, in the plane of symmetry) turns the velocity vector,
+
+    m v gamma_dot          = F cos(mu) - m g cos(gamma)
+    m v cos(gamma) chi_dot = F sin(mu)
+
+so a change of gamma_dot and chi_dot is a change of the normal-force vector (F cos mu, F sin mu).
+The reference's alpha and mu are the feed-forward: at the reference's alpha the on-board model
+gives F_ref, the vector (F_ref cos mu_ref, F_ref sin mu_ref) is what the reference flies, and the
+loop adds m v k_gamma (gamma_ref - gamma) and m v cos(gamma) k_chi (chi_ref - chi) to it. The bank
+command is the new vector's direction; the alpha command moves alpha_ref by the force change over
+dF/dalpha (where the lift curve still rises; beyond it alpha stays the reference's). Both
+corrections are bounded, so the slow loop can never ask the attitude loops for more than a few
+degrees away from the optimised path. Speed is not closed: the throttle stays at maximum (the
+paper's assumption 4), and alpha is spent on the path.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from dataclasses import dataclass
+
+from aircraft.errors import InputError, did_you_mean
+from aircraft.units import wrap_rad
+from controllers.onboard import OnboardModel, evaluate, positions
+from controllers.types import Controller, EffectorCommands, FlightState
+
+CHANNELS = ("gamma_rad", "chi_rad")     # what the loop needs of the reference, besides alpha and mu
+_DALPHA_RAD = math.radians(0.5)         # the step of the numerical dF/dalpha
+_MIN_SLOPE_N_PER_RAD = 1.0              # below it (the lift curve's top and beyond) alpha is not moved
+
+
+@dataclass(frozen=True)
+class GuidanceParams:
+    """Gains (1/s) and the bounds of the corrections (deg). The defaults put the loop a factor of
+    3 to 6 below the attitude loop (3 1/s on the HARV's rate-limited stabilators)."""
+
+    enabled: bool = False
+    k_gamma: float = 0.5
+    k_chi: float = 0.5
+    max_alpha_correction_deg: float = 5.0
+    max_mu_correction_deg: float = 30.0
+
+    KEYS = ("enabled", "k_gamma", "k_chi", "max_alpha_correction_deg", "max_mu_correction_deg")
+
+    @classmethod
+    def from_mapping(cls, mapping: Mapping[str, object], source: str, via: Mapping[str, str] | None = None
+                     ) -> GuidanceParams:
+        """From a scenario's ``[guidance]``; bad input is one InputError line naming ``source`` and the key."""
+        values: dict[str, object] = {}
+        for key, value in mapping.items():
+            where = f"{source}: {(via or {}).get(key, '')}[guidance] {key}"
+            if key not in cls.KEYS:
+                raise InputError(f"{where}: unknown key{did_you_mean(key, cls.KEYS)}; expected one of "
+                                 f"{', '.join(cls.KEYS)}")
+            if key == "enabled":
+                if not isinstance(value, bool):
+                    raise InputError(f"{where}: expected true or false, got {value!r}")
+            elif isinstance(value, bool) or not isinstance(value, (int, float)) or not 0.0 < value <= (
+                    10.0 if key.startswith("k_") else 90.0):
+                bound = "10 1/s" if key.startswith("k_") else "90 deg"
+                raise InputError(f"{where}: expected a number in (0, {bound}], got {value!r}")
+            values[key] = value if key == "enabled" else float(value)
+        return cls(**values)
+
+    @classmethod
+    def describe(cls) -> list[str]:
+        d = cls()
+        return [f"enabled            true or false: the guidance loop on (the reference must give gamma, chi; "
+                f"added to [reference] channels); default {d.enabled}",
+                f"k_gamma            a gain in (0, 10] 1/s on the flight-path angle error; default {d.k_gamma:g}",
+                f"k_chi              a gain in (0, 10] 1/s on the heading error; default {d.k_chi:g}",
+                f"max_alpha_correction_deg   the largest change of the alpha command (deg); default "
+                f"{d.max_alpha_correction_deg:g}",
+                f"max_mu_correction_deg      the largest change of the mu command (deg); default "
+                f"{d.max_mu_correction_deg:g}"]
+
+
+def normal_force_n(model: OnboardModel, state: FlightState, alpha_rad: float, u) -> float:
+    """The on-board model's normal force (N) at ``alpha_rad``, the rest of ``state`` and effectors
+    ``u``: lift plus the thrust's component along the lift direction (wind -z)."""
+    point = evaluate(model, state._replace(alpha_rad=alpha_rad), u)
+    thrust_wind_z = sum(c * t for c, t in zip(point.body_from_wind[:, 2].tolist(), point.thrust_body_n.tolist()))
+    return point.lift_n - thrust_wind_z
+
+
+def guided_attitude(model: OnboardModel, state: FlightState, reference: Mapping[str, float],
+                    params: GuidanceParams) -> tuple[float, float]:
+    """(alpha_c, mu_c) (rad): the reference's alpha and mu corrected so that the normal force
+    turns the flight path towards the reference's gamma and chi (module docstring)."""
+    alpha_ref, mu_ref = reference["alpha_rad"], reference["mu_rad"]
+    u = positions(state)
+    m, v, gamma = state.mass_kg, state.v_mps, state.gamma_rad
+    force_ref = normal_force_n(model, state, alpha_ref, u)
+    vertical = force_ref * math.cos(mu_ref) + m * v * params.k_gamma * (reference["gamma_rad"] - gamma)
+    lateral = force_ref * math.sin(mu_ref) + m * v * math.cos(gamma) * params.k_chi * wrap_rad(
+        reference["chi_rad"] - state.chi_rad)
+    max_mu = math.radians(params.max_mu_correction_deg)
+    mu_c = mu_ref + max(-max_mu, min(max_mu, wrap_rad(math.atan2(lateral, vertical) - mu_ref)))
+    slope = (normal_force_n(model, state, alpha_ref + _DALPHA_RAD, u) - force_ref) / _DALPHA_RAD
+    d_alpha = 0.0
+    if slope > _MIN_SLOPE_N_PER_RAD:
+        max_alpha = math.radians(params.max_alpha_correction_deg)
+        d_alpha = max(-max_alpha, min(max_alpha, (math.hypot(vertical, lateral) - force_ref) / slope))
+    return alpha_ref + d_alpha, wrap_rad(mu_c)
+
+
+class GuidedController:
+    """A controller whose alpha and mu commands come through the guidance loop (``Controller``).
+
+    Logged extras: the guided commands and the flight-path errors it closes on (deg)."""
+
+    def __init__(self, controller: Controller, params: GuidanceParams, model: OnboardModel):
+        self.controller, self.params, self.model = controller, params, model
+
+    def reset(self, initial_state: FlightState) -> None:
+        self.controller.reset(initial_state)
+
+    def step(self, t_s: float, state: FlightState, reference: Mapping[str, float]) -> EffectorCommands:
+        alpha_c, mu_c = guided_attitude(self.model, state, reference, self.params)
+        cmd = self.controller.step(t_s, state, {**reference, "alpha_rad": alpha_c, "mu_rad": mu_c})
+        d = math.degrees
+        return EffectorCommands(cmd.commands, cmd.throttle, {
+            **cmd.extras, "alpha_guided_deg": d(alpha_c), "mu_guided_deg": d(mu_c),
+            "gamma_error_deg": d(reference["gamma_rad"] - state.gamma_rad),
+            "chi_error_deg": d(wrap_rad(reference["chi_rad"] - state.chi_rad))})
