@@ -38,6 +38,8 @@ from controllers.types import FlightState
 AILERON_MODES = ("unconstrained", "constrained")
 AILERON_LIMITS = ("total-equivalent", "surface")
 GAIN_KEYS = ("k_p", "k_q", "k_r", "k_alpha", "k_beta", "k_mu")
+INTEGRAL_KEYS = ("ki_alpha", "ki_beta", "ki_mu")       # 1/s^2, 0 = off
+INTEGRAL_MAX_RPS = math.radians(10.0)      # the largest rate error the integrators may take out
 MAX_GAIN_PER_S = 1000.0
 RATE_CLIP_KEYS = ("alpha_dot_max_dps", "mu_dot_max_dps")
 # "fixed": the desired-rate clips alone; "actuators": also the rate from which the effectors can
@@ -71,6 +73,13 @@ def positive(value: object, key: str, where: str, upper: float, unit: str) -> fl
     return float(value)
 
 
+def non_negative(value: object, key: str, where: str, upper: float, unit: str) -> float:
+    """``value`` as a float in [0, upper], else InputError."""
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not 0.0 <= value <= upper:
+        raise InputError(f"{where} {key} must be a number >= 0 and <= {upper:g} ({unit}), got {value!r}")
+    return float(value)
+
+
 def choice(mapping: Mapping[str, object], key: str, allowed: tuple[str, ...], where: str,
            default: str | None) -> str | None:
     """``mapping[key]`` (or ``default``) if it is one of ``allowed``, else InputError."""
@@ -87,6 +96,9 @@ def inversion_values(mapping: Mapping[str, object], source: str, where: str) -> 
     for key in GAIN_KEYS:
         if key in mapping:
             values[key] = positive(mapping[key], key, where, MAX_GAIN_PER_S, "1/s")
+    for key in INTEGRAL_KEYS:
+        if key in mapping:
+            values[key] = non_negative(mapping[key], key, where, MAX_GAIN_PER_S, "1/s^2")
     for key in RATE_CLIP_KEYS:
         if key in mapping:
             values[key] = positive(mapping[key], key, where, math.inf, "deg/s")
@@ -132,6 +144,9 @@ def describe_lines(unconstrained: InversionParams, constrained: InversionParams)
     for key in GAIN_KEYS:
         lines.append(f"{key:18s} a gain in (0, {MAX_GAIN_PER_S:g}] 1/s; default {getattr(u, key):g} "
                      f"(constrained: {getattr(c, key):g})")
+    for key in INTEGRAL_KEYS:
+        lines.append(f"{key:18s} an integral gain in [0, {MAX_GAIN_PER_S:g}] 1/s^2 on the {key[3:]} error (0: none); "
+                     f"default {getattr(u, key):g}")
     for key in RATE_CLIP_KEYS:
         lines.append(f"{key:18s} a clip in (0, inf] deg/s of the desired rate; default inf (none)")
     lines += [f"allocator          one of {', '.join(map(repr, ALLOCATORS))}; default {u.allocator!r}",
@@ -164,6 +179,9 @@ class InversionParams:
     k_alpha: float = 7.0
     k_beta: float = 7.0
     k_mu: float = 7.0
+    ki_alpha: float = 0.0     # integral gains of the outer loop (not in the paper), 1/s^2
+    ki_beta: float = 0.0
+    ki_mu: float = 0.0
     alpha_dot_max_dps: float = math.inf   # clip of the desired alpha_dot (not in the paper)
     mu_dot_max_dps: float = math.inf      # clip of the desired mu_dot (not in the paper)
     allocator: str = "daisy-chain"
@@ -309,11 +327,13 @@ class OuterLoop:
     def __init__(self, params: InversionParams, limits: AllocationLimits):
         self.limits = limits
         self.gains = (params.k_alpha, params.k_beta, params.k_mu)
+        self.integral_gains = (params.ki_alpha, params.ki_beta, params.ki_mu)
+        self.integrates = any(self.integral_gains)
         self.clips = tuple(map(math.radians, (params.alpha_dot_max_dps, math.inf, params.mu_dot_max_dps)))
         self.by_actuators = params.command_limit == "actuators"
         self.margin = params.command_margin
         self.feedforward = params.feedforward
-        self._fed: tuple[float, tuple[float, ...]] | None = None
+        self.reset()
 
     def rates(self, model: OnboardModel, state: FlightState, point: ModelPoint, u_now: Sequence[float],
               reference: Mapping[str, float]) -> tuple[tuple[float, float, float], tuple[float, float, float]]:
@@ -334,10 +354,29 @@ class OuterLoop:
             feedforward = tuple(reference.get(key, 0.0) for key in FEEDFORWARD)
             if self.by_actuators:       # the reference's rates change no faster than the effectors can follow
                 feedforward = self._follow(feedforward, (pitch, yaw, roll), state.t_s)
-        return command, outer.commanded_rates(state, point, command, self.gains, max_rates, feedforward)
+        integral = self._integrate(state, command, max_rates) if self.integrates else None
+        return command, outer.commanded_rates(state, point, command, self.gains, max_rates, feedforward, integral)
 
     def reset(self) -> None:
         self._fed = None        # (time, rates) fed forward last
+        self._integral: tuple[float, tuple[float, ...]] | None = None   # (time, integrated errors (rad s))
+
+    def _integrate(self, state: FlightState, command: tuple[float, float, float],
+                   max_rates: Sequence[float]) -> tuple[float, ...]:
+        """k_i times the errors integrated since the start (rectangle rule, rad/s). An axis whose
+        desired rate is at its clip integrates only the error that unwinds it (conditional
+        integration: the integrator does not wind up while the effectors saturate)."""
+        error = outer.errors(state, command)
+        t_prev, total = self._integral if self._integral is not None else (state.t_s, (0.0, 0.0, 0.0))
+        dt = state.t_s - t_prev
+        out = []
+        for e, s, ki in zip(error, total, self.integral_gains):
+            grown = s + e * dt
+            if ki * abs(grown) > INTEGRAL_MAX_RPS:
+                grown = math.copysign(INTEGRAL_MAX_RPS / ki, grown)
+            out.append(grown)
+        self._integral = (state.t_s, tuple(out))
+        return tuple(ki * s for ki, s in zip(self.integral_gains, out))
 
     def _follow(self, wanted: tuple[float, ...], axes: tuple, t_s: float) -> tuple[float, ...]:
         """The fed-forward rates moved towards ``wanted`` by at most margin x the attainable

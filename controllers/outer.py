@@ -65,9 +65,16 @@ def wind_angle_dynamics(state: FlightState, point: ModelPoint) -> tuple[np.ndarr
     return np.array(h), np.array(c)
 
 
+def errors(state: FlightState, command_rad: Sequence[float]) -> tuple[float, float, float]:
+    """(alpha_c - alpha, beta_c - beta, mu_c - mu) (rad), the mu error the short way round."""
+    alpha_c, beta_c, mu_c = command_rad
+    return alpha_c - state.alpha_rad, beta_c - state.beta_rad, wrap_rad(mu_c - state.mu_rad)
+
+
 def commanded_rates(state: FlightState, point: ModelPoint, command_rad: Sequence[float], gains_per_s: Sequence[float],
                     max_rate_rps: Sequence[float] | None = None,
-                    feedforward_rps: Sequence[float] | None = None) -> tuple[float, float, float]:
+                    feedforward_rps: Sequence[float] | None = None,
+                    integral_rps: Sequence[float] | None = None) -> tuple[float, float, float]:
     """(p_c, q_c, r_c) (rad/s) from eq. 27 (desired alpha, beta, mu dynamics) inverted by eq. 28.
 
     ``command_rad`` is (alpha_c, beta_c, mu_c); the mu error is taken the short way round. With
@@ -75,15 +82,17 @@ def commanded_rates(state: FlightState, point: ModelPoint, command_rad: Sequence
     paper: it keeps a large step from asking for rates the effectors cannot stop in time).
     ``feedforward_rps`` (the reference's own alpha_dot, beta_dot, mu_dot) is added after the clip:
     the desired dynamics become y_dot_d = y_dot_ref + k (y_c - y), which follows a moving
-    reference without the lag k^-1 y_dot_ref of the proportional law.
+    reference without the lag k^-1 y_dot_ref of the proportional law. ``integral_rps`` (k_i times
+    the integrated error, not in the paper) is added before the clip: it takes out the steady error
+    that a model whose forces or moments differ from the plant's leaves.
     """
-    alpha_c, beta_c, mu_c = command_rad
-    k_alpha, k_beta, k_mu = gains_per_s
-    desired = (k_alpha * (alpha_c - state.alpha_rad), k_beta * (beta_c - state.beta_rad),
-               k_mu * wrap_rad(mu_c - state.mu_rad))
+    desired = errors(state, command_rad)
+    desired = [k * e for k, e in zip(gains_per_s, desired)]
     if max_rate_rps is not None:
         desired = [-limit if d < -limit else limit if d > limit else d for d, limit in zip(desired, max_rate_rps)]
     if feedforward_rps is not None:
         desired = [d + f for d, f in zip(desired, feedforward_rps)]
+    if integral_rps is not None:
+        desired = [d + i for d, i in zip(desired, integral_rps)]
     (h0, h1, h2), c = _wind_angle_terms(state, point)
     return solve(c, (desired[0] - h0, desired[1] - h1, desired[2] - h2))

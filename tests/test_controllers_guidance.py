@@ -1,0 +1,213 @@
+"""The guidance loop (``controllers.guidance``) and the outer loop's integral action
+(``ki_alpha``): their laws on made-up states, and what they change in closed loop when the plant's
+aerodynamics differ from the on-board model's.
+
+The closed-loop flights are the minimum-time Herbst of the ``harv`` study variant (its scenario
+and overrides, sensor noise, seed 1) with the plant flying the shipped tables with CL x 1.1 and
+Cm + 0.01 (built here with ``harv aero build``) and the on-board model the shipped tables.
+"""
+
+from __future__ import annotations
+
+import csv
+import math
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from aircraft import aerobuild
+from aircraft.errors import InputError
+from aircraft.model import load_airframe
+from controllers import outer
+from controllers.guidance import GuidanceParams, guided_attitude, normal_force_n
+from controllers.inversion import INTEGRAL_MAX_RPS, AllocationLimits, OuterLoop
+from controllers.ndi import NDIParams
+from controllers.onboard import OnboardModel, evaluate, positions
+from harness.batch import expand_spec
+from harness.cli import main
+from harness.metrics import end_state_errors
+from harness.run import run_scenario
+from harness.scenario import load_scenario
+from test_controllers_support import make_state
+from trajectory.reference import read_reference
+
+REPO = Path(__file__).resolve().parent.parent
+TABLES_CSV = REPO / "aircraft/f18harv/aero/harv_aero_alpha.csv"
+TABLES_XML = REPO / "aircraft/f18harv/aero/harv_tables.xml"
+STUDY = REPO / "runs/herbst/study-harv.toml"
+ON = GuidanceParams(enabled=True)
+
+
+@pytest.fixture(scope="module")
+def model():
+    return OnboardModel.from_airframe(load_airframe())
+
+
+def _state(alpha_deg=20.0, mu_deg=0.0, gamma_deg=5.0, chi_deg=0.0):
+    state = make_state(v_mps=100.0, alpha_deg=alpha_deg, beta_deg=0.0, p_dps=0.0, q_dps=0.0, r_dps=0.0)
+    return state._replace(mu_rad=math.radians(mu_deg), gamma_rad=math.radians(gamma_deg),
+                          chi_rad=math.radians(chi_deg))
+
+
+def _reference(state, d_gamma_deg=0.0, d_chi_deg=0.0, mu_deg=None):
+    return {"alpha_rad": state.alpha_rad, "mu_rad": state.mu_rad if mu_deg is None else math.radians(mu_deg),
+            "gamma_rad": state.gamma_rad + math.radians(d_gamma_deg),
+            "chi_rad": state.chi_rad + math.radians(d_chi_deg)}
+
+
+# --- the law ----------------------------------------------------------------------------------
+
+def test_on_the_reference_path_the_commands_are_the_references(model):
+    state = _state(mu_deg=30.0)
+    alpha_c, mu_c = guided_attitude(model, state, _reference(state), ON)
+    assert alpha_c == pytest.approx(state.alpha_rad, abs=1e-12)
+    assert mu_c == pytest.approx(state.mu_rad, abs=1e-12)
+
+
+def test_below_the_reference_path_it_asks_for_more_normal_force_on_the_rising_lift_curve(model):
+    state = _state(alpha_deg=15.0)
+    u = positions(state)
+    assert normal_force_n(model, state, state.alpha_rad + 0.01, u) > normal_force_n(model, state, state.alpha_rad, u)
+    alpha_c, mu_c = guided_attitude(model, state, _reference(state, d_gamma_deg=2.0), ON)
+    assert alpha_c > state.alpha_rad
+    assert mu_c == pytest.approx(0.0, abs=1e-12)          # wings level: only the vertical force changes
+    alpha_lo, _ = guided_attitude(model, state, _reference(state, d_gamma_deg=-2.0), ON)
+    assert alpha_lo < state.alpha_rad
+
+
+def test_the_corrections_are_bounded_where_the_errors_are_large(model):
+    state = _state(alpha_deg=15.0, mu_deg=20.0)
+    params = GuidanceParams(enabled=True, max_alpha_correction_deg=3.0, max_mu_correction_deg=10.0)
+    alpha_c, mu_c = guided_attitude(model, state, _reference(state, d_gamma_deg=40.0, d_chi_deg=60.0), params)
+    assert math.degrees(alpha_c - state.alpha_rad) == pytest.approx(3.0, abs=1e-9)
+    assert math.degrees(mu_c - state.mu_rad) == pytest.approx(10.0, abs=1e-9)   # banks into the turn asked for
+    _, mu_left = guided_attitude(model, state, _reference(state, d_chi_deg=-60.0), params)
+    assert math.degrees(mu_left - state.mu_rad) == pytest.approx(-10.0, abs=1e-9)
+
+
+def test_past_the_top_of_the_lift_curve_alpha_is_left_alone(model):
+    state = _state(alpha_deg=60.0)
+    u = positions(state)
+    assert normal_force_n(model, state, state.alpha_rad + 0.01, u) < normal_force_n(model, state, state.alpha_rad, u)
+    alpha_c, _ = guided_attitude(model, state, _reference(state, d_gamma_deg=5.0), ON)
+    assert alpha_c == state.alpha_rad
+
+
+def test_bad_guidance_keys_are_one_line_naming_the_key():
+    with pytest.raises(InputError, match=r"s\.toml: \[guidance\] k_chi: expected a number in \(0, 10 1/s\]"):
+        GuidanceParams.from_mapping({"k_chi": 0.0}, "s.toml")
+    with pytest.raises(InputError, match=r"\[guidance\] k_gama: unknown key \(did you mean 'k_gamma'\?\)"):
+        GuidanceParams.from_mapping({"k_gama": 1.0}, "s.toml")
+    with pytest.raises(InputError, match=r"\[guidance\] enabled: expected true or false"):
+        GuidanceParams.from_mapping({"enabled": 1}, "s.toml")
+
+
+# --- the outer loop's integral ------------------------------------------------------------------
+
+def test_the_integral_grows_with_the_error_and_stops_at_its_clamp(model):
+    airframe = load_airframe()
+    params = NDIParams(ki_alpha=2.0)
+    limits = AllocationLimits(airframe.effectors, airframe.limit_sets["paper"], "wls", True, False)
+    loop = OuterLoop(params, limits)
+    state = _state(alpha_deg=20.0)
+    point = evaluate(model, state, positions(state))
+    reference = {"alpha_rad": state.alpha_rad + math.radians(1.0), "mu_rad": 0.0}
+    plain = outer.commanded_rates(state, point, (reference["alpha_rad"], 0.0, 0.0), loop.gains, loop.clips)
+    dt = 1.0 / 60.0
+    added = []
+    for n in range(2000):
+        _, rates = loop.rates(model, state._replace(t_s=n * dt), point, positions(state), reference)
+        added.append(np.subtract(rates, plain))
+    # the first step integrates nothing; after n steps 2 x 1 deg x n dt, until the 10 deg/s clamp
+    assert np.allclose(added[0], 0.0, atol=1e-12)
+    expected = [min(2.0 * math.radians(1.0) * n * dt, INTEGRAL_MAX_RPS) for n in range(2000)]
+    c = outer.wind_angle_dynamics(state, point)[1]
+    alpha_dot_added = [float(c[0] @ a) for a in added]
+    assert alpha_dot_added == pytest.approx(expected, abs=1e-9)
+    assert expected[-1] == INTEGRAL_MAX_RPS
+
+
+def test_a_negative_integral_gain_is_refused(tmp_path):
+    with pytest.raises(InputError, match=r"\[controller\] ki_alpha must be a number >= 0"):
+        NDIParams.from_mapping({"ki_alpha": -1.0}, str(tmp_path / "s.toml"))
+
+
+# --- closed loop, the plant off the on-board model -------------------------------------------------
+
+@pytest.fixture(scope="module")
+def plant_aero(tmp_path_factory):
+    """The shipped tables with CL x 1.1 and Cm + 0.01, as a JSBSim aero file."""
+    folder = tmp_path_factory.mktemp("plant")
+    with TABLES_CSV.open(newline="", encoding="utf-8") as fh:
+        rows = list(csv.DictReader(fh))
+    for row in rows:
+        row["CL"] = repr(float(row["CL"]) * 1.1)
+        row["Cm"] = repr(float(row["Cm"]) + 0.01)
+    with (folder / "plant.csv").open("w", newline="", encoding="utf-8") as fh:
+        writer = csv.DictWriter(fh, fieldnames=list(rows[0]))
+        writer.writeheader()
+        writer.writerows(rows)
+    aerobuild.build(folder / "plant.csv", folder / "plant.xml")
+    return folder / "plant.xml"
+
+
+def _fly(plant_aero, out: Path, **extra):
+    run = next(r for r in expand_spec(STUDY) if "min-time" in r["id"])
+    overrides = {**run["overrides"], "aircraft.aero": str(plant_aero), "controller.model_aero": str(TABLES_XML),
+                 **extra}
+    meta = run_scenario(load_scenario(run["scenario"], overrides), out)
+    assert meta["status"] == "completed", meta["reason"]
+    log = pd.read_csv(out / "log.csv")
+    return meta, log
+
+
+@pytest.fixture(scope="module")
+def flights(plant_aero, tmp_path_factory):
+    out = tmp_path_factory.mktemp("flights")
+    return {name: _fly(plant_aero, out / name, **extra) for name, extra in {
+        "plain": {"controller.ki_alpha": 0.0},
+        "integral": {"controller.ki_alpha": 1.0},
+        "guided": {"controller.ki_alpha": 1.0, "guidance.enabled": True}}.items()}
+
+
+def _rms_alpha_error_deg(log):
+    return float(np.sqrt(np.mean((log["alpha_deg"] - log["alpha_ref_deg"]) ** 2)))
+
+
+def test_the_integral_takes_out_the_alpha_error_the_models_lift_and_pitching_moment_leave(flights):
+    """Measured: RMS alpha error 1.19 deg without, 0.92 with ki_alpha = 1; asserted at 0.85 of it, a margin the noise of one seed does not take."""
+    plain, integral = (_rms_alpha_error_deg(flights[k][1]) for k in ("plain", "integral"))
+    assert integral < 0.85 * plain, (plain, integral)
+
+
+def test_the_guidance_loop_brings_the_heading_closer_to_the_references(flights):
+    """The plant lifts 10 % more than the model: it turns faster and overshoots the reference's
+    heading (measured -16 deg); closing on chi and gamma halves that (measured -9.5 deg), at the
+    price of a larger gamma and v error at the end (the normal force is matched, the drag is not)."""
+    table = read_reference(REPO / "runs/optimise/min-time-collocation.csv").data
+    errors = {k: end_state_errors({c: flights[k][1][c].to_numpy() for c in flights[k][1]}, table)
+              for k in ("integral", "guided")}
+    assert abs(errors["guided"]["heading_error_deg"]) < 0.75 * abs(errors["integral"]["heading_error_deg"]), errors
+    guided = flights["guided"][1]
+    for column in ("alpha_guided_deg", "mu_guided_deg", "gamma_error_deg", "chi_error_deg"):
+        assert np.isfinite(guided[column]).all()
+    assert "alpha_guided_deg" not in flights["integral"][1]
+    # what the loop logged is what it closed on: the reference's gamma minus the flown
+    t = guided["time_s"].to_numpy()
+    ref = pd.read_csv(REPO / "runs/optimise/min-time-collocation.csv")
+    late = t > 5.0
+    gamma_ref = np.interp(t[late], ref["time_s"], ref["gamma_deg"])
+    assert np.abs(guided["gamma_error_deg"].to_numpy()[late] - (gamma_ref - guided["gamma_deg"].to_numpy()[late])
+                  ).max() < 0.5        # the log's gamma is measured, the loop's is the noisy copy
+
+
+def test_guidance_needs_a_controller_that_tracks_alpha_and_mu(tmp_path, capsys):
+    scenario = tmp_path / "s.toml"
+    scenario.write_text((REPO / "runs/demo-level.toml").read_text(encoding="utf-8")
+                        + "\n[guidance]\nenabled = true\n", encoding="utf-8")
+    assert main(["run", str(scenario), "--out", str(tmp_path / "out")]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "[guidance] enabled" in err[0] and "s.toml" in err[0], err
+    assert not (tmp_path / "out").exists()
