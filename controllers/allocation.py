@@ -25,15 +25,15 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.linalg.lapack import dgels
 
 from aircraft.effectors import EffectorTable
 from aircraft.model import Limits
+from controllers import activeset
 from controllers.onboard import EFFECTORS, ModelPoint, OnboardModel, evaluate
 from controllers.smallmat import Vec, dot, floats, solve
 from controllers.types import FlightState
 
-_AT_BOUND_RAD = 1e-9
+_AT_BOUND_RAD = activeset.AT_BOUND_RAD
 
 
 @dataclass(frozen=True)
@@ -89,11 +89,8 @@ class RowLimit:
     def within(self, bounds: Bounds) -> RowLimit:
         """This limit narrowed to what the box can reach; if the two do not overlap, pinned to the
         reachable value nearest to them (so the box and the limit together are never empty)."""
-        low = sum(r * (lo if r > 0 else hi) for r, lo, hi in zip(self.row, bounds.lower, bounds.upper))
-        high = sum(r * (hi if r > 0 else lo) for r, lo, hi in zip(self.row, bounds.lower, bounds.upper))
-        lower, upper = max(self.lower, low), min(self.upper, high)
-        if lower > upper:
-            lower = upper = high if high < self.lower else low
+        lower, upper = activeset.row_limit_within(np.array(self.row, dtype=float), np.array(bounds.lower, dtype=float),
+                                                  np.array(bounds.upper, dtype=float), self.lower, self.upper)
         return RowLimit(self.row, lower, upper)
 
 
@@ -151,109 +148,32 @@ def wls_active_set(B: np.ndarray, v: Vec, lower: Vec, upper: Vec, w_u: np.ndarra
     reach, ``RowLimit.within``). ``active_start`` (-1 lower, +1 upper, 0 free; one more entry for
     the limit) is the working set to start from, e.g. the previous step's; returns the solution
     and its active set. With the limit in the working set the step stays on it: one free
-    variable is eliminated through the row. ``B``, ``w_u``, ``w_v`` and ``u_pref`` are arrays;
-    the matrix products stay in numpy, the per-effector logic is scalar.
+    variable is eliminated through the row. The iteration is ``controllers.activeset.
+    wls_active_set`` (compiled).
     """
     n = B.shape[1]
-    sqrt_gamma = math.sqrt(gamma)
-    A = np.concatenate((sqrt_gamma * w_v[:, None] * B, np.diag(w_u)))
-    b = np.concatenate((sqrt_gamma * w_v * np.asarray(v, dtype=float), w_u * u_pref))
-    lower, upper = floats(lower), floats(upper)
-    active = np.asarray(active_start, dtype=int).tolist()[:n + (limit is not None)]
-    active += [0] * (n + (limit is not None) - len(active))
-    u = [lo if a < 0 else hi if a > 0 else min(max(x, lo), hi)
-         for x, lo, hi, a in zip(floats(u_start), lower, upper, active)]
-    row = None
-    if limit is not None:
-        limit = limit.within(Bounds(tuple(lower), tuple(upper)))
-        row = list(limit.row[:n])
-        value = dot(row, u)
-        target = (limit.lower if active[n] < 0 else limit.upper if active[n] > 0
-                  else min(max(value, limit.lower), limit.upper))
-        if target != value:
-            u, moved = _onto_row(u, row, target, lower, upper, [a != 0 for a in active[:n]])
-            for i in moved:
-                active[i] = 0            # a start on the row limit; moved variables leave the working set
-            if abs(dot(row, u) - target) > _AT_BOUND_RAD:
-                active[n] = 0
-    for _ in range(max_iterations):
-        free = [i for i in range(n) if active[i] == 0]
-        on_row = row is not None and active[n] != 0 and any(row[i] for i in free)
-        step = [0.0] * n
-        if free:
-            residual = b - A @ np.array(u)
-            if on_row:
-                k = max(free, key=lambda i: abs(row[i]))
-                others = [i for i in free if i != k]
-                ratios = np.array([row[i] / row[k] for i in others])
-                if others:
-                    for i, s in zip(others, _least_squares(A[:, others] - np.outer(A[:, k], ratios), residual)):
-                        step[i] = s
-                step[k] = -sum(r * step[i] for r, i in zip(ratios.tolist(), others))
-            else:
-                for i, s in zip(free, _least_squares(A if len(free) == n else A[:, free], residual)):
-                    step[i] = s
-        trial = [x + s for x, s in zip(u, step)]
-        blocking = [(((lower[i] if step[i] < 0 else upper[i]) - u[i]) / step[i], i)
-                    for i in free if step[i] and not lower[i] <= trial[i] <= upper[i]]
-        if row is not None and not active[n]:
-            value, change = dot(row, u), dot(row, step)
-            if change and not limit.lower <= value + change <= limit.upper:
-                blocking.append((((limit.lower if change < 0 else limit.upper) - value) / change, n))
-        if not blocking:
-            u = trial
-            if len(free) == n and not (row is not None and active[n]):   # nothing held
-                return np.array(u), np.array(active)
-            gradient = (A.T @ (A @ np.array(u) - b)).tolist()
-            # KKT: gradient = sum of (bound and row) normals times multipliers >= 0; the row's part
-            # (mu * row) follows from the free components, where no bound acts
-            mu = 0.0
-            if on_row:
-                mu = sum(row[i] * gradient[i] for i in free) / sum(row[i] ** 2 for i in free)
-            multiplier = [-a * (g - mu * (row[i] if row else 0.0)) for i, (a, g) in enumerate(zip(active, gradient))]
-            if row is not None:
-                multiplier.append(-active[n] * mu if on_row else 0.0)
-            worst = min(range(len(multiplier)), key=multiplier.__getitem__)
-            if multiplier[worst] >= -1e-12 * max(1.0, max(map(abs, gradient))):
-                return np.array(u), np.array(active)
-            active[worst] = 0
-            continue
-        fraction, hit = min((max(f, 0.0), i) for f, i in blocking)
-        u = [min(max(x + fraction * s, lo), hi) for x, s, lo, hi in zip(u, step, lower, upper)]
-        if hit == n:
-            active[n] = -1 if dot(row, step) < 0 else 1
-        else:
-            u[hit] = lower[hit] if step[hit] < 0 else upper[hit]
-            active[hit] = -1 if step[hit] < 0 else 1
-            if row is not None and active[n] and not any(row[i] for i in range(n) if active[i] == 0):
-                active[n] = 0          # every variable of the row is held: the row is implied
-    raise RuntimeError(f"WLS active-set allocation did not converge in {max_iterations} iterations")
+    has_row = limit is not None
+    active = np.zeros(n + 1, dtype=np.int64)
+    start = np.asarray(active_start, dtype=np.int64)[:n + has_row]
+    active[:start.shape[0]] = start
+    row = np.array(limit.row[:n], dtype=float) if has_row else np.zeros(n)
+    u, active, converged = activeset.wls_active_set(
+        np.ascontiguousarray(B, dtype=float), np.asarray(v, dtype=float), np.asarray(lower, dtype=float),
+        np.asarray(upper, dtype=float), np.asarray(w_u, dtype=float), np.asarray(w_v, dtype=float), float(gamma),
+        np.asarray(u_pref, dtype=float), np.asarray(u_start, dtype=float), active, has_row, row,
+        limit.lower if has_row else 0.0, limit.upper if has_row else 0.0, max_iterations)
+    if not converged:
+        raise RuntimeError(f"WLS active-set allocation did not converge in {max_iterations} iterations")
+    return u, active[:n + has_row]
 
 
 def _onto_row(u: list, row: list, target: float, lower: list, upper: list, held: list) -> tuple[list, list]:
-    """``u`` moved within its box until ``row . u`` reaches ``target`` (or as near as the box
-    allows): largest row entries first, variables not ``held`` before held ones. Returns the
-    moved vector and the indices that moved."""
-    u, value, moved = list(u), dot(row, u), []
-    for i in sorted((i for i in range(len(u)) if row[i]), key=lambda i: (held[i], -abs(row[i]))):
-        gap = target - value
-        if abs(gap) <= _AT_BOUND_RAD:
-            break
-        x = min(max(u[i] + gap / row[i], lower[i]), upper[i])
-        if x != u[i]:
-            value += row[i] * (x - u[i])
-            u[i] = x
-            moved.append(i)
-    return u, moved
-
-
-def _least_squares(A: np.ndarray, b: np.ndarray) -> list[float]:
-    """argmin ||A z - b|| by LAPACK's QR solver (``dgels``); numpy's SVD solver if dgels finds A
-    exactly rank-deficient (a zero on R's diagonal)."""
-    _, x, info = dgels(A, b)
-    if info > 0:
-        return np.linalg.lstsq(A, b, rcond=None)[0].tolist()
-    return x[:A.shape[1]].tolist()
+    """``u`` moved within its box until ``row . u`` reaches ``target`` (``activeset.onto_row``);
+    returns the moved vector and the indices that moved."""
+    moved_u, moved = activeset.onto_row(np.array(u, dtype=float), np.array(row, dtype=float), float(target),
+                                        np.array(lower, dtype=float), np.array(upper, dtype=float),
+                                        np.array(held, dtype=np.bool_))
+    return moved_u.tolist(), np.flatnonzero(moved).tolist()
 
 
 def _least_norm(columns: list, b) -> list[float]:
