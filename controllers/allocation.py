@@ -30,7 +30,8 @@ from aircraft.effectors import EffectorTable
 from aircraft.model import Limits
 from controllers import activeset
 from controllers.onboard import EFFECTORS, ModelPoint, OnboardModel, evaluate
-from controllers.smallmat import Vec, dot, floats, solve
+from controllers.compiled import jit
+from controllers.smallmat import Vec, cramer, dot, floats
 from controllers.types import FlightState
 
 _AT_BOUND_RAD = activeset.AT_BOUND_RAD
@@ -167,45 +168,72 @@ def wls_active_set(B: np.ndarray, v: Vec, lower: Vec, upper: Vec, w_u: np.ndarra
     return u, active[:n + has_row]
 
 
-def _onto_row(u: list, row: list, target: float, lower: list, upper: list, held: list) -> tuple[list, list]:
-    """``u`` moved within its box until ``row . u`` reaches ``target`` (``activeset.onto_row``);
-    returns the moved vector and the indices that moved."""
-    moved_u, moved = activeset.onto_row(np.array(u, dtype=float), np.array(row, dtype=float), float(target),
-                                        np.array(lower, dtype=float), np.array(upper, dtype=float),
-                                        np.array(held, dtype=np.bool_))
-    return moved_u.tolist(), np.flatnonzero(moved).tolist()
+@jit
+def _least_norm(A, b):
+    """Minimum-norm least-squares solution of A z = b, A (3 x k): A^T (A A^T)^-1 b from three
+    columns on, the normal equations below; numpy's SVD solver where those are singular."""
+    m, k = A.shape
+    if k >= m:
+        gram = np.zeros((m, m))
+        for i in range(m):
+            for j in range(m):
+                gram[i, j] = activeset.dot(A[i], A[j])
+        w, ok = cramer(gram, b)
+        if ok:
+            z = np.zeros(k)
+            for c in range(k):
+                for i in range(m):
+                    z[c] += A[i, c] * w[i]
+            return z
+    else:
+        gram, rhs = np.zeros((k, k)), np.zeros(k)
+        for c in range(k):
+            for d in range(k):
+                gram[c, d] = activeset.dot(A[:, c], A[:, d])
+            rhs[c] = activeset.dot(A[:, c], b)
+        z, ok = cramer(gram, rhs)
+        if ok:
+            return z
+    return np.linalg.lstsq(np.ascontiguousarray(A), b, rcond=-1.0)[0]      # rank-deficient
 
 
-def _least_norm(columns: list, b) -> list[float]:
-    """Minimum-norm least-squares solution of A z = b, A (3 x k) given by its columns."""
-    try:
-        if len(columns) >= 3:
-            r0, r1, r2 = zip(*columns)
-            g01, g02, g12 = dot(r0, r1), dot(r0, r2), dot(r1, r2)
-            w0, w1, w2 = solve(((dot(r0, r0), g01, g02), (g01, dot(r1, r1), g12), (g02, g12, dot(r2, r2))), b)
-            return [c0 * w0 + c1 * w1 + c2 * w2 for c0, c1, c2 in columns]      # A^T (A A^T)^-1 b
-        return list(solve([[dot(c, d) for d in columns] for c in columns], [dot(c, b) for c in columns]))
-    except np.linalg.LinAlgError:          # rank-deficient: fall back to the SVD
-        return np.linalg.lstsq(np.array(columns).T, b, rcond=None)[0].tolist()
-
-
-_BACKUP = {0: 4, 1: 4, 3: 5}                 # daisy chain: stabilator halves -> pitch, rudder -> yaw
-_BACKUP_ROLL = {**_BACKUP, 2: 6}             # and aileron -> roll vector
-
-
-def _least_norm_on_row(columns: list, b, row: list, value: float) -> list[float]:
+@jit
+def _least_norm_on_row(A, b, row, value: float):
     """``_least_norm`` restricted to ``row . z = value``: z = z0 + N y with z0 the row's own
-    minimum-norm solution and N an orthonormal basis of its null space, y the minimum-norm
-    least-squares solution of A N y = b - A z0 (so z is the minimum-norm one where A z = b
-    can be met on the row)."""
-    c = np.asarray(row, dtype=float)
-    z0 = c * (value / (c @ c))
-    null = np.linalg.svd(c[None, :])[2][1:].T            # (k, k - 1)
-    A = np.array(columns).T
-    if null.shape[1] == 0:
-        return z0.tolist()
-    y = np.linalg.lstsq(A @ null, np.asarray(b, dtype=float) - A @ z0, rcond=None)[0]
-    return (z0 + null @ y).tolist()
+    minimum-norm solution and N an orthonormal basis of its null space (the columns but the
+    first of the Householder reflection that takes ``row`` onto the first axis), y the
+    minimum-norm least-squares solution of A N y = b - A z0 (so z is the minimum-norm one where
+    A z = b can be met on the row)."""
+    m, k = A.shape
+    norm2 = activeset.dot(row, row)
+    z = row * (value / norm2)
+    if k == 1:
+        return z
+    w = row.copy()
+    w[0] += math.copysign(math.sqrt(norm2), row[0])
+    scale = 2.0 / activeset.dot(w, w)
+    null = np.zeros((k, k - 1))            # columns 1.. of I - scale w w^T
+    for i in range(k):
+        for c in range(1, k):
+            null[i, c - 1] = (1.0 if i == c else 0.0) - scale * w[i] * w[c]
+    reduced, rhs = np.zeros((m, k - 1)), b.copy()
+    for i in range(m):
+        for c in range(k - 1):
+            for j in range(k):
+                reduced[i, c] += A[i, j] * null[j, c]
+        for j in range(k):
+            rhs[i] -= A[i, j] * z[j]
+    y = _least_norm(reduced, rhs)
+    for i in range(k):
+        for c in range(k - 1):
+            z[i] += null[i, c] * y[c]
+    return z
+
+
+# daisy chain: the backup control of each (-1: none): stabilator halves -> pitch vector, rudder ->
+# yaw vector and, with roll vectoring, aileron -> roll vector
+_BACKUP = np.array([4, 4, -1, 5, -1, -1, -1])
+_BACKUP_ROLL = np.array([4, 4, 6, 5, -1, -1, -1])
 
 
 def daisy_chain(B: Sequence[Vec], v: Vec, bounds: Bounds, roll_vectoring: bool,
@@ -220,48 +248,71 @@ def daisy_chain(B: Sequence[Vec], v: Vec, bounds: Bounds, roll_vectoring: bool,
     aileron) counts as one more control: when it overruns most it is held at its limit (the
     solution stays on the row from then on) and the roll vector is its backup too. Repeats until
     nothing overruns; least squares (in the row scaling of B and v) once too few are free.
-    ``B`` as rows (3 x 7).
+    ``B`` as rows (3 x 7). The iteration is ``_daisy_chain`` (compiled).
     """
-    lo, hi = bounds.lower, bounds.upper
-    b0, b1, b2, b3, left, right, yaw = zip(*B)         # columns
+    has_row = limit is not None
+    row = np.array(limit.row, dtype=float) if has_row else np.zeros(len(bounds.lower))
+    return _daisy_chain(np.array(B, dtype=float), np.array(v, dtype=float), np.array(bounds.lower, dtype=float),
+                        np.array(bounds.upper, dtype=float), roll_vectoring, has_row, row,
+                        limit.lower if has_row else 0.0, limit.upper if has_row else 0.0)
+
+
+@jit
+def _daisy_chain(B, v, lo, hi, roll_vectoring: bool, has_row: bool, effector_row, limit_lower: float,
+                 limit_upper: float):
+    """``daisy_chain`` on arrays: the effector box ``lo``..``hi`` and, with ``has_row``, the row
+    limit over the effectors."""
+    if has_row:
+        limit_lower, limit_upper = activeset.row_limit_within(effector_row, lo, hi, limit_lower, limit_upper)
     # controls: four surfaces, pitch vector, yaw vector, roll vector (left = pitch - roll, right = pitch + roll)
-    controls = [b0, b1, b2, b3, [x + y for x, y in zip(left, right)], yaw, [y - x for x, y in zip(left, right)]]
-    lower = [*lo[:4], max(lo[4], lo[5]), lo[6], 0.0]
-    upper = [*hi[:4], min(hi[4], hi[5]), hi[6], 0.0]
-    row = None
-    if limit is not None:                                # the row over the controls: surfaces only
-        limit = limit.within(bounds)
-        row = [*limit.row[:4], 0.0, 0.0, 0.0]
+    controls = np.empty((3, 7))
+    for i in range(3):
+        for j in range(4):
+            controls[i, j] = B[i, j]
+        controls[i, 4], controls[i, 5], controls[i, 6] = B[i, 4] + B[i, 5], B[i, 6], B[i, 5] - B[i, 4]
+    lower = np.array([lo[0], lo[1], lo[2], lo[3], max(lo[4], lo[5]), lo[6], 0.0])
+    upper = np.array([hi[0], hi[1], hi[2], hi[3], min(hi[4], hi[5]), hi[6], 0.0])
+    row = np.zeros(7)                       # the row over the controls: surfaces only
+    if has_row:
+        row[:4] = effector_row[:4]
     backup = _BACKUP_ROLL if roll_vectoring else _BACKUP
-    z = [0.0] * 7
-    free = [True] * 4 + [False] * 3
-    held = [False] * 7
-    on_row = None                                        # the value the row is held at
-    while any(free):
-        rhs = list(v)
+    z = np.zeros(7)
+    free = np.array([True, True, True, True, False, False, False])
+    held = np.zeros(7, dtype=np.bool_)
+    on_row, on_row_value = False, 0.0        # whether the row is held, and at which value
+    while free.any():
+        rhs = v.copy()
         for j in range(7):
-            if not free[j] and z[j]:        # held controls (the nozzles start held at zero)
-                rhs = [x - c * z[j] for x, c in zip(rhs, controls[j])]
-        chosen = [j for j in range(7) if free[j]]
-        columns = [controls[j] for j in chosen]
-        if on_row is not None and any(row[j] for j in chosen):
-            held_part = sum(row[j] * z[j] for j in range(7) if not free[j])
-            solution = _least_norm_on_row(columns, rhs, [row[j] for j in chosen], on_row - held_part)
+            if not free[j] and z[j] != 0.0:     # held controls (the nozzles start held at zero)
+                for i in range(3):
+                    rhs[i] -= controls[i, j] * z[j]
+        chosen = np.flatnonzero(free)
+        columns = np.empty((3, chosen.shape[0]))
+        row_chosen = np.empty(chosen.shape[0])
+        for c in range(chosen.shape[0]):
+            columns[:, c] = controls[:, chosen[c]]
+            row_chosen[c] = row[chosen[c]]
+        if on_row and (row_chosen != 0.0).any():
+            held_part = 0.0
+            for j in range(7):
+                if not free[j]:
+                    held_part += row[j] * z[j]
+            solution = _least_norm_on_row(columns, rhs, row_chosen, on_row_value - held_part)
         else:
             solution = _least_norm(columns, rhs)
-        for j, zj in zip(chosen, solution):
-            z[j] = zj
+        for c in range(chosen.shape[0]):
+            z[chosen[c]] = solution[c]
         lower[6], upper[6] = max(lo[5] - z[4], z[4] - hi[4]), min(hi[5] - z[4], z[4] - lo[4])
         i, worst = 0, 0.0
         for j in chosen:
             overrun = max(lower[j] - z[j], z[j] - upper[j]) / (upper[j] - lower[j] + 1e-12)
             if overrun > worst:
                 i, worst = j, overrun
-        if row is not None and on_row is None:
-            value = dot(row, z)
-            overrun = max(limit.lower - value, value - limit.upper) / (limit.upper - limit.lower + 1e-12)
+        if has_row and not on_row:
+            value = activeset.dot(row, z)
+            overrun = max(limit_lower - value, value - limit_upper) / (limit_upper - limit_lower + 1e-12)
             if overrun > worst:
-                on_row = limit.lower if value < limit.lower else limit.upper
+                on_row, on_row_value = True, limit_lower if value < limit_lower else limit_upper
                 if roll_vectoring and not held[6]:
                     free[6] = True
                 continue
@@ -269,12 +320,12 @@ def daisy_chain(B: Sequence[Vec], v: Vec, bounds: Bounds, roll_vectoring: bool,
             break
         z[i] = min(max(z[i], lower[i]), upper[i])
         free[i], held[i] = False, True
-        if i in backup and not held[backup[i]]:
+        if backup[i] >= 0 and not held[backup[i]]:
             free[backup[i]] = True
     z[6] = min(max(z[6], lo[5] - z[4], z[4] - hi[4]), hi[5] - z[4], z[4] - lo[4])  # if pitch moved later
-    if row is not None:       # the last of the row's surfaces held at its box may have left the row
-        value = dot(row, z)
-        z, _ = _onto_row(z, row, min(max(value, limit.lower), limit.upper), lower, upper, held)
+    if has_row:       # the last of the row's surfaces held at its box may have left the row
+        value = activeset.dot(row, z)
+        z, _ = activeset.onto_row(z, row, min(max(value, limit_lower), limit_upper), lower, upper, held)
     return np.array([z[0], z[1], z[2], z[3], z[4] - z[6], z[4] + z[6], z[5]])
 
 

@@ -25,6 +25,8 @@ from typing import NamedTuple
 
 import numpy as np
 
+from controllers.compiled import jit
+
 
 class Authority(NamedTuple):
     """Along one axis: attainable angular acceleration either way (rad/s^2, both >= 0) and
@@ -35,22 +37,43 @@ class Authority(NamedTuple):
     jerk_rps3: float
 
 
-def attainable(effectiveness: np.ndarray, inertia_kgm2: np.ndarray, u_now: Sequence[float],
+def attainable(effectiveness: np.ndarray, inverse_inertia: np.ndarray, u_now: Sequence[float],
                lower: Sequence[float], upper: Sequence[float], rates_rps: Sequence[float],
                alpha_rad: float) -> tuple[Authority, Authority, Authority]:
     """(pitch, stability-axis roll, stability-axis yaw) authority of effectors at ``u_now`` (rad) within the box
     ``lower``..``upper`` and moving at most ``rates_rps``, with ``effectiveness`` the model's
-    d moment / d u (3 x n, N m per rad) and the body inertia tensor."""
-    per_effector = np.linalg.solve(inertia_kgm2, effectiveness)          # angular accel per rad, (3, n)
-    down, up = np.asarray(lower) - np.asarray(u_now), np.asarray(upper) - np.asarray(u_now)
-    rates = np.asarray(rates_rps)
-    out = []
+    d moment / d u (3 x n, N m per rad) and ``inverse_inertia`` the body inertia tensor's inverse
+    (``OnboardModel.inverse_inertia``). The arithmetic is ``_attainable`` (compiled)."""
+    out = _attainable(np.ascontiguousarray(effectiveness, dtype=float), np.asarray(inverse_inertia, dtype=float),
+                      np.asarray(u_now, dtype=float), np.asarray(lower, dtype=float), np.asarray(upper, dtype=float),
+                      np.asarray(rates_rps, dtype=float), float(alpha_rad)).tolist()
+    return Authority._make(out[0]), Authority._make(out[1]), Authority._make(out[2])
+
+
+@jit
+def _attainable(effectiveness, inverse_inertia, u_now, lower, upper, rates_rps, alpha_rad: float):
+    """Rows pitch, roll, yaw; columns (accel up, accel down, jerk) of ``attainable``."""
+    n = effectiveness.shape[1]
+    per_effector = np.zeros((3, n))              # angular acceleration per rad of each effector
+    for i in range(3):
+        for j in range(n):
+            total = 0.0
+            for k in range(3):
+                total += inverse_inertia[i, k] * effectiveness[k, j]
+            per_effector[i, j] = total
     ca, sa = math.cos(alpha_rad), math.sin(alpha_rad)
-    for axis in ((0.0, 1.0, 0.0), (ca, 0.0, sa), (sa, 0.0, -ca)):
-        g = np.asarray(axis) @ per_effector
-        out.append(Authority(float(np.sum(np.maximum(g * down, g * up))),
-                             float(-np.sum(np.minimum(g * down, g * up))), float(np.sum(np.abs(g) * rates))))
-    return out[0], out[1], out[2]
+    axes = np.array([[0.0, 1.0, 0.0], [ca, 0.0, sa], [sa, 0.0, -ca]])
+    out = np.zeros((3, 3))
+    for a in range(3):
+        up_total, down_total, jerk = 0.0, 0.0, 0.0
+        for j in range(n):
+            g = axes[a, 0] * per_effector[0, j] + axes[a, 1] * per_effector[1, j] + axes[a, 2] * per_effector[2, j]
+            down, up = g * (lower[j] - u_now[j]), g * (upper[j] - u_now[j])
+            up_total += max(down, up)
+            down_total += min(down, up)
+            jerk += abs(g) * rates_rps[j]
+        out[a, 0], out[a, 1], out[a, 2] = up_total, -down_total, jerk
+    return out
 
 
 def stopping_rate(distance_rad: float, decel_rps2: float, jerk_rps3: float) -> float:

@@ -343,7 +343,7 @@ class OuterLoop:
         max_rates = self.clips
         if self.by_actuators:
             box = self.limits.position
-            pitch, roll, yaw = authority.attainable(point.effectiveness, model.inertia_kgm2, u_now, box.lower,
+            pitch, roll, yaw = authority.attainable(point.effectiveness, model.inverse_inertia, u_now, box.lower,
                                                     box.upper, self.limits.rates, state.alpha_rad)
             bound = authority.wind_rate_bounds(pitch, roll, yaw, command[0] - state.alpha_rad,
                                                command[1] - state.beta_rad, wrap_rad(command[2] - state.mu_rad),

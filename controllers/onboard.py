@@ -24,7 +24,8 @@ import numpy as np
 
 from aircraft.units import DEG_PER_RAD
 from aircraft.model import AeroModel, Airframe
-from controllers.smallmat import Vec, cross, floats
+from controllers.compiled import jit
+from controllers.smallmat import Vec, cross
 from controllers.types import FlightState
 
 EFFECTORS = ("stab_left", "stab_right", "aileron", "rudder", "tv_pitch_left", "tv_pitch_right", "tv_yaw")
@@ -35,6 +36,7 @@ VARIABLES = ("", "beta", "p", "q", "r", "dsl", "dsr", "da", "dr")
 # VARIABLES[5:9] are the surfaces in EFFECTORS order, VARIABLES[2:5] the rates p, q, r
 
 _DEG = DEG_PER_RAD
+_N_AXES, _N_VARIABLES = len(AXES), len(VARIABLES)
 
 
 def _parse_names(names: tuple[str, ...]) -> tuple[np.ndarray, np.ndarray]:
@@ -52,20 +54,11 @@ def _parse_names(names: tuple[str, ...]) -> tuple[np.ndarray, np.ndarray]:
     return selector, variable
 
 
-def _term_map(names: tuple[str, ...]) -> np.ndarray:
-    """(n x 54) 0/1 matrix: ``table @ it`` is the (axis, variable) grid of AXES x VARIABLES, flat."""
+def _cells(names: tuple[str, ...]) -> np.ndarray:
+    """The cell of every coefficient in the (axis, variable) grid of AXES x VARIABLES, flat
+    (``axis * len(VARIABLES) + variable``)."""
     selector, variable = _parse_names(names)
-    mask = (variable[:, None] == np.arange(len(VARIABLES))[None, :]).astype(float)
-    return (selector.T[:, :, None] * mask[:, None, :]).reshape(len(names), -1)
-
-
-def _derivative_map() -> np.ndarray:
-    """(9 x 8) map from VARIABLES to the columns of ``evaluate``'s grid: column 0 the value (set
-    per state), 1-4 d/d surface (per rad, constant), 5-7 d/d (p, q, r) (per rad/s, set per state)."""
-    m = np.zeros((len(VARIABLES), 8))
-    for k in range(4):
-        m[5 + k, 1 + k] = _DEG
-    return m
+    return (np.argmax(selector, axis=0) * len(VARIABLES) + variable).astype(np.int64)
 
 
 @dataclass(frozen=True, eq=False)
@@ -79,11 +72,9 @@ class OnboardModel:
     aero_ref_from_cg_m: np.ndarray  # (3,)
     nozzles_from_cg_m: np.ndarray   # (2, 3): left, right nozzle exit
     aero: AeroModel                 # .names, .coefficients(alpha_deg)
-    term_map: np.ndarray            # (33, 54) coefficients -> (axis, variable) grid, see _term_map
-    derivative_map: np.ndarray      # (9, 8) variables -> (value, 4 surfaces, 3 rates), see evaluate
+    cells: np.ndarray               # (33,) int: each coefficient's cell of the (axis, variable) grid, see _cells
     inertia_rows: tuple             # inertia_kgm2 as rows of floats
-    ref_arm: tuple                  # aero_ref_from_cg_m as floats
-    nozzle_arms: tuple              # nozzles_from_cg_m as two triples of floats
+    inverse_inertia: np.ndarray     # 3x3, 1/(kg m^2)
 
     @classmethod
     def from_airframe(cls, airframe: Airframe, aero: AeroModel | None = None) -> OnboardModel:
@@ -103,11 +94,9 @@ class OnboardModel:
             aero_ref_from_cg_m=r_ref,
             nozzles_from_cg_m=nozzles,
             aero=aero,
-            term_map=_term_map(tuple(aero.names)),
-            derivative_map=_derivative_map(),
+            cells=_cells(tuple(aero.names)),
             inertia_rows=tuple(map(tuple, inertia.tolist())),
-            ref_arm=tuple(r_ref.tolist()),
-            nozzle_arms=tuple(map(tuple, nozzles.tolist())),
+            inverse_inertia=np.linalg.inv(inertia),
         )
 
 
@@ -128,12 +117,15 @@ class ModelPoint(NamedTuple):
         return -float(self.force_wind_n[2])
 
 
-def body_from_wind(alpha_rad: float, beta_rad: float) -> tuple[tuple[float, float, float], ...]:
-    """Rotation (rows) taking wind-axis components to body-axis components (columns: wind axes in body)."""
+@jit
+def body_from_wind(alpha_rad: float, beta_rad: float) -> np.ndarray:
+    """Rotation (3 x 3) taking wind-axis components to body-axis components (columns: wind axes in body)."""
     ca, sa, cb, sb = math.cos(alpha_rad), math.sin(alpha_rad), math.cos(beta_rad), math.sin(beta_rad)
-    return ((ca * cb, -ca * sb, -sa),
-            (sb, cb, 0.0),
-            (sa * cb, -sa * sb, ca))
+    c = np.empty((3, 3))
+    c[0, 0], c[0, 1], c[0, 2] = ca * cb, -ca * sb, -sa
+    c[1, 0], c[1, 1], c[1, 2] = sb, cb, 0.0
+    c[2, 0], c[2, 1], c[2, 2] = sa * cb, -sa * sb, ca
+    return c
 
 
 def positions(state: FlightState) -> np.ndarray:
@@ -141,6 +133,7 @@ def positions(state: FlightState) -> np.ndarray:
     return np.array(state.effectors_rad)
 
 
+@jit
 def _nozzle(thrust_n: float, pitch_rad: float, cos_yaw: float, sin_yaw: float, arm_m):
     """One nozzle's thrust ``T [cos dp cos dy, cos dp sin dy, sin dp]`` (body axes, N) and the
     moments r x F, r x dF/d(pitch), r x dF/d(yaw) about the CG of its exit at ``arm_m``."""
@@ -155,47 +148,78 @@ def evaluate(model: OnboardModel, state: FlightState, u: Vec) -> ModelPoint:
     """Forces, moments and effectiveness at ``state`` with effectors at ``u`` (EFFECTORS order).
 
     Aerodynamics as in eq. 25 generalised to every tabulated term: all 33 coefficients at alpha
-    in one table look-up, derivatives per degree of beta, of the non-dimensional rates
-    (p b/2V, q c/2V, r b/2V) and of each surface. Moments are transferred from the reference point
-    to the CG by M_cg = M_ref + r x F_body.
+    in one table look-up (``AeroModel.coefficients``), derivatives per degree of beta, of the
+    non-dimensional rates (p b/2V, q c/2V, r b/2V) and of each surface. Moments are transferred
+    from the reference point to the CG by M_cg = M_ref + r x F_body. The arithmetic is
+    ``_loads`` (compiled).
+    """
+    table = model.aero.coefficients(math.degrees(state.alpha_rad))
+    return ModelPoint._make(_loads(
+        table, model.cells, model.span_m, model.chord_m, model.wing_area_m2, model.aero_ref_from_cg_m,
+        model.nozzles_from_cg_m, state.v_mps, state.alpha_rad, state.beta_rad, state.p_rps, state.q_rps, state.r_rps,
+        state.qbar_pa, state.thrust_n[0], state.thrust_n[1], np.asarray(u, dtype=float)))
+
+
+@jit
+def _loads(table, cells, span_m: float, chord_m: float, wing_area_m2: float, ref_arm, nozzle_arms, v_mps: float,
+           alpha_rad: float, beta_rad: float, p_rps: float, q_rps: float, r_rps: float, qbar_pa: float,
+           thrust_left_n: float, thrust_right_n: float, u):
+    """``evaluate``'s arithmetic: the ModelPoint fields as a tuple of arrays, from the coefficient
+    ``table`` at alpha.
 
     Two matrix products do the aerodynamics: the (axis x variable) table times the variables and
-    their derivative scales gives every coefficient with its surface and rate derivatives (6 x 8),
-    and one linear map (6 x 6) turns those into wind-axis forces and CG moments. The nozzles are
-    scalar arithmetic.
+    their derivative scales gives every coefficient with its surface and rate derivatives (6 x 8,
+    columns value, d/d surfaces (rad), d/d p, q, r (rad/s)), and one linear map (6 x 6) turns those
+    into wind-axis forces and CG moments. The nozzles are scalar arithmetic.
     """
-    u0, u1, u2, u3, u4, u5, u6 = floats(u)
-    v = state.v_mps
-    half_span_s, half_chord_s = model.span_m / (2.0 * v), model.chord_m / (2.0 * v)
-    table = model.aero.coefficients(math.degrees(state.alpha_rad))
-    per_variable = (table @ model.term_map).reshape(len(AXES), len(VARIABLES))
-    scales = model.derivative_map.copy()
-    scales[:, 0] = (1.0, state.beta_rad * _DEG, state.p_rps * half_span_s * _DEG,
-                    state.q_rps * half_chord_s * _DEG, state.r_rps * half_span_s * _DEG,
-                    u0 * _DEG, u1 * _DEG, u2 * _DEG, u3 * _DEG)
+    n_var = _N_VARIABLES
+    per_variable = np.zeros((_N_AXES, n_var))
+    for j in range(table.shape[0]):
+        per_variable[cells[j] // n_var, cells[j] % n_var] += table[j]
+    half_span_s, half_chord_s = span_m / (2.0 * v_mps), chord_m / (2.0 * v_mps)
+    scales = np.zeros((n_var, 8))
+    scales[0, 0], scales[1, 0] = 1.0, beta_rad * _DEG
+    scales[2, 0], scales[3, 0] = p_rps * half_span_s * _DEG, q_rps * half_chord_s * _DEG
+    scales[4, 0] = r_rps * half_span_s * _DEG
+    for k in range(4):                  # the surfaces: value and d/d surface (per rad)
+        scales[5 + k, 0], scales[5 + k, 1 + k] = u[k] * _DEG, _DEG
     scales[2, 5], scales[3, 6], scales[4, 7] = _DEG * half_span_s, _DEG * half_chord_s, _DEG * half_span_s
-    grid = per_variable @ scales        # rows AXES; columns value, d/d surfaces (rad), d/d p, q, r
+    grid = np.zeros((_N_AXES, 8))     # rows AXES; columns value, d/d surfaces (rad), d/d p, q, r
+    for a in range(_N_AXES):
+        for c in range(8):
+            total = 0.0
+            for k in range(n_var):
+                total += per_variable[a, k] * scales[k, c]
+            grid[a, c] = total
 
-    qs = state.qbar_pa * model.wing_area_m2
-    c_bw = body_from_wind(state.alpha_rad, state.beta_rad)
-    r_x, r_y, r_z = (cross(model.ref_arm, axis) for axis in zip(*c_bw))   # r x (wind axes in body)
-    qsb, qsc = qs * model.span_m, qs * model.chord_m
+    qs = qbar_pa * wing_area_m2
+    c_bw = body_from_wind(alpha_rad, beta_rad)
+    r_x, r_y, r_z = cross(ref_arm, c_bw[:, 0]), cross(ref_arm, c_bw[:, 1]), cross(ref_arm, c_bw[:, 2])
+    qsb, qsc = qs * span_m, qs * chord_m
     # (CL, CD, CY, Cl, Cm, Cn) -> ((-D, Y, -L) wind axes, (l, m, n) about the CG)
-    to_loads = np.array([0.0, -qs, 0.0, 0.0, 0.0, 0.0,           # flat: a nested list converts slower
-                         0.0, 0.0, qs, 0.0, 0.0, 0.0,
-                         -qs, 0.0, 0.0, 0.0, 0.0, 0.0,
-                         -qs * r_z[0], -qs * r_x[0], qs * r_y[0], qsb, 0.0, 0.0,
-                         -qs * r_z[1], -qs * r_x[1], qs * r_y[1], 0.0, qsc, 0.0,
-                         -qs * r_z[2], -qs * r_x[2], qs * r_y[2], 0.0, 0.0, qsb]).reshape(6, 6)
-    loads = to_loads @ grid
+    to_loads = np.zeros((6, 6))
+    to_loads[0, 1], to_loads[1, 2], to_loads[2, 0] = -qs, qs, -qs
+    for i in range(3):
+        to_loads[3 + i, 0], to_loads[3 + i, 1], to_loads[3 + i, 2] = -qs * r_z[i], -qs * r_x[i], qs * r_y[i]
+    to_loads[3, 3], to_loads[4, 4], to_loads[5, 5] = qsb, qsc, qsb
+    loads = np.zeros((6, 8))
+    for a in range(6):
+        for c in range(8):
+            total = 0.0
+            for k in range(6):
+                total += to_loads[a, k] * grid[k, c]
+            loads[a, c] = total
 
-    cos_yaw, sin_yaw = math.cos(u6), math.sin(u6)
-    arm_left, arm_right = model.nozzle_arms
-    f_left, m_left, dp_left, dy_left = _nozzle(state.thrust_n[0], u4, cos_yaw, sin_yaw, arm_left)
-    f_right, m_right, dp_right, dy_right = _nozzle(state.thrust_n[1], u5, cos_yaw, sin_yaw, arm_right)
-    # columns: moment, d/d left pitch, d/d right pitch, d/d yaw (both nozzles)
-    nozzle = np.array([[a + b for a, b in zip(m_left, m_right)], dp_left, dp_right,
-                       [a + b for a, b in zip(dy_left, dy_right)]]).T
-    return ModelPoint(grid[:, 0], loads[:3, 0], loads[:3, 5:], np.array(c_bw),
-                      np.array([a + b for a, b in zip(f_left, f_right)]), loads[3:, 0] + nozzle[:, 0],
-                      np.concatenate((loads[3:, 1:5], nozzle[:, 1:]), axis=1), grid[:, 1:5])
+    cos_yaw, sin_yaw = math.cos(u[6]), math.sin(u[6])
+    f_left, m_left, dp_left, dy_left = _nozzle(thrust_left_n, u[4], cos_yaw, sin_yaw, nozzle_arms[0])
+    f_right, m_right, dp_right, dy_right = _nozzle(thrust_right_n, u[5], cos_yaw, sin_yaw, nozzle_arms[1])
+    thrust, moment, effectiveness = np.empty(3), np.empty(3), np.empty((3, 7))
+    for i in range(3):
+        thrust[i] = f_left[i] + f_right[i]
+        moment[i] = loads[3 + i, 0] + (m_left[i] + m_right[i])
+        for k in range(4):
+            effectiveness[i, k] = loads[3 + i, 1 + k]
+        effectiveness[i, 4], effectiveness[i, 5] = dp_left[i], dp_right[i]
+        effectiveness[i, 6] = dy_left[i] + dy_right[i]
+    return (grid[:, 0].copy(), loads[:3, 0].copy(), loads[:3, 5:].copy(), c_bw, thrust, moment, effectiveness,
+            grid[:, 1:5].copy())

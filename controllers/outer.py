@@ -27,42 +27,47 @@ import numpy as np
 
 from aircraft.units import G0_MPS2, wrap_rad
 from controllers.onboard import ModelPoint
-from controllers.smallmat import solve
+from controllers.compiled import jit
+from controllers.smallmat import cramer
 from controllers.types import FlightState
 
 
 
-def _wind_angle_terms(state: FlightState, point: ModelPoint):
-    """h(x) (3,) and c(x) (3 rows of 3) as tuples of floats: the arithmetic of ``wind_angle_dynamics``."""
-    ca, sa = math.cos(state.alpha_rad), math.sin(state.alpha_rad)
-    cb, tb = math.cos(state.beta_rad), math.tan(state.beta_rad)
-    cg, tg = math.cos(state.gamma_rad), math.tan(state.gamma_rad)
-    cm, sm = math.cos(state.mu_rad), math.sin(state.mu_rad)
-    v, m = state.v_mps, state.mass_kg
-    p, q, r = state.p_rps, state.q_rps, state.r_rps
+@jit
+def _wind_angle_terms(alpha_rad: float, beta_rad: float, gamma_rad: float, mu_rad: float, v_mps: float,
+                      mass_kg: float, p_rps: float, q_rps: float, r_rps: float, force_wind_n, body_from_wind,
+                      thrust_body_n, force_wind_rate):
+    """h(x) (3,) and c(x) (3 x 3) as arrays: the arithmetic of ``wind_angle_dynamics`` (compiled)."""
+    ca, sa = math.cos(alpha_rad), math.sin(alpha_rad)
+    cb, tb = math.cos(beta_rad), math.tan(beta_rad)
+    cg, tg = math.cos(gamma_rad), math.tan(gamma_rad)
+    cm, sm = math.cos(mu_rad), math.sin(mu_rad)
+    v, m = v_mps, mass_kg
+    p, q, r = p_rps, q_rps, r_rps
     # force map, rows alpha, beta, mu; columns a_wy, a_wz (a_wx does not enter)
     alpha_z, beta_y = 1.0 / (v * cb), 1.0 / v
     mu_y, mu_z = tg * cm / v, -(tb + tg * sm) / v
-    _, f_y, f_z = point.force_wind_n.tolist()
-    (_, c01, c02), (_, c11, c12), (_, c21, c22) = point.body_from_wind.tolist()   # wind y, z axes
-    t_x, t_y, t_z = point.thrust_body_n.tolist()
-    _, (y_p, y_q, y_r), (z_p, z_q, z_r) = point.force_wind_rate.tolist()
-    y_p, y_q, y_r = y_p / m, y_q / m, y_r / m                       # d a_wy / d omega
-    z_p, z_q, z_r = z_p / m, z_q / m, z_r / m                       # d a_wz / d omega
+    f_y, f_z = force_wind_n[1], force_wind_n[2]
+    c01, c02, c11, c12, c21, c22 = (body_from_wind[0, 1], body_from_wind[0, 2], body_from_wind[1, 1],
+                                    body_from_wind[1, 2], body_from_wind[2, 1], body_from_wind[2, 2])  # wind y, z
+    t_x, t_y, t_z = thrust_body_n[0], thrust_body_n[1], thrust_body_n[2]
+    y_p, y_q, y_r = force_wind_rate[1, 0] / m, force_wind_rate[1, 1] / m, force_wind_rate[1, 2] / m  # d a_wy / d omega
+    z_p, z_q, z_r = force_wind_rate[2, 0] / m, force_wind_rate[2, 1] / m, force_wind_rate[2, 2] / m  # d a_wz / d omega
     # specific force (aerodynamic, thrust, gravity) at zero rates, wind y and z
     a_y = (f_y + (c01 * t_x + c11 * t_y + c21 * t_z)) / m + G0_MPS2 * (cg * sm) - (y_p * p + y_q * q + y_r * r)
     a_z = (f_z + (c02 * t_x + c12 * t_y + c22 * t_z)) / m + G0_MPS2 * (cg * cm) - (z_p * p + z_q * q + z_r * r)
-    h = (alpha_z * a_z, beta_y * a_y, mu_y * a_y + mu_z * a_z)
-    c = ((-tb * ca + alpha_z * z_p, 1.0 + alpha_z * z_q, -tb * sa + alpha_z * z_r),
-         (sa + beta_y * y_p, beta_y * y_q, -ca + beta_y * y_r),
-         (ca / cb + (mu_y * y_p + mu_z * z_p), mu_y * y_q + mu_z * z_q, sa / cb + (mu_y * y_r + mu_z * z_r)))
+    h = np.array([alpha_z * a_z, beta_y * a_y, mu_y * a_y + mu_z * a_z])
+    c = np.array([[-tb * ca + alpha_z * z_p, 1.0 + alpha_z * z_q, -tb * sa + alpha_z * z_r],
+                  [sa + beta_y * y_p, beta_y * y_q, -ca + beta_y * y_r],
+                  [ca / cb + (mu_y * y_p + mu_z * z_p), mu_y * y_q + mu_z * z_q, sa / cb + (mu_y * y_r + mu_z * z_r)]])
     return h, c
 
 
 def wind_angle_dynamics(state: FlightState, point: ModelPoint) -> tuple[np.ndarray, np.ndarray]:
     """h(x) (rad/s) and c(x) (3x3) with [alpha_dot, beta_dot, mu_dot] = h + c [p, q, r]."""
-    h, c = _wind_angle_terms(state, point)
-    return np.array(h), np.array(c)
+    return _wind_angle_terms(state.alpha_rad, state.beta_rad, state.gamma_rad, state.mu_rad, state.v_mps,
+                             state.mass_kg, state.p_rps, state.q_rps, state.r_rps, point.force_wind_n,
+                             point.body_from_wind, point.thrust_body_n, point.force_wind_rate)
 
 
 def errors(state: FlightState, command_rad: Sequence[float]) -> tuple[float, float, float]:
@@ -94,5 +99,8 @@ def commanded_rates(state: FlightState, point: ModelPoint, command_rad: Sequence
         desired = [d + f for d, f in zip(desired, feedforward_rps)]
     if integral_rps is not None:
         desired = [d + i for d, i in zip(desired, integral_rps)]
-    (h0, h1, h2), c = _wind_angle_terms(state, point)
-    return solve(c, (desired[0] - h0, desired[1] - h1, desired[2] - h2))
+    h, c = wind_angle_dynamics(state, point)
+    rates, ok = cramer(c, np.array(desired) - h)
+    if not ok:
+        raise np.linalg.LinAlgError("commanded_rates: c(x) of eq. 28 is singular")
+    return tuple(rates.tolist())

@@ -59,7 +59,7 @@ def test_attainable_authority_is_every_effector_at_the_limit_that_helps():
     u = rng.uniform(-0.1, 0.1, 4)
     lower, upper, rates = -0.3 * np.ones(4), 0.2 * np.ones(4), np.array([0.7, 0.7, 1.7, 1.4])
     alpha = math.radians(35.0)
-    pitch, roll, yaw = attainable(effectiveness, inertia, u, lower, upper, rates, alpha)
+    pitch, roll, yaw = attainable(effectiveness, np.linalg.inv(inertia), u, lower, upper, rates, alpha)
     corners = np.array(np.meshgrid(*[[lo, hi] for lo, hi in zip(lower, upper)])).reshape(4, -1).T
     accel = np.linalg.solve(inertia, effectiveness @ (corners - u).T)          # (3, 16)
     roll_axis = np.array([math.cos(alpha), 0.0, math.sin(alpha)])
