@@ -2,24 +2,41 @@
 7620 m, Mach 0.4, tracking an alpha step 11 -> 30 deg (so the allocators work saturated and not).
 
     .venv/bin/python benchmarks/bench_controller.py [--seconds 20] [--repeat 3] [--every 1]
+    .venv/bin/python benchmarks/bench_controller.py --cold      # also the start-up, cache cold and warm
+    .venv/bin/python benchmarks/bench_controller.py --montecarlo 10   # and a Herbst Monte Carlo
 
-Prints, best of ``--repeat`` runs: steps per second of bare ``FGFDMExec.run()``; of the harness
-loop with the DI controller and logging (daisy chain and WLS, with and without roll vectoring),
-the ratio closed loop / bare (goal >= 1/3 with WLS) and the controller's own cost per step (us).
+Timed in CPU time of this process (the machine may be shared). Prints, best of ``--repeat`` runs:
+steps per second of bare ``FGFDMExec.run()``; of the harness loop with the DI controller and
+logging (daisy chain and WLS, with and without roll vectoring, and the recommended controller of
+``runs/herbst/study-harv.toml``: WLS with roll vectoring, command_limit "actuators",
+feedforward), the ratio closed loop / bare JSBSim measured in the same run (goal >= 1/3 with the
+recommended controller, target 1/2) and the controller's own cost per step (us). Whether the
+control laws' cores are compiled (``HARV_NUMBA``, ``controllers.compiled``) is printed first.
 ``--every K`` calls the controller every K-th JSBSim step (the harness's controller_every).
-Last, the cost per call of the two look-ups the closed loop makes outside ``controllers/``: the
+Then the cost per call of the two look-ups the closed loop makes outside ``controllers/``: the
 reference table (``ReferenceTable.at``, once a controller step: the simulation passes its values to
-the controller and logs them) and
-the aero table (``AeroModel.coefficients``, once a controller step, inside the on-board model).
+the controller and logs them) and the aero table (``AeroModel.coefficients``, once a controller
+step, inside the on-board model).
+
+``--cold``: CPU seconds of a fresh process importing the controllers: compiled with an empty numba
+cache (``NUMBA_CACHE_DIR`` a new folder: every core compiled), with the cache warm (loaded), and
+plain (``HARV_NUMBA=0``). ``--montecarlo N``: ``harv batch --jobs 2`` of the Monte Carlo
+``runs/herbst/montecarlo-harv.toml`` cut to seeds 1..N (4 N runs): wall and CPU seconds, and the
+1,000-run time that CPU time gives on 2 cores.
 """
 
 from __future__ import annotations
 
 import argparse
 import math
+import os
+import resource
+import subprocess
+import sys
 import tempfile
 import time
 import timeit
+import tomllib
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -28,6 +45,7 @@ import pandas as pd
 
 import aircraft
 from aircraft.model import load_airframe, load_plant
+from controllers import compiled
 from controllers.ndi import NDIController, NDIParams
 from harness.adapter import JSBSimAdapter
 from harness.simulation import DepartureLimits, Simulation, SimulationConfig
@@ -43,6 +61,8 @@ RATE_HZ = 120.0
 H_M, MACH = 7620.0, 0.4
 GAINS = dict(k_p=10.0, k_q=10.0, k_r=10.0, k_alpha=3.0, k_beta=3.0, k_mu=3.0,
              alpha_dot_max_dps=15.0, mu_dot_max_dps=15.0)   # as tests/test_controllers_closed_loop.py
+REPO = Path(__file__).resolve().parent.parent
+STUDY = REPO / "runs" / "herbst"
 
 
 class TimedController:
@@ -55,9 +75,9 @@ class TimedController:
         self.inner.reset(initial_state)
 
     def step(self, t_s: float, state: FlightState, reference: Mapping[str, float]) -> EffectorCommands:
-        t0 = time.perf_counter()
+        t0 = time.process_time()
         cmd = self.inner.step(t_s, state, reference)
-        self.seconds += time.perf_counter() - t0
+        self.seconds += time.process_time() - t0
         self.calls += 1
         return cmd
 
@@ -79,10 +99,10 @@ def _reference(folder: Path, seconds: float):
 
 def bare(n_steps: int) -> float:
     run = _trimmed("paper").fdm.run
-    t0 = time.perf_counter()
+    t0 = time.process_time()
     for _ in range(n_steps):
         run()
-    return n_steps / (time.perf_counter() - t0)
+    return n_steps / (time.process_time() - t0)
 
 
 def closed_loop(params: NDIParams, reference: ReferenceTable, seconds: float, airframe: Airframe,
@@ -94,11 +114,70 @@ def closed_loop(params: NDIParams, reference: ReferenceTable, seconds: float, ai
     controller = TimedController(NDIController(params, airframe))
     simulation = Simulation(adapter, controller, reference, SimulationConfig(seconds, every, limits),
                             lambda a: None, initialised=True)      # trimmed already
-    t0 = time.perf_counter()
+    t0 = time.process_time()
     log = simulation.run()
-    elapsed = time.perf_counter() - t0
+    elapsed = time.process_time() - t0
     assert log.status == "completed", log.reason
     return log.jsbsim_steps / elapsed, 1e6 * controller.seconds / controller.calls
+
+
+def recommended() -> dict[str, object]:
+    """The controller keys of the study's headline variant (``study-harv.toml``'s overrides)."""
+    overrides = tomllib.loads((STUDY / "study-harv.toml").read_text())["overrides"][0]["controller"]
+    return {**overrides, "allocator": "wls", "roll_vectoring": True}
+
+
+def configurations() -> list[tuple[str, NDIParams]]:
+    """(label, parameters) of the controllers measured."""
+    out = []
+    for allocator in ("daisy-chain", "wls"):
+        for roll in (False, True):
+            out.append((f"DI + {allocator}{' + roll vectoring' if roll else ''} + log",
+                        NDIParams(allocator=allocator, roll_vectoring=roll, aileron="constrained", **GAINS)))
+    out.append(("recommended (study-harv) + log", NDIParams(aileron="constrained", **recommended())))
+    return out
+
+
+def cold_start() -> None:
+    """CPU seconds of a new process importing the controllers, with the numba cache empty and warm,
+    and plain."""
+    code = "import controllers.ndi, controllers.indi"
+    with tempfile.TemporaryDirectory() as cache:
+        for label, env in (("compiled, cache empty (compiles)", {"NUMBA_CACHE_DIR": cache}),
+                           ("compiled, cache warm (loads)", {"NUMBA_CACHE_DIR": cache}),
+                           ("compiled, the package's own cache", {}),
+                           ("plain Python (HARV_NUMBA=0)", {compiled.SWITCH: "0"})):
+            before = resource.getrusage(resource.RUSAGE_CHILDREN)
+            subprocess.run([sys.executable, "-c", code], check=True, cwd=REPO, env={**os.environ, **env})
+            after = resource.getrusage(resource.RUSAGE_CHILDREN)
+            cpu = after.ru_utime + after.ru_stime - before.ru_utime - before.ru_stime
+            print(f"start-up, import of the controllers: {label:36s} {cpu:6.2f} s CPU")
+
+
+def montecarlo(n_seeds: int) -> None:
+    """``harv batch --jobs 2`` of montecarlo-harv.toml cut to seeds 1..n_seeds; the 1,000-run time."""
+    spec = tomllib.loads((STUDY / "montecarlo-harv.toml").read_text())
+    with tempfile.TemporaryDirectory() as tmp:
+        folder = Path(tmp)
+        text = (STUDY / "montecarlo-harv.toml").read_text()
+        seeds = ", ".join(map(str, spec["sweep"]["simulation.seed"][:n_seeds]))
+        head, _, tail = text.partition("[sweep]")
+        tail = tail[tail.index("[[overrides]]"):]
+        scenarios = "".join(f'    "{STUDY / s}",\n' for s in spec["scenarios"])
+        body = head[:head.index("scenarios")] + f"scenarios = [\n{scenarios}]\n"
+        (folder / "spec.toml").write_text(f"{body}\n[sweep]\nsimulation.seed = [{seeds}]\n\n{tail}")
+        n_runs = len(spec["scenarios"]) * n_seeds
+        before = resource.getrusage(resource.RUSAGE_CHILDREN)
+        t0 = time.perf_counter()
+        subprocess.run([sys.executable, "-m", "harness.cli", "batch", str(folder / "spec.toml"), "--out",
+                        str(folder / "out"), "--jobs", "2"], check=True, cwd=REPO, stdout=subprocess.DEVNULL,
+                       stderr=subprocess.DEVNULL)
+        wall = time.perf_counter() - t0
+        after = resource.getrusage(resource.RUSAGE_CHILDREN)
+        cpu = after.ru_utime + after.ru_stime - before.ru_utime - before.ru_stime
+    print(f"Monte Carlo, {n_runs} runs (montecarlo-harv.toml, seeds 1..{n_seeds}) on 2 processes: {wall:.1f} s wall, "
+          f"{cpu:.1f} s CPU ({cpu / n_runs:.3f} s a run); 1,000 runs at that CPU time on 2 cores: "
+          f"{1000 * cpu / n_runs / 2:.0f} s")
 
 
 def main() -> None:
@@ -106,26 +185,37 @@ def main() -> None:
     ap.add_argument("--seconds", type=float, default=20.0, help="simulated seconds per run")
     ap.add_argument("--repeat", type=int, default=3)
     ap.add_argument("--every", type=int, default=1, help="controller every K-th JSBSim step")
+    ap.add_argument("--cold", action="store_true", help="also time the start-up with the numba cache cold and warm")
+    ap.add_argument("--montecarlo", type=int, metavar="N", help="also fly the Herbst Monte Carlo on N seeds")
     args = ap.parse_args()
     airframe = load_airframe()
     n = int(args.seconds * RATE_HZ)
-    b = max(bare(n) for _ in range(args.repeat))
-    print(f"{n} steps of f18harv at {RATE_HZ:g} Hz, controller every {args.every}, best of {args.repeat}")
-    print(f"bare JSBSim                                 {b:8.0f} steps/s")
+    print(f"{n} steps of f18harv at {RATE_HZ:g} Hz, controller every {args.every}, best of {args.repeat}, CPU time; "
+          f"control-law cores {'compiled (numba)' if compiled.ENABLED else 'plain Python (HARV_NUMBA=0)'}")
+    bares = []
     with tempfile.TemporaryDirectory() as tmp:
         reference = _reference(Path(tmp), args.seconds)
-        for allocator in ("daisy-chain", "wls"):
-            for roll in (False, True):
-                params = NDIParams(allocator=allocator, roll_vectoring=roll, aileron="constrained", **GAINS)
-                rate, cost = max(closed_loop(params, reference, args.seconds, airframe, args.every)
-                                 for _ in range(args.repeat))
-                label = f"DI + {allocator}{' + roll vectoring' if roll else ''} + log"
-                print(f"{label:42s}  {rate:8.0f} steps/s   ratio {rate / b:.3f}   controller {cost:6.0f} us/step")
+        results = []
+        for label, params in configurations():
+            best = (0.0, math.inf)
+            for _ in range(args.repeat):       # bare JSBSim interleaved, so that both see the same machine
+                bares.append(bare(n))
+                rate, cost = closed_loop(params, reference, args.seconds, airframe, args.every)
+                best = (max(best[0], rate), min(best[1], cost))
+            results.append((label, *best))
+        b = max(bares)
+        print(f"bare JSBSim                                 {b:8.0f} steps/s")
+        for label, rate, cost in results:
+            print(f"{label:42s}  {rate:8.0f} steps/s   ratio {rate / b:.3f}   controller {cost:6.1f} us/step")
         at = _per_call_us(lambda: reference.at(3.0))
         lookup = _per_call_us(lambda: airframe.aero.coefficients(30.0))
     print(f"look-ups per call: reference.at {at:.1f} us (once a controller step), "
           f"AeroModel.coefficients {lookup:.1f} us (once)")
-    print("goal: closed loop (DI + WLS + logging) >= 1/3 of bare JSBSim")
+    print("goal: closed loop (recommended controller + logging) >= 1/3 of bare JSBSim, target 1/2")
+    if args.cold:
+        cold_start()
+    if args.montecarlo:
+        montecarlo(args.montecarlo)
 
 
 def _per_call_us(call, number: int = 20000) -> float:

@@ -72,7 +72,7 @@ def least_squares(M, rhs):
     return z
 
 
-@jit
+@jit("(f8[:], f8[:], f8[:], f8, f8)")
 def row_limit_within(row, lower, upper, limit_lower: float, limit_upper: float):
     """(lower, upper) of ``limit_lower <= row . u <= limit_upper`` narrowed to what the box
     ``lower``..``upper`` can reach; if the two do not overlap, both the reachable value nearest
@@ -122,7 +122,7 @@ def onto_row(u, row, target: float, lower, upper, held):
     return u, moved
 
 
-@jit
+@jit("(f8[:, :], f8[:], f8[:], f8[:], f8[:], f8[:], f8, f8[:], f8[:], i8[:], b1, f8[:], f8, f8, i8)")
 def wls_active_set(B, v, lower, upper, w_u, w_v, gamma: float, u_pref, u_start, active_start, has_row: bool,
                    row, limit_lower: float, limit_upper: float, max_iterations: int):
     """min ||W_u (u - u_pref)||^2 + gamma ||W_v (B u - v)||^2 over lower <= u <= upper and, with

@@ -257,7 +257,7 @@ def daisy_chain(B: Sequence[Vec], v: Vec, bounds: Bounds, roll_vectoring: bool,
                         limit.lower if has_row else 0.0, limit.upper if has_row else 0.0)
 
 
-@jit
+@jit("(f8[:, :], f8[:], f8[:], f8[:], b1, b1, f8[:], f8, f8)")
 def _daisy_chain(B, v, lo, hi, roll_vectoring: bool, has_row: bool, effector_row, limit_lower: float,
                  limit_upper: float):
     """``daisy_chain`` on arrays: the effector box ``lo``..``hi`` and, with ``has_row``, the row

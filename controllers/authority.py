@@ -50,7 +50,7 @@ def attainable(effectiveness: np.ndarray, inverse_inertia: np.ndarray, u_now: Se
     return Authority._make(out[0]), Authority._make(out[1]), Authority._make(out[2])
 
 
-@jit
+@jit("(f8[:, :], f8[:, :], f8[:], f8[:], f8[:], f8[:], f8)")
 def _attainable(effectiveness, inverse_inertia, u_now, lower, upper, rates_rps, alpha_rad: float):
     """Rows pitch, roll, yaw; columns (accel up, accel down, jerk) of ``attainable``."""
     n = effectiveness.shape[1]

@@ -33,6 +33,15 @@ if ENABLED:
     import numba
 
 
-def jit(function: Callable) -> Callable:
-    """``function`` compiled (numba, nopython, cached on disk) when ``ENABLED``, else itself."""
-    return numba.njit(cache=True)(function) if ENABLED else function
+def jit(function_or_signature: Callable | str) -> Callable:
+    """``@jit``: the function compiled (numba, nopython, cached on disk) at its first call, when
+    ``ENABLED``; else the function itself. ``@jit("(f8[:], i8)")``: compiled at import for these
+    argument types (an entry point called from Python): loaded from the disk cache by the process
+    that imports it, so that a batch's forked workers inherit it instead of each loading it."""
+    if callable(function_or_signature):
+        return numba.njit(cache=True)(function_or_signature) if ENABLED else function_or_signature
+    signature = function_or_signature
+
+    def decorate(function: Callable) -> Callable:
+        return numba.njit(signature, cache=True)(function) if ENABLED else function
+    return decorate

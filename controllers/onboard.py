@@ -160,7 +160,7 @@ def evaluate(model: OnboardModel, state: FlightState, u: Vec) -> ModelPoint:
         state.qbar_pa, state.thrust_n[0], state.thrust_n[1], np.asarray(u, dtype=float)))
 
 
-@jit
+@jit("(f8[:], i8[:], f8, f8, f8, f8[:], f8[:, :], f8, f8, f8, f8, f8, f8, f8, f8, f8, f8[:])")
 def _loads(table, cells, span_m: float, chord_m: float, wing_area_m2: float, ref_arm, nozzle_arms, v_mps: float,
            alpha_rad: float, beta_rad: float, p_rps: float, q_rps: float, r_rps: float, qbar_pa: float,
            thrust_left_n: float, thrust_right_n: float, u):

@@ -33,7 +33,7 @@ from controllers.types import FlightState
 
 
 
-@jit
+@jit("(f8, f8, f8, f8, f8, f8, f8, f8, f8, f8[:], f8[:, :], f8[:], f8[:, :])")
 def _wind_angle_terms(alpha_rad: float, beta_rad: float, gamma_rad: float, mu_rad: float, v_mps: float,
                       mass_kg: float, p_rps: float, q_rps: float, r_rps: float, force_wind_n, body_from_wind,
                       thrust_body_n, force_wind_rate):
