@@ -159,13 +159,12 @@ def montecarlo(n_seeds: int) -> None:
     spec = tomllib.loads((STUDY / "montecarlo-harv.toml").read_text())
     with tempfile.TemporaryDirectory() as tmp:
         folder = Path(tmp)
-        text = (STUDY / "montecarlo-harv.toml").read_text()
-        seeds = ", ".join(map(str, spec["sweep"]["simulation.seed"][:n_seeds]))
-        head, _, tail = text.partition("[sweep]")
-        tail = tail[tail.index("[[overrides]]"):]
-        scenarios = "".join(f'    "{STUDY / s}",\n' for s in spec["scenarios"])
-        body = head[:head.index("scenarios")] + f"scenarios = [\n{scenarios}]\n"
-        (folder / "spec.toml").write_text(f"{body}\n[sweep]\nsimulation.seed = [{seeds}]\n\n{tail}")
+        lines = ["scenarios = [" + ", ".join(f'"{STUDY / s}"' for s in spec["scenarios"]) + "]",
+                 "[sweep]", f"simulation.seed = {spec['sweep']['simulation']['seed'][:n_seeds]}", "[[overrides]]"]
+        for section, keys in spec["overrides"][0].items():
+            lines += [f"{section}.{key} = {str(value).lower() if isinstance(value, bool) else repr(value)}"
+                      for key, value in keys.items()]
+        (folder / "spec.toml").write_text("\n".join(lines).replace("'", '"') + "\n")
         n_runs = len(spec["scenarios"]) * n_seeds
         before = resource.getrusage(resource.RUSAGE_CHILDREN)
         t0 = time.perf_counter()

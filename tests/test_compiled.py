@@ -1,0 +1,57 @@
+"""The compiled control laws (``controllers.compiled``, numba) against the same laws in plain Python
+(``HARV_NUMBA=0``): the Herbst cases of the headline variant flown both ways in fresh processes
+give the same logs, and the switch takes nothing but 0 or 1."""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from harness.herbst import default_study_dir
+
+STUDY = default_study_dir()
+REPO = Path(__file__).resolve().parent.parent
+# Both paths run the same IEEE arithmetic in the same order (no fast-math; libm for sin, cos, pow),
+# so their logs agree to the last printed digit; 1e-9 relative is the issue's allowance for
+# arithmetic that differs, checked first so that a failure names the channel.
+REL_TOL = 1e-9
+
+
+def _fly(spec: Path, out: Path, switch: str) -> subprocess.CompletedProcess:
+    env = {**os.environ, "HARV_NUMBA": switch}
+    return subprocess.run([sys.executable, "-m", "harness.cli", "batch", str(spec), "--out", str(out), "--jobs", "2"],
+                          cwd=REPO, env=env, capture_output=True, text=True, timeout=600)
+
+
+def test_herbst_cases_fly_the_same_compiled_and_plain(tmp_path):
+    """Every case of study-harv.toml (daisy chain and WLS, with and without roll vectoring, the
+    recommended outer loop and sensor noise), every column and row."""
+    for switch in ("0", "1"):
+        result = _fly(STUDY / "study-harv.toml", tmp_path / switch, switch)
+        assert result.returncode == 0, result.stderr
+    runs = sorted(p.name for p in (tmp_path / "0").iterdir() if p.is_dir())
+    assert len(runs) == 4
+    for run in runs:
+        plain, compiled = (pd.read_csv(tmp_path / switch / run / "log.csv") for switch in ("0", "1"))
+        assert list(plain.columns) == list(compiled.columns) and len(plain) == len(compiled) > 1000, run
+        for column in plain.columns:
+            a, b = plain[column].to_numpy(), compiled[column].to_numpy()
+            same_nan = np.isnan(a) == np.isnan(b)
+            close = np.abs(a - b) <= REL_TOL * np.maximum(1.0, np.abs(a))
+            assert same_nan.all() and (close | np.isnan(a)).all(), (run, column, np.nanmax(np.abs(a - b)))
+        assert (tmp_path / "0" / run / "log.csv").read_bytes() == (tmp_path / "1" / run / "log.csv").read_bytes(), run
+
+
+def test_a_switch_value_other_than_0_or_1_is_one_line_and_exit_2(tmp_path):
+    env = {**os.environ, "HARV_NUMBA": "yes"}
+    result = subprocess.run([sys.executable, "-m", "harness.cli", "run", str(STUDY / "scenarios" / "min-time.toml"),
+                             "--out", str(tmp_path / "run")], cwd=REPO, env=env, capture_output=True, text=True)
+    assert result.returncode == 2
+    assert result.stderr.strip() == ("harv: error: environment variable HARV_NUMBA='yes': expected 0 (plain Python) "
+                                     "or 1 (compiled)")
+    assert not (tmp_path / "run").exists()
