@@ -249,7 +249,7 @@ def wls_active_set(B, v, lower, upper, w_u, w_v, gamma: float, u_pref, u_start, 
                 along, norm2 = 0.0, 0.0
                 for f in range(n_free):
                     along += row[free[f]] * gradient[free[f]]
-                    norm2 += row[free[f]] ** 2
+                    norm2 += row[free[f]] * row[free[f]]
                 mu = along / norm2
             worst, lowest = 0, 0.0
             for i in range(n + has_row):

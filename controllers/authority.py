@@ -43,15 +43,15 @@ def attainable(effectiveness: np.ndarray, inverse_inertia: np.ndarray, u_now: Se
     """(pitch, stability-axis roll, stability-axis yaw) authority of effectors at ``u_now`` (rad) within the box
     ``lower``..``upper`` and moving at most ``rates_rps``, with ``effectiveness`` the model's
     d moment / d u (3 x n, N m per rad) and ``inverse_inertia`` the body inertia tensor's inverse
-    (``OnboardModel.inverse_inertia``). The arithmetic is ``_attainable`` (compiled)."""
-    out = _attainable(np.ascontiguousarray(effectiveness, dtype=float), np.asarray(inverse_inertia, dtype=float),
+    (``OnboardModel.inverse_inertia``). The arithmetic is ``attainable_table`` (compiled)."""
+    out = attainable_table(np.ascontiguousarray(effectiveness, dtype=float), np.asarray(inverse_inertia, dtype=float),
                       np.asarray(u_now, dtype=float), np.asarray(lower, dtype=float), np.asarray(upper, dtype=float),
                       np.asarray(rates_rps, dtype=float), float(alpha_rad)).tolist()
     return Authority._make(out[0]), Authority._make(out[1]), Authority._make(out[2])
 
 
 @jit("(f8[:, :], f8[:, :], f8[:], f8[:], f8[:], f8[:], f8)")
-def _attainable(effectiveness, inverse_inertia, u_now, lower, upper, rates_rps, alpha_rad: float):
+def attainable_table(effectiveness, inverse_inertia, u_now, lower, upper, rates_rps, alpha_rad: float):
     """Rows pitch, roll, yaw; columns (accel up, accel down, jerk) of ``attainable``."""
     n = effectiveness.shape[1]
     per_effector = np.zeros((3, n))              # angular acceleration per rad of each effector
@@ -76,6 +76,7 @@ def _attainable(effectiveness, inverse_inertia, u_now, lower, upper, rates_rps, 
     return out
 
 
+@jit
 def stopping_rate(distance_rad: float, decel_rps2: float, jerk_rps3: float) -> float:
     """The largest rate (rad/s) from which a deceleration ramped at ``jerk_rps3`` up to at most
     ``decel_rps2`` stops within ``distance_rad``: triangular profile (d = r^1.5 / J^0.5) while
@@ -86,13 +87,14 @@ def stopping_rate(distance_rad: float, decel_rps2: float, jerk_rps3: float) -> f
     if rate * jerk_rps3 <= decel_rps2 * decel_rps2:
         return rate
     a, j = decel_rps2, jerk_rps3
-    return -a * a / (2.0 * j) + math.sqrt(a ** 4 / (4.0 * j * j) + 2.0 * distance_rad * a)
+    return -a * a / (2.0 * j) + math.sqrt((a * a) * (a * a) / (4.0 * j * j) + 2.0 * distance_rad * a)
 
 
+@jit
 def wind_rate_bounds(pitch: Authority, roll: Authority, yaw: Authority, alpha_error_rad: float,
                      beta_error_rad: float, mu_error_rad: float, margin: float) -> tuple[float, float, float]:
     """Bounds (rad/s) of the desired (alpha_dot, beta_dot, mu_dot): ``margin`` times the rate from
-    which the authority opposing the motion towards the command stops on it."""
+    which the authority opposing the motion towards the command stops on it (compiled)."""
     alpha_decel = pitch.accel_down_rps2 if alpha_error_rad > 0.0 else pitch.accel_up_rps2
     mu_decel = roll.accel_down_rps2 if mu_error_rad > 0.0 else roll.accel_up_rps2
     beta_decel = yaw.accel_down_rps2 if beta_error_rad > 0.0 else yaw.accel_up_rps2

@@ -30,8 +30,8 @@ from aircraft.errors import InputError, did_you_mean
 from aircraft.model import LIMIT_SETS, Airframe, Limits, read_aero
 from controllers.allocation import (ALLOCATORS, Allocation, Allocator, Bounds, RowLimit, aileron_rolls, allocate,
                                     equivalent_aileron_limit, position_bounds, rate_bounds, rate_limits)
-from aircraft.units import wrap_rad
 from controllers import authority, outer
+from controllers.compiled import jit
 from controllers.onboard import ModelPoint, OnboardModel
 from controllers.types import FlightState
 
@@ -333,65 +333,102 @@ class OuterLoop:
         self.by_actuators = params.command_limit == "actuators"
         self.margin = params.command_margin
         self.feedforward = params.feedforward
+        self._gains, self._clips, self._ki = (np.array(x, dtype=float) for x in (self.gains, self.clips,
+                                                                                 self.integral_gains))
+        self._lower, self._upper = (np.array(x, dtype=float) for x in (limits.position.lower, limits.position.upper))
+        self._rate_limits = np.array(limits.rates, dtype=float)
         self.reset()
 
     def rates(self, model: OnboardModel, state: FlightState, point: ModelPoint, u_now: Sequence[float],
               reference: Mapping[str, float]) -> tuple[tuple[float, float, float], tuple[float, float, float]]:
         """(the commands (rad), the commanded body rates (rad/s)) at ``state``, the model evaluated
-        at the effector positions ``u_now`` (``point``)."""
+        at the effector positions ``u_now`` (``point``). The arithmetic is ``_outer_rates``
+        (compiled); this keeps the fed-forward rates and the integrated errors between steps."""
         command = (reference["alpha_rad"], reference.get("beta_rad", 0.0), reference["mu_rad"])
-        max_rates = self.clips
-        if self.by_actuators:
-            box = self.limits.position
-            pitch, roll, yaw = authority.attainable(point.effectiveness, model.inverse_inertia, u_now, box.lower,
-                                                    box.upper, self.limits.rates, state.alpha_rad)
-            bound = authority.wind_rate_bounds(pitch, roll, yaw, command[0] - state.alpha_rad,
-                                               command[1] - state.beta_rad, wrap_rad(command[2] - state.mu_rad),
-                                               self.margin)
-            max_rates = tuple(map(min, max_rates, bound))
-        feedforward = None
-        if self.feedforward:
-            feedforward = tuple(reference.get(key, 0.0) for key in FEEDFORWARD)
-            if self.by_actuators:       # the reference's rates change no faster than the effectors can follow
-                feedforward = self._follow(feedforward, (pitch, yaw, roll), state.t_s)
-        integral = self._integrate(state, command, max_rates) if self.integrates else None
-        return command, outer.commanded_rates(state, point, command, self.gains, max_rates, feedforward, integral)
+        t = state.t_s
+        fed_t, fed = self._fed if self._fed is not None else (t, (0.0, 0.0, 0.0))
+        integral_t, integral = self._integral if self._integral is not None else (t, (0.0, 0.0, 0.0))
+        rates, ok, fed, integral = _outer_rates(
+            point.effectiveness, model.inverse_inertia, np.asarray(u_now, dtype=float), self._lower, self._upper,
+            self._rate_limits, state.alpha_rad, state.beta_rad, state.gamma_rad, state.mu_rad, state.v_mps,
+            state.mass_kg, state.p_rps, state.q_rps, state.r_rps, point.force_wind_n, point.body_from_wind,
+            point.thrust_body_n, point.force_wind_rate, np.array(outer.errors(state, command)), self._gains,
+            self._clips, self.by_actuators, self.margin, self.feedforward,
+            np.array([reference.get(key, 0.0) for key in FEEDFORWARD]), t - fed_t, np.array(fed), self._ki,
+            self.integrates, t - integral_t, np.array(integral))
+        if not ok:
+            raise np.linalg.LinAlgError("commanded_rates: c(x) of eq. 28 is singular")
+        if self.feedforward and self.by_actuators:
+            self._fed = (t, tuple(fed.tolist()))
+        if self.integrates:
+            self._integral = (t, tuple(integral.tolist()))
+        return command, tuple(rates.tolist())
 
     def reset(self) -> None:
         self._fed = None        # (time, rates) fed forward last
         self._integral: tuple[float, tuple[float, ...]] | None = None   # (time, integrated errors (rad s))
 
-    def _integrate(self, state: FlightState, command: tuple[float, float, float],
-                   max_rates: Sequence[float]) -> tuple[float, ...]:
-        """k_i times the errors integrated since the start (rectangle rule, rad/s). An axis whose
-        desired rate is at its clip integrates only the error that unwinds it (conditional
-        integration: the integrator does not wind up while the effectors saturate)."""
-        error = outer.errors(state, command)
-        t_prev, total = self._integral if self._integral is not None else (state.t_s, (0.0, 0.0, 0.0))
-        dt = state.t_s - t_prev
-        out = []
-        for e, s, ki in zip(error, total, self.integral_gains):
-            grown = s + e * dt
-            if ki * abs(grown) > INTEGRAL_MAX_RPS:
-                grown = math.copysign(INTEGRAL_MAX_RPS / ki, grown)
-            out.append(grown)
-        self._integral = (state.t_s, tuple(out))
-        return tuple(ki * s for ki, s in zip(self.integral_gains, out))
 
-    def _follow(self, wanted: tuple[float, ...], axes: tuple, t_s: float) -> tuple[float, ...]:
-        """The fed-forward rates moved towards ``wanted`` by at most margin x the attainable
-        acceleration of each axis (pitch for alpha, yaw for beta, roll for mu) since the last step;
-        from zero, the aircraft's rates at the start."""
-        if self._fed is None:
-            self._fed = (t_s, (0.0, 0.0, 0.0))
-        t_prev, fed = self._fed
-        dt = t_s - t_prev
-        out = []
-        for w, f, axis in zip(wanted, fed, axes):
-            up, down = self.margin * axis.accel_up_rps2 * dt, self.margin * axis.accel_down_rps2 * dt
-            out.append(f + min(max(w - f, -down), up))
-        self._fed = (t_s, tuple(out))
-        return self._fed[1]
+@jit
+def follow_rates(wanted, fed, dt_s: float, margin: float, accel) -> np.ndarray:
+    """The fed-forward rates moved towards ``wanted`` by at most margin x the attainable
+    acceleration of each axis (``accel`` rows alpha, beta, mu: pitch, yaw, roll; columns up,
+    down) in ``dt_s``; from zero, the aircraft's rates at the start."""
+    out = np.empty(3)
+    for i in range(3):
+        up, down = margin * accel[i, 0] * dt_s, margin * accel[i, 1] * dt_s
+        out[i] = fed[i] + min(max(wanted[i] - fed[i], -down), up)
+    return out
+
+
+@jit
+def _integrate(error_rad, total, dt_s: float, gains) -> tuple[np.ndarray, np.ndarray]:
+    """(errors integrated by the rectangle rule (rad s), each held to INTEGRAL_MAX_RPS / k_i,
+    and k_i times them (rad/s))."""
+    grown, out = np.empty(3), np.empty(3)
+    for i in range(3):
+        x = total[i] + error_rad[i] * dt_s
+        if gains[i] * abs(x) > INTEGRAL_MAX_RPS:
+            x = math.copysign(INTEGRAL_MAX_RPS / gains[i], x)
+        grown[i], out[i] = x, gains[i] * x
+    return grown, out
+
+
+@jit("(f8[:, :], f8[:, :], f8[:], f8[:], f8[:], f8[:], f8, f8, f8, f8, f8, f8, f8, f8, f8, f8[:], f8[:, :], f8[:], "
+     "f8[:, :], f8[:], f8[:], f8[:], b1, f8, b1, f8[:], f8, f8[:], f8[:], b1, f8, f8[:])")
+def _outer_rates(effectiveness, inverse_inertia, u_now, lower, upper, rate_limits, alpha_rad: float, beta_rad: float,
+                 gamma_rad: float, mu_rad: float, v_mps: float, mass_kg: float, p_rps: float, q_rps: float,
+                 r_rps: float, force_wind_n, body_from_wind, thrust_body_n, force_wind_rate, error_rad, gains,
+                 clips, by_actuators: bool, margin: float, feedforward: bool, reference_rates, fed_dt_s: float, fed,
+                 integral_gains, integrates: bool, integral_dt_s: float, integral):
+    """``OuterLoop.rates`` on arrays: the desired-rate clips bounded, with ``by_actuators``, by the
+    stopping rates of the effectors' authority (``authority``), the reference's rates fed forward
+    (moved by ``follow_rates`` when bounded by the actuators), the integral, and the inversion (eq. 28).
+    Returns (rates, c(x) regular, fed-forward rates, integrated errors)."""
+    max_rates = clips.copy()
+    follow = np.zeros((3, 2))
+    if by_actuators:
+        a = authority.attainable_table(effectiveness, inverse_inertia, u_now, lower, upper, rate_limits, alpha_rad)
+        pitch = authority.Authority(a[0, 0], a[0, 1], a[0, 2])
+        roll, yaw = authority.Authority(a[1, 0], a[1, 1], a[1, 2]), authority.Authority(a[2, 0], a[2, 1], a[2, 2])
+        bound = authority.wind_rate_bounds(pitch, roll, yaw, error_rad[0], error_rad[1], error_rad[2], margin)
+        for i in range(3):
+            max_rates[i] = min(max_rates[i], bound[i])
+        follow[0, 0], follow[0, 1] = a[0, 0], a[0, 1]         # alpha: pitch
+        follow[1, 0], follow[1, 1] = a[2, 0], a[2, 1]         # beta: yaw
+        follow[2, 0], follow[2, 1] = a[1, 0], a[1, 1]         # mu: roll
+    fed_now = np.zeros(3)
+    if feedforward:
+        fed_now = reference_rates.copy()
+        if by_actuators:
+            fed_now = follow_rates(reference_rates, fed, fed_dt_s, margin, follow)
+    integral_now, integral_rates = np.zeros(3), np.zeros(3)
+    if integrates:
+        integral_now, integral_rates = _integrate(error_rad, integral, integral_dt_s, integral_gains)
+    rates, ok = outer.inverted_rates(alpha_rad, beta_rad, gamma_rad, mu_rad, v_mps, mass_kg, p_rps, q_rps, r_rps,
+                                     force_wind_n, body_from_wind, thrust_body_n, force_wind_rate, error_rad, gains,
+                                     max_rates, fed_now, integral_rates)
+    return rates, ok, fed_now, integral_now
 
 
 class InversionController:

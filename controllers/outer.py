@@ -91,16 +91,30 @@ def commanded_rates(state: FlightState, point: ModelPoint, command_rad: Sequence
     the integrated error, not in the paper) is added before the clip: it takes out the steady error
     that a model whose forces or moments differ from the plant's leaves.
     """
-    desired = errors(state, command_rad)
-    desired = [k * e for k, e in zip(gains_per_s, desired)]
-    if max_rate_rps is not None:
-        desired = [-limit if d < -limit else limit if d > limit else d for d, limit in zip(desired, max_rate_rps)]
-    if feedforward_rps is not None:
-        desired = [d + f for d, f in zip(desired, feedforward_rps)]
-    if integral_rps is not None:
-        desired = [d + i for d, i in zip(desired, integral_rps)]
-    h, c = wind_angle_dynamics(state, point)
-    rates, ok = cramer(c, np.array(desired) - h)
+    none = np.zeros(3)
+    rates, ok = inverted_rates(
+        state.alpha_rad, state.beta_rad, state.gamma_rad, state.mu_rad, state.v_mps, state.mass_kg, state.p_rps,
+        state.q_rps, state.r_rps, point.force_wind_n, point.body_from_wind, point.thrust_body_n,
+        point.force_wind_rate, np.array(errors(state, command_rad)), np.array(gains_per_s, dtype=float),
+        np.full(3, np.inf) if max_rate_rps is None else np.array(max_rate_rps, dtype=float),
+        none if feedforward_rps is None else np.array(feedforward_rps, dtype=float),
+        none if integral_rps is None else np.array(integral_rps, dtype=float))
     if not ok:
         raise np.linalg.LinAlgError("commanded_rates: c(x) of eq. 28 is singular")
     return tuple(rates.tolist())
+
+
+@jit("(f8, f8, f8, f8, f8, f8, f8, f8, f8, f8[:], f8[:, :], f8[:], f8[:, :], f8[:], f8[:], f8[:], f8[:], f8[:])")
+def inverted_rates(alpha_rad: float, beta_rad: float, gamma_rad: float, mu_rad: float, v_mps: float, mass_kg: float,
+                   p_rps: float, q_rps: float, r_rps: float, force_wind_n, body_from_wind, thrust_body_n,
+                   force_wind_rate, error_rad, gains_per_s, max_rate_rps, feedforward_rps, integral_rps):
+    """``commanded_rates``' arithmetic (compiled): the desired rates k e clipped to +-``max_rate_rps``,
+    plus the feedforward and the integral (zeros when there are none), inverted through eq. 28;
+    (rates, False) if c(x) is singular."""
+    desired = np.empty(3)
+    for i in range(3):
+        d, limit = gains_per_s[i] * error_rad[i], max_rate_rps[i]
+        desired[i] = (-limit if d < -limit else limit if d > limit else d) + feedforward_rps[i] + integral_rps[i]
+    h, c = _wind_angle_terms(alpha_rad, beta_rad, gamma_rad, mu_rad, v_mps, mass_kg, p_rps, q_rps, r_rps,
+                             force_wind_n, body_from_wind, thrust_body_n, force_wind_rate)
+    return cramer(c, desired - h)

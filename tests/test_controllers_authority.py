@@ -9,10 +9,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from aircraft.model import load_airframe
 from controllers.authority import Authority, attainable, stopping_rate, wind_rate_bounds
-from controllers.inversion import AllocationLimits, OuterLoop
-from controllers.ndi import NDIParams
+from controllers.inversion import follow_rates
 from harness.cli import main
 
 REPO = Path(__file__).resolve().parent.parent
@@ -111,12 +109,13 @@ def test_the_paper_s_gains_fly_the_minimum_time_herbst_on_the_harv_s_actuators_w
 def test_the_fed_forward_rates_change_no_faster_than_the_effectors_can_follow():
     """With the actuator bound, the reference's rates are fed forward through a rate limiter at
     margin x the attainable acceleration of each axis, starting from zero (the aircraft at rest)."""
-    airframe = load_airframe()
-    params = NDIParams(command_limit="actuators", feedforward=True, command_margin=0.5)
-    loop = OuterLoop(params, AllocationLimits(airframe.effectors, airframe.limit_sets["paper"], "wls", True, True))
-    loop.reset()
-    axes = (Authority(2.0, 1.0, 9.0), Authority(4.0, 4.0, 9.0), Authority(3.0, 3.0, 9.0))   # pitch, yaw, roll
-    assert loop._follow((1.0, 0.0, -1.0), axes, 0.0) == (0.0, 0.0, 0.0)
-    assert loop._follow((1.0, 0.0, -1.0), axes, 0.1) == pytest.approx((0.1, 0.0, -0.15))     # 0.5 x 2, 0.5 x 3
-    assert loop._follow((-1.0, 0.0, -1.0), axes, 0.2) == pytest.approx((0.05, 0.0, -0.3))    # down at 0.5 x 1
-    assert loop._follow((0.06, 0.0, -0.31), axes, 10.0) == pytest.approx((0.06, 0.0, -0.31))  # reached
+    accel = np.array([[2.0, 1.0], [4.0, 4.0], [3.0, 3.0]])   # (up, down) of pitch, yaw, roll: alpha, beta, mu
+    fed, previous = np.zeros(3), 0.0
+    for t_s, wanted, expected in ((0.0, (1.0, 0.0, -1.0), (0.0, 0.0, 0.0)),
+                                  (0.1, (1.0, 0.0, -1.0), (0.1, 0.0, -0.15)),      # 0.5 x 2, 0.5 x 3
+                                  (0.2, (-1.0, 0.0, -1.0), (0.05, 0.0, -0.3)),     # down at 0.5 x 1
+                                  (10.0, (0.06, 0.0, -0.31), (0.06, 0.0, -0.31))):  # reached
+        dt_s = t_s - previous
+        fed = follow_rates(np.array(wanted), fed, dt_s, 0.5, accel)
+        previous = t_s
+        assert fed.tolist() == pytest.approx(expected)
