@@ -21,8 +21,9 @@ step, inside the on-board model).
 ``--cold``: CPU seconds of a fresh process importing the controllers: compiled with an empty numba
 cache (``NUMBA_CACHE_DIR`` a new folder: every core compiled), with the cache warm (loaded), and
 plain (``HARV_NUMBA=0``). ``--montecarlo N``: ``harv batch --jobs 2`` of the Monte Carlo
-``runs/herbst/montecarlo-harv.toml`` cut to seeds 1..N (4 N runs): wall and CPU seconds, and the
-1,000-run time that CPU time gives on 2 cores.
+``runs/herbst/montecarlo-harv.toml`` cut to seed 1 and to seeds 1..N: wall and CPU seconds, the CPU
+time a run adds (their difference) and the batch's start-up, and the 1,000-run time they give on
+2 cores.
 """
 
 from __future__ import annotations
@@ -154,8 +155,9 @@ def cold_start() -> None:
             print(f"start-up, import of the controllers: {label:36s} {cpu:6.2f} s CPU")
 
 
-def montecarlo(n_seeds: int) -> None:
-    """``harv batch --jobs 2`` of montecarlo-harv.toml cut to seeds 1..n_seeds; the 1,000-run time."""
+def _montecarlo_batch(n_seeds: int) -> tuple[int, float, float]:
+    """(runs, wall s, CPU s of the batch process and its workers) of ``harv batch --jobs 2`` of
+    montecarlo-harv.toml cut to seeds 1..n_seeds."""
     spec = tomllib.loads((STUDY / "montecarlo-harv.toml").read_text())
     with tempfile.TemporaryDirectory() as tmp:
         folder = Path(tmp)
@@ -165,7 +167,6 @@ def montecarlo(n_seeds: int) -> None:
             lines += [f"{section}.{key} = {str(value).lower() if isinstance(value, bool) else repr(value)}"
                       for key, value in keys.items()]
         (folder / "spec.toml").write_text("\n".join(lines).replace("'", '"') + "\n")
-        n_runs = len(spec["scenarios"]) * n_seeds
         before = resource.getrusage(resource.RUSAGE_CHILDREN)
         t0 = time.perf_counter()
         subprocess.run([sys.executable, "-m", "harness.cli", "batch", str(folder / "spec.toml"), "--out",
@@ -173,10 +174,19 @@ def montecarlo(n_seeds: int) -> None:
                        stderr=subprocess.DEVNULL)
         wall = time.perf_counter() - t0
         after = resource.getrusage(resource.RUSAGE_CHILDREN)
-        cpu = after.ru_utime + after.ru_stime - before.ru_utime - before.ru_stime
-    print(f"Monte Carlo, {n_runs} runs (montecarlo-harv.toml, seeds 1..{n_seeds}) on 2 processes: {wall:.1f} s wall, "
-          f"{cpu:.1f} s CPU ({cpu / n_runs:.3f} s a run); 1,000 runs at that CPU time on 2 cores: "
-          f"{1000 * cpu / n_runs / 2:.0f} s")
+    return len(spec["scenarios"]) * n_seeds, wall, after.ru_utime + after.ru_stime - before.ru_utime - before.ru_stime
+
+
+def montecarlo(n_seeds: int) -> None:
+    """The Monte Carlo on 1 and on ``n_seeds`` seeds: CPU time per run beyond the batch's start-up
+    (the difference of the two), the start-up, and what they give for 1,000 runs on 2 cores."""
+    runs_1, wall_1, cpu_1 = _montecarlo_batch(1)
+    runs_n, wall_n, cpu_n = _montecarlo_batch(n_seeds)
+    per_run = (cpu_n - cpu_1) / (runs_n - runs_1)
+    fixed = cpu_1 - runs_1 * per_run
+    print(f"Monte Carlo (montecarlo-harv.toml, harv batch --jobs 2): {runs_1} runs {wall_1:.1f} s wall {cpu_1:.1f} s "
+          f"CPU, {runs_n} runs {wall_n:.1f} s wall {cpu_n:.1f} s CPU: {per_run:.3f} s CPU a run + {fixed:.1f} s "
+          f"start-up; 1,000 runs on 2 cores at that CPU time: {fixed + 1000 * per_run / 2:.0f} s")
 
 
 def main() -> None:
