@@ -10,14 +10,20 @@ A spec (TOML) lists base scenarios and how to vary them; paths are relative to t
 
 Runs are numbered in that order (scenario, sweep point, override set): ``DIR/0001-<scenario>/``
 holds ``log.csv`` and ``meta.json``; ``DIR/batch.json`` the run list; ``DIR/summary.csv`` one row
-per finished run, rewritten as runs finish. Executors: ``local`` (one forked process per run, at
-most ``jobs`` at a time) or ``dask`` (a LocalCluster, or an existing scheduler whose workers share
-this file system). A run that crashes is "failed" with its error; a worker that dies marks its
-run "failed"; Ctrl-C stops, keeping finished runs (exit 130); ``--resume`` runs what is not finished
-(runs without a meta.json, or "failed"). ``--out`` must not exist or be empty; ``--resume`` completes
-the batch begun there, ``--force`` removes the folder first and starts afresh. The LocalCluster's
-workers run with ``DASK_CONFIG``; an existing cluster's workers keep their own configuration (set
-the same keys there for flat memory).
+per finished run: appended as runs finish, and written in run order when the batch ends or is
+interrupted. Executors: ``local`` (one forked process per run, at most ``jobs`` at a time) or
+``dask`` (a LocalCluster, or an existing scheduler, ``--scheduler``). A Dask worker flies its run
+in a temporary folder of its own and sends the files back; this process writes them, so workers
+on other machines need no access to ``--out``, but they need harv installed at the same version
+(checked before the first run) and the spec's input files (scenarios, references, aero files) at
+the same paths. A run that crashes is "failed" with its error; a worker that dies marks its run
+"failed"; Ctrl-C (SIGINT to the batch or to one of its workers) stops, keeping finished runs (exit
+130). Started with SIGINT ignored (a background job of a script), the batch and its workers ignore
+it, as every harv command does. ``--resume`` runs what is not finished (runs without a meta.json,
+or "failed"). ``--out`` must not exist or be empty; ``--resume`` completes the batch begun there,
+``--force`` removes the folder first and starts afresh. The LocalCluster's workers run with
+``DASK_CONFIG``; an existing cluster's workers keep their own configuration (set the same keys
+there for flat memory).
 """
 
 from __future__ import annotations
@@ -32,6 +38,7 @@ import os
 import shutil
 import signal
 import sys
+import tempfile
 import time
 import tomllib
 import traceback
@@ -41,9 +48,9 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from aircraft.errors import InputError, did_you_mean
-from aircraft.files import atomic_write, check_out_dir, remove_partial_dirs
+from aircraft.files import atomic_write, check_out_dir, remove_partial_dirs, staged_dir
 from aircraft.interrupts import sigint_held
-from harness import runlog
+from harness import progress, runlog
 from harness.metrics import METRIC_NAMES
 from harness.run import check_scenario_properties, run_scenario
 from harness.scenario import load_scenario
@@ -152,6 +159,24 @@ def execute(run: dict, out_dir: str) -> dict:
     return summary_row(run, meta)
 
 
+def execute_remote(run: dict) -> tuple[dict, dict[str, bytes]]:
+    """``execute`` on a Dask worker, which may be another machine: the run is flown in a temporary
+    folder of the worker's own, and its summary row comes back with its files' bytes (``log.csv``,
+    ``meta.json``, figures) for the client to write under ``--out``: no shared file system."""
+    with tempfile.TemporaryDirectory(prefix="harv-run-") as work:
+        row = execute(run, work)
+        run_dir = Path(work) / run["id"]
+        files = {p.name: p.read_bytes() for p in sorted(run_dir.iterdir()) if p.is_file()}
+    return row, files
+
+
+def write_run_files(run_dir: Path, files: dict[str, bytes]) -> None:
+    """A run's files as a worker returned them, written whole into ``run_dir`` (replacing it)."""
+    with staged_dir(run_dir, force=True) as stage:
+        for name, data in files.items():
+            (stage / name).write_bytes(data)
+
+
 def summary_row(run: dict, meta: dict) -> dict:
     row = {"run": run["id"], "scenario": Path(run["scenario"]).name, **run["overrides"],
            "status": meta["status"], "reason": meta.get("reason", ""), "wall_time_s": meta.get("wall_time_s")}
@@ -165,24 +190,50 @@ def _failed_row(run: dict, reason: str) -> dict:
     return summary_row(run, {"status": "failed", "reason": reason})
 
 
-def write_summary(out_dir: Path, runs: list[dict], rows: dict[str, dict]) -> None:
-    """``summary.csv``: finished runs in run order, overrides as columns."""
-    keys = list(dict.fromkeys(k for run in runs for k in run["overrides"]))
-    columns = ["run", "scenario", *keys, "status", "reason", "wall_time_s", *METRIC_NAMES]
-    columns += list(dict.fromkeys(k for row in rows.values() for k in row if k not in columns))
+class Summary:
+    """``summary.csv``: one row per finished run, overrides as columns. ``write`` writes it whole,
+    every row in run order (``run_batch`` does at the start, at the end and on Ctrl-C); ``add``
+    appends a finished run's row (one write, SIGINT held), so that a batch costs time linear in its
+    size. A row with a column the file lacks (another aircraft's saturation keys) writes it anew."""
 
-    def write(fh: io.TextIOBase) -> None:
-        w = csv.DictWriter(fh, fieldnames=columns, extrasaction="ignore", lineterminator="\n")
-        w.writeheader()
-        for run in runs:
-            if run["id"] in rows:
-                w.writerow({k: ("" if v is None else v) for k, v in rows[run["id"]].items()})
+    def __init__(self, out_dir: Path, runs: list[dict], rows: dict[str, dict]):
+        self.path, self.runs, self.rows = out_dir / SUMMARY_FILE, runs, rows
+        self.columns: list[str] = []
 
-    atomic_write(out_dir / SUMMARY_FILE, write)
+    def _ordered(self) -> list[dict]:
+        return [self.rows[run["id"]] for run in self.runs if run["id"] in self.rows]
+
+    def _lines(self, rows: list[dict], header: bool = False) -> str:
+        fh = io.StringIO()
+        w = csv.DictWriter(fh, fieldnames=self.columns, extrasaction="ignore", lineterminator="\n")
+        if header:
+            w.writeheader()
+        w.writerows({k: ("" if v is None else v) for k, v in row.items()} for row in rows)
+        return fh.getvalue()
+
+    def write(self) -> None:
+        keys = list(dict.fromkeys(k for run in self.runs for k in run["overrides"]))
+        columns = ["run", "scenario", *keys, "status", "reason", "wall_time_s", *METRIC_NAMES]
+        rows = self._ordered()
+        self.columns = columns + list(dict.fromkeys(k for row in rows for k in row if k not in columns))
+        text = self._lines(rows, header=True)
+        atomic_write(self.path, lambda fh: fh.write(text))
+
+    def add(self, row: dict) -> None:
+        self.rows[row["run"]] = row
+        if any(k not in self.columns for k in row):
+            self.write()
+            return
+        line = self._lines([row])
+        with sigint_held(), open(self.path, "a", encoding="utf-8", newline="") as fh:
+            fh.write(line)
 
 
 def _child(run: dict, out_dir: str) -> None:
-    signal.signal(signal.SIGINT, signal.SIG_DFL)   # Ctrl-C ends an unfinished run without a meta.json
+    # Ctrl-C ends an unfinished run without a meta.json; started with SIGINT ignored, the batch's
+    # workers ignore it too, as the batch does
+    if signal.getsignal(signal.SIGINT) is not signal.SIG_IGN:
+        signal.signal(signal.SIGINT, signal.SIG_DFL)
     signal.pthread_sigmask(signal.SIG_UNBLOCK, {signal.SIGINT})     # held by sigint_held in the parent
     execute(run, out_dir)
 
@@ -211,6 +262,8 @@ def _run_local(todo: list[dict], out_dir: Path, jobs: int, finished) -> None:
             for sentinel in multiprocessing.connection.wait(list(running)):
                 proc, run = running.pop(sentinel)
                 proc.join()
+                if proc.exitcode == -signal.SIGINT:     # a Ctrl-C that reached the worker: the batch's
+                    raise KeyboardInterrupt
                 meta = runlog.read_meta(out_dir / run["id"]) if proc.exitcode == 0 else None
                 finished(summary_row(run, meta) if meta else _failed_row(run, _exit_reason(proc.exitcode)))
     finally:
@@ -231,6 +284,18 @@ def local_cluster(n_workers: int) -> LocalCluster:
                             dashboard_address=None, silence_logs=logging.ERROR)
 
 
+def check_worker_versions(client) -> None:
+    """InputError unless every worker of ``client`` runs the client's versions (a commit that is
+    unknown on either side, outside a git checkout, is not compared; a worker that dies meanwhile is
+    left to fail its runs)."""
+    here = runlog.code_versions()
+    for address, theirs in sorted(client.run(runlog.code_versions, on_error="ignore").items()):
+        for key, mine in here.items():
+            if theirs.get(key) != mine and not (key == "git commit" and None in (mine, theirs.get(key))):
+                raise InputError(f"--scheduler: worker {address} runs {key} {theirs.get(key)}, this harv "
+                                 f"{mine}; install the same versions on every worker")
+
+
 def _run_dask(todo: list[dict], out_dir: Path, jobs: int, scheduler: str | None, finished) -> None:
     from distributed import Client, as_completed
     from distributed.scheduler import KilledWorker
@@ -238,11 +303,12 @@ def _run_dask(todo: list[dict], out_dir: Path, jobs: int, scheduler: str | None,
     cluster = None if scheduler else local_cluster(jobs)
     client = Client(scheduler or cluster)
     try:
+        check_worker_versions(client)
         batch_key = uuid.uuid4().hex[:12]
         futures: dict = {}
 
         def submit(run: dict):
-            future = client.submit(execute, run, str(out_dir), key=f"harv-{run['id']}-{batch_key}",
+            future = client.submit(execute_remote, run, key=f"harv-{run['id']}-{batch_key}",
                                    pure=False, retries=0)
             futures[future] = run
             return future
@@ -258,11 +324,14 @@ def _run_dask(todo: list[dict], out_dir: Path, jobs: int, scheduler: str | None,
             if following is not None:
                 done.add(submit(following))
             try:
-                finished(future.result())
+                row, files = future.result()
             except KilledWorker as err:
                 finished(_failed_row(run, f"worker died: {err}".splitlines()[0]))
             except Exception as err:
                 finished(_failed_row(run, f"{type(err).__name__}: {err}".splitlines()[0]))
+            else:
+                write_run_files(out_dir / run["id"], files)
+                finished(row)
     finally:
         client.close()
         if cluster is not None:
@@ -271,12 +340,13 @@ def _run_dask(todo: list[dict], out_dir: Path, jobs: int, scheduler: str | None,
 
 def run_batch(spec: str | Path, out_dir: Path, jobs: int | None = None, executor: str = "local",
               scheduler: str | None = None, resume: bool = False, force: bool = False,
-              extra_overrides: Callable[[Path], dict] | None = None, reraise: bool = False) -> int:
+              extra_overrides: Callable[[Path], dict] | None = None, reraise: bool = False,
+              desc: str = "harv batch") -> int:
     """Run a spec into ``out_dir``. Returns 0 if no run failed, 1 if some did, 130 on Ctrl-C (with
     ``reraise``: KeyboardInterrupt once the summary of the finished runs is written). ``out_dir``
     must not hold files (``aircraft.files.check_out_dir``), unless ``resume`` (the same batch
     begun there) or ``force`` (removed first). ``extra_overrides(scenario path)`` adds overrides to
-    every run of a scenario (``expand_spec``)."""
+    every run of a scenario (``expand_spec``); ``desc`` labels the progress bar."""
     if jobs is not None and jobs < 1:
         raise InputError(f"--jobs {jobs}: expected a positive number of parallel runs")
     if scheduler and executor != "dask":
@@ -315,19 +385,15 @@ def run_batch(spec: str | Path, out_dir: Path, jobs: int | None = None, executor
             todo.append(run)
     atomic_write(batch_file, lambda fh: json.dump({"spec": str(Path(spec).resolve()), "runs": runs},
                                                          fh, indent=2))
-    write_summary(out_dir, runs, rows)
+    summary = Summary(out_dir, runs, rows)
+    summary.write()
 
-    import tqdm as tqdm_module
-    from tqdm import tqdm
-    tqdm_module.tqdm.monitor_interval = 0     # no monitor thread in a process that forks
-    quiet = not sys.stderr.isatty() or bool(os.environ.get("CI"))
     failures = 0
-    with tqdm(total=len(todo), disable=quiet, unit="run", desc="harv batch") as bar:
+    with progress.bar(len(todo), desc, "run") as bar:
         def finished(row: dict) -> None:
             nonlocal failures
-            rows[row["run"]] = row
             failures += row["status"] == "failed"
-            write_summary(out_dir, runs, rows)
+            summary.add(row)
             bar.set_postfix(failed=failures)
             bar.update()
 
@@ -341,7 +407,7 @@ def run_batch(spec: str | Path, out_dir: Path, jobs: int | None = None, executor
                 meta = runlog.read_meta(out_dir / run["id"])
                 if run["id"] not in rows and meta is not None and meta.get("status") in FINISHED:
                     rows[run["id"]] = summary_row(run, meta)
-            write_summary(out_dir, runs, rows)
+            summary.write()
             remove_partial_dirs(out_dir)
             if reraise:
                 raise
@@ -349,6 +415,7 @@ def run_batch(spec: str | Path, out_dir: Path, jobs: int | None = None, executor
             print(f"harv batch: interrupted; {done} of {len(runs)} runs finished in {out_dir}; "
                   f"complete them with --resume", file=sys.stderr)
             return 130
+    summary.write()                    # in run order
     remove_partial_dirs(out_dir)       # a killed worker's unfinished run
     counts = {s: sum(1 for r in rows.values() if r["status"] == s) for s in ("completed", "departed", "failed")}
     print(f"harv batch: {len(runs)} runs: " + ", ".join(f"{n} {s}" for s, n in counts.items())

@@ -12,21 +12,68 @@ from __future__ import annotations
 import argparse
 import contextlib
 import importlib
+import re
 import sys
+from importlib import metadata
 
 from aircraft.errors import InputError
 from aircraft.interrupts import INTERRUPTED, sigint_held
+from harness import runlog
 
 SUBCOMMAND_MODULES = ("aircraft.cli", "harness.commands", "trajectory.cli", "harness.compare", "harness.herbst",
                       "harness.acmi")
 
 
+DESCRIPTION = ("harv: a JSBSim flight-simulation harness for post-stall manoeuvre research on the F-18 HARV "
+               "(scenarios, batches, optimal references, the Herbst study). 'harv COMMAND --help' for each command.")
+
+
+def version() -> str:
+    """'harv 0.1.0 (git <commit>)': the installed version and the checkout's commit, if any."""
+    commit = runlog.git_commit()
+    where = f" (git {commit['commit'][:12]}{', modified' if commit['dirty'] else ''})" if commit["commit"] else ""
+    return f"harv {metadata.version('harv')}{where}"
+
+
+class _Version(argparse.Action):
+    """``--version``: the version is looked up when asked for (the commit takes a ``git`` call)."""
+
+    def __init__(self, option_strings, dest, **kwargs):
+        super().__init__(option_strings, dest, nargs=0, default=argparse.SUPPRESS, **kwargs)
+
+    def __call__(self, parser, namespace, values, option_string=None):
+        print(version())
+        parser.exit()
+
+
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="harv", description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(prog="harv", description=DESCRIPTION)
+    parser.add_argument("--version", action=_Version, help="print the version (and the git commit) and exit")
     subparsers = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
     for name in SUBCOMMAND_MODULES:
         importlib.import_module(name).register(subparsers)
+    _plain_help(parser)
     return parser
+
+
+def _plain(text: str | None) -> str | None:
+    """A docstring made plain text for a terminal: reStructuredText's ``literal`` quotes and its
+    literal-block '::' go (the docstrings keep them for the documentation)."""
+    if not text:
+        return text
+    return re.sub(r"::$", ":", text.replace("``", ""), flags=re.MULTILINE)
+
+
+def _plain_help(parser: argparse.ArgumentParser) -> None:
+    """Every description, epilog and option help of ``parser`` and its sub-commands made ``_plain``."""
+    parser.description, parser.epilog = _plain(parser.description), _plain(parser.epilog)
+    for action in parser._actions:
+        action.help = _plain(action.help)
+        if isinstance(action, argparse._SubParsersAction):
+            for choice in action._choices_actions:
+                choice.help = _plain(choice.help)
+            for sub in dict.fromkeys(action.choices.values()):
+                _plain_help(sub)
 
 
 def main(argv: list[str] | None = None) -> int:

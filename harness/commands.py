@@ -60,7 +60,7 @@ def _run(args: argparse.Namespace) -> int:
     overrides = dict(parse_override(text) for text in args.overrides)
     if args.aero:
         overrides["aircraft.aero"] = args.aero
-    scenario = load_scenario(args.scenario, overrides)
+    scenario = load_scenario(args.scenario, overrides, origins={"aircraft.aero": "--aero"} if args.aero else None)
     try:
         meta = run_scenario(scenario, Path(args.out), plots=True if args.plots else None, force=args.force)
     except KeyboardInterrupt:

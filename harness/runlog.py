@@ -95,3 +95,9 @@ def git_commit() -> dict:
     except (OSError, subprocess.SubprocessError):
         return {"commit": None, "dirty": None}
     return {"commit": head, "dirty": bool(dirty)}
+
+
+def code_versions() -> dict:
+    """``versions()`` and the git commit: what a Dask worker must share with the client for the
+    same bytes (importing this module on a worker loads no JSBSim)."""
+    return {**versions(), "git commit": git_commit()["commit"]}

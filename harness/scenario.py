@@ -60,7 +60,9 @@ class Key:
             name = "a number" if self.kind == "float" else "an integer"
             if math.isinf(self.lo) and math.isinf(self.hi):
                 return name
-            return f"{name} in [{self.lo:g}, {self.hi:g}]"
+            def bound(x: float) -> str:       # an integer's bounds in full (2**63 - 1, not 9.22337e+18)
+                return str(int(x)) if self.kind == "int" and math.isfinite(x) else f"{x:g}"
+            return f"{name} in [{bound(self.lo)}, {bound(self.hi)}]"
         return {"bool": "true or false", "str": "a string"}[self.kind]
 
 
@@ -300,8 +302,10 @@ def _read_toml(path: Path) -> dict:
 
 
 def load_scenario(path: str | Path, overrides: Mapping[str, Any] | None = None,
-                  override_base: Path | None = None, override_origin: str = "--set") -> Scenario:
-    """Read, merge ``overrides`` ({"section.key": value}) into, and validate a scenario file."""
+                  override_base: Path | None = None, override_origin: str = "--set",
+                  origins: Mapping[str, str] | None = None) -> Scenario:
+    """Read, merge ``overrides`` ({"section.key": value}) into, and validate a scenario file. An
+    error in an override names ``override_origin``, or ``origins[section.key]`` (such as '--aero')."""
     path = Path(path).resolve()
     raw = _read_toml(path)
     base = path.parent
@@ -314,7 +318,7 @@ def load_scenario(path: str | Path, overrides: Mapping[str, Any] | None = None,
         if not isinstance(table, dict):
             raise InputError(f"{path}: {override_origin} {dotted}: [{section}] is not a section")
         table[key] = value
-        origin[(section, key)] = override_origin
+        origin[(section, key)] = (origins or {}).get(dotted, override_origin)
 
     def via(section: str, key: str) -> str:
         """Where a key came from when not the file: '--set ' or the batch run's name."""
