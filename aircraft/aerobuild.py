@@ -89,11 +89,14 @@ class AeroTable:
 
 @dataclass(frozen=True)
 class PolynomialFit:
-    """Polynomial in α (rad) per coefficient, highest power last, and its error on the table."""
+    """Polynomial in α (rad) per coefficient, highest power last, and its error on the table;
+    ``max_degree`` the highest degree allowed (below the one asked for when the table has fewer
+    rows than that degree needs)."""
 
     coefficients: dict[str, np.ndarray]
     max_error: dict[str, float]
     rms_error: dict[str, float]
+    max_degree: int
 
 
 def read_aero_csv(path: str | os.PathLike) -> AeroTable:
@@ -138,10 +141,16 @@ def read_aero_csv(path: str | os.PathLike) -> AeroTable:
     return AeroTable(table[:, 0], COEFFICIENTS, table[:, order], path, hashlib.sha256(raw).hexdigest())
 
 
-def fit_polynomials(table: AeroTable, max_degree: int = 6, tolerance: float = 0.03) -> PolynomialFit:
+MAX_DEGREE = 6
+
+
+def fit_polynomials(table: AeroTable, max_degree: int = MAX_DEGREE, tolerance: float = 0.03) -> PolynomialFit:
     """Least-squares polynomial in α (rad) for each coefficient: the lowest degree whose RMS error
-    is within ``tolerance`` of the coefficient's range over the table (``max_degree`` at most)."""
+    is within ``tolerance`` of the coefficient's range over the table (``max_degree`` at most, and
+    at most one below the number of rows: n rows determine a polynomial of degree n - 1, a higher
+    one is not determined by them)."""
     x = np.radians(table.alpha_deg)
+    max_degree = min(max_degree, len(x) - 1)
     coefficients, max_error, rms_error = {}, {}, {}
     for j, name in enumerate(table.names):
         y = table.values[:, j]
@@ -154,7 +163,7 @@ def fit_polynomials(table: AeroTable, max_degree: int = 6, tolerance: float = 0.
         coefficients[name] = poly
         max_error[name] = float(np.max(np.abs(err)))
         rms_error[name] = float(np.sqrt(np.mean(err**2)))
-    return PolynomialFit(coefficients, max_error, rms_error)
+    return PolynomialFit(coefficients, max_error, rms_error, max_degree)
 
 
 def _num(x: float) -> str:

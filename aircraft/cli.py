@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import sys
 
 from aircraft import aerobuild
 from aircraft.errors import InputError
@@ -30,6 +31,9 @@ def _build(args: argparse.Namespace) -> int:
         raise InputError(f"{xml}: folder {xml.parent} does not exist")
     check_writable(xml.parent, xml)
     fit = aerobuild.build(args.csv, args.xml, args.kind)
+    if fit is not None and fit.max_degree < aerobuild.MAX_DEGREE:
+        print(f"harv aero build: warning: {args.csv}: {fit.max_degree + 1} alpha rows determine polynomials of "
+              f"degree {fit.max_degree} at most (up to {aerobuild.MAX_DEGREE} with more rows)", file=sys.stderr)
     print(f"wrote {args.xml} ({args.kind})")
     if fit is not None:
         print(f"{'coefficient':12s} {'degree':>6s} {'max_err':>10s} {'rms_err':>10s}")

@@ -14,11 +14,18 @@ from harness.batch import run_batch
 from harness.run import run_scenario
 from harness.scenario import describe_schema, load_scenario, parse_override
 
+# Exit status of ``harv run`` for a flight that departed: a result (log.csv and meta.json are
+# written, up to the departure), but not the flight asked for. batch and herbst record departed
+# runs as results and do not use it.
+DEPARTED = 3
+
 
 def register(subparsers: argparse._SubParsersAction) -> None:
     run = subparsers.add_parser("run", help="fly one scenario and write DIR/log.csv and DIR/meta.json",
                                 formatter_class=argparse.RawDescriptionHelpFormatter,
-                                epilog="scenario keys (TOML; relative paths from the scenario file):\n"
+                                epilog=f"exit status: 0 completed, {DEPARTED} departed (the log up to the departure "
+                                       f"is written, stderr says why), 2 bad input, 130 interrupted\n\n"
+                                       "scenario keys (TOML; relative paths from the scenario file):\n"
                                        + describe_schema())
     run.add_argument("scenario", help="scenario file (TOML)")
     run.add_argument("--out", required=True, metavar="DIR",
@@ -62,7 +69,9 @@ def _run(args: argparse.Namespace) -> int:
         overrides["aircraft.aero"] = args.aero
     scenario = load_scenario(args.scenario, overrides, origins={"aircraft.aero": "--aero"} if args.aero else None)
     try:
-        meta = run_scenario(scenario, Path(args.out), plots=True if args.plots else None, force=args.force)
+        meta = run_scenario(scenario, Path(args.out), plots=True if args.plots else None, force=args.force,
+                            warn=lambda line: print(f"harv run: warning: {line}", file=sys.stderr),
+                            show_progress=True)
     except KeyboardInterrupt:
         print(f"harv run: interrupted; {args.out} left as it was", file=sys.stderr)
         return INTERRUPTED
@@ -70,6 +79,10 @@ def _run(args: argparse.Namespace) -> int:
     print(f"{meta['status']}{': ' + meta['reason'] if meta['reason'] else ''}; {meta['log_rows']} rows, "
           f"{meta['jsbsim_steps']} steps in {meta['wall_time_s']:.2f} s; max |beta| "
           f"{'n/a' if beta is None else format(beta, '.3g')} deg; wrote {os.path.join(args.out, 'log.csv')}")
+    if meta["status"] == "departed":
+        print(f"harv run: the flight departed ({meta['reason']}); {args.out} holds its log up to there",
+              file=sys.stderr)
+        return DEPARTED
     return 0
 
 

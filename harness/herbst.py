@@ -11,8 +11,10 @@
    claims checked for each variant.
 
 Layout of ``--out DIR``: ``spec/herbst/`` (the study folder, copied as a record), ``spec/optimise/``
-(the references computed now), ``runs/<variant>/`` (one batch: a folder per case), ``summary.csv``,
-``summary.md``, ``cases-<variant>.png``. The flights fly the study's own scenario files, so that
+(the references computed now), ``runs/<variant>/`` (one batch: a folder per case,
+``runs/<variant>/0001-<case>/``, numbered in the spec's order), ``summary.csv``, ``summary.md`` (with
+the aero file each case flew), ``cases-<variant>.png``. On a terminal, stderr shows the progress of
+the references and of each variant's flights. The flights fly the study's own scenario files, so that
 their relative paths (aero files, effector tables, ...) mean what they mean to ``harv run``; only
 their ``[reference] file`` is replaced by the reference computed now (an override each run's
 ``meta.json`` and the batch's ``batch.json`` record). A reference must have the JSON sidecar that
@@ -42,7 +44,7 @@ from aircraft.errors import InputError
 from aircraft.files import atomic_write, check_out_dir, make_dirs, staged_dir
 from aircraft.interrupts import INTERRUPTED
 from aircraft.model import load_airframe
-from harness import runlog
+from harness import progress, runlog
 from harness.batch import BATCH_FILE, expand_spec, run_batch
 from trajectory.herbst_problems import NZ_BOUNDS_G, HerbstConfig
 from trajectory.herbst_solve import SolverFailure, solve_collocation
@@ -106,7 +108,7 @@ def case_metrics(run_dir: Path, variant: str) -> dict:
     """The summary row of one flown case, from its log and meta."""
     meta = runlog.read_meta(run_dir) or {}
     row = {"variant": variant, "case": run_dir.name.split("-", 1)[-1], "status": meta.get("status", "missing"),
-           "reason": meta.get("reason") or ""}
+           "reason": meta.get("reason") or "", "aero_file": aero_flown(meta)}
     if not (run_dir / runlog.LOG_NAME).is_file():
         return row
     reference = meta.get("scenario", {}).get("reference", {}).get("file")
@@ -117,6 +119,27 @@ def case_metrics(run_dir: Path, variant: str) -> dict:
     row["manoeuvre_time_s"] = metrics.get("duration_s")
     row.update({k: v for k, v in metrics.items() if k in dict(COLUMNS)})
     return row
+
+
+def aero_flown(meta: dict) -> str | None:
+    """The aerodynamics file a run flew: its ``[aircraft] aero``, else the one its aircraft's XML
+    names (the aircraft files ``meta.json`` hashes, under ``aero/``); None for a run that never
+    started."""
+    flown = meta.get("aircraft", {})
+    if flown.get("aero_file"):
+        return flown["aero_file"]
+    own = [path for path in flown.get("files_sha256", {}) if Path(path).parent.name == "aero"]
+    return own[0] if own else None
+
+
+def aero_lines(rows: list[dict]) -> list[str]:
+    """One line per aerodynamics file flown, with the cases that flew it."""
+    flown: dict[str, list[str]] = {}
+    for row in rows:
+        flown.setdefault(row.get("aero_file") or "(not flown)", []).append(f"{row['variant']}/{row['case']}")
+    if len(flown) == 1:
+        return [f"- `{next(iter(flown))}`: every case"]
+    return [f"- `{aero}`: {', '.join(cases)}" for aero, cases in flown.items()]
 
 
 def claims(rows: dict[str, dict]) -> list[str]:
@@ -213,7 +236,7 @@ def reference_lines(optimise_dir: Path) -> list[str]:
 
 def write_summary(out_dir: Path, rows: list[dict], references: list[str]) -> tuple[Path, Path]:
     """``summary.csv`` (all columns) and ``summary.md`` (table, references, claims)."""
-    names = [c for c, _ in COLUMNS] + ["reason"]
+    names = [c for c, _ in COLUMNS] + ["reason", "aero_file"]
 
     def write_csv(fh) -> None:
         w = csv.DictWriter(fh, fieldnames=names, extrasaction="ignore", lineterminator="\n")
@@ -225,6 +248,7 @@ def write_summary(out_dir: Path, rows: list[dict], references: list[str]) -> tup
              "|" + "---|" * len(COLUMNS)]
     lines += ["| " + " | ".join(_fmt(row.get(c)) for c, _ in COLUMNS) + " |" for row in rows]
     lines += ["", "## References flown", ""] + references
+    lines += ["", "## Aerodynamics flown", ""] + aero_lines(rows)
     lines += ["", "## How to read it", "", *NOTES]
     lines += ["", "## The paper's claims", ""]
     for variant, _, text in VARIANTS:
@@ -334,10 +358,14 @@ def run_study(out_dir: Path, jobs: int | None = None, executor: str = "local",
     with staged_dir(out_dir / "spec" / "herbst") as spec_copy:    # a record of the study, as given
         shutil.copytree(study_dir, spec_copy, ignore=shutil.ignore_patterns("out"), dirs_exist_ok=True)
     make_dirs(optimise_dir)
-    for shipped, name in references.items():
-        meta = compute_reference(sidecar_path(shipped), optimise_dir / name)
-        print(f"harv herbst: reference {name}: {meta['solver']['status']}, "
-              f"{meta['cost']['final_time_s']:.2f} s manoeuvre, solved in {meta['wall_time_s']['total']:.1f} s")
+    with progress.bar(len(references), "harv herbst: references", "ref") as bar:
+        for shipped, name in references.items():
+            bar.set_postfix_str(name)
+            meta = compute_reference(sidecar_path(shipped), optimise_dir / name)
+            bar.clear()
+            print(f"harv herbst: reference {name}: {meta['solver']['status']}, "
+                  f"{meta['cost']['final_time_s']:.2f} s manoeuvre, solved in {meta['wall_time_s']['total']:.1f} s")
+            bar.update()
 
     def fresh_reference(scenario: Path) -> dict:
         """The flights read the references computed now; every other path of a scenario is its own."""
@@ -348,7 +376,7 @@ def run_study(out_dir: Path, jobs: int | None = None, executor: str = "local",
     for variant, spec, text in VARIANTS:
         runs_dir = out_dir / "runs" / variant
         run_batch(study_dir / spec, runs_dir, jobs=jobs, executor=executor, extra_overrides=fresh_reference,
-                  reraise=True)
+                  reraise=True, desc=f"harv herbst: {variant}")
         run_dirs = [runs_dir / r["id"] for r in json.loads((runs_dir / BATCH_FILE).read_text())["runs"]]
         for run_dir in run_dirs:
             if (run_dir / runlog.LOG_NAME).is_file():
@@ -385,5 +413,6 @@ def _herbst(args: argparse.Namespace) -> int:
         print(f"harv herbst: interrupted; {out} holds what had finished (--force to start again)", file=sys.stderr)
         return INTERRUPTED
     print((out / "summary.md").read_text())
-    print(f"harv herbst: results in {out} (summary.md, summary.csv, cases-<variant>.png, runs/<variant>/<case>/)")
+    print(f"harv herbst: results in {out} (summary.md, summary.csv, cases-<variant>.png, "
+          f"runs/<variant>/0001-<case>/ ...)")
     return 0 if all(r["status"] != "failed" for r in rows) else 1

@@ -11,6 +11,7 @@ import hashlib
 import math
 import tempfile
 import time
+from collections.abc import Callable
 from pathlib import Path
 
 import aircraft
@@ -20,7 +21,7 @@ from aircraft.model import Plant, load_airframe, load_plant, with_property_overr
 from aircraft.swap import aero_override_root
 from controllers import registry
 from controllers.types import Controller
-from harness import runlog
+from harness import progress, runlog
 from harness.adapter import (ICMismatchError, InitialCondition, JSBSimAdapter, TrimError, UnknownPropertyError,
                              check_properties)
 from harness.metrics import summarise
@@ -143,16 +144,62 @@ def build_simulation(sc: Scenario, root: Path, jsb_root: Path, plant: Plant) -> 
     return simulation, model_factors
 
 
-def run_scenario(sc: Scenario, out_dir: str | Path, plots: bool | None = None, force: bool = False) -> dict:
+# Round-off below this is written as 0 in meta.json's "initial" (deg, m, m/s): a trimmed or
+# reference start at h 0 or heading 0 reads back as 1e-38 m or -1e-14 deg
+ROUND_OFF = 1e-9
+
+
+def alpha_range_warnings(sc: Scenario, simulation: Simulation) -> list[str]:
+    """One line for a start, and one for a reference the controller tracks, that leave the alpha
+    range of the aero tables: the flight departs when it gets there."""
+    limits = simulation.config.limits
+    lo, hi = math.degrees(limits.alpha_min_rad), math.degrees(limits.alpha_max_rad)
+    aero = sc.aircraft.aero or "the aircraft's own"
+    tables = f"the aero tables' [{lo:g}, {hi:g}] deg ({aero})"
+    out = []
+    alpha = math.degrees(simulation.state.alpha_rad)
+    if not lo <= alpha <= hi:
+        out.append(f"{sc.source}: the start's alpha {alpha:.1f} deg is outside {tables}")
+    table = sc.reference.table
+    if table is not None and "alpha_rad" in table.channels:
+        ref = table.data["alpha_deg"]
+        worst = float(ref.max()) if ref.max() - hi >= lo - ref.min() else float(ref.min())
+        if not lo <= worst <= hi:
+            out.append(f"{table.path}: the reference's alpha reaches {worst:.1f} deg, outside {tables}; "
+                       f"the flight departs if it gets there")
+    return out
+
+
+def run_scenario(sc: Scenario, out_dir: str | Path, plots: bool | None = None, force: bool = False,
+                 warn: Callable[[str], None] | None = None, show_progress: bool = False) -> dict:
     """Fly ``sc`` and write ``out_dir/log.csv`` and ``out_dir/meta.json``; returns the meta data.
     ``out_dir`` must not hold files (``aircraft.files.check_out_dir``) unless ``force``, which
-    replaces it once the run is complete."""
+    replaces it once the run is complete. ``warn(line)`` gets the ``alpha_range_warnings`` before
+    the flight (meta.json records them); ``show_progress``: a bar of simulated time on a terminal."""
     wall0 = time.perf_counter()
     with staged_dir(out_dir, force) as stage:
-        return _fly(sc, stage, plots, wall0)
+        return _fly(sc, stage, plots, wall0, warn, show_progress)
 
 
-def _fly(sc: Scenario, out_dir: Path, plots: bool | None, wall0: float) -> dict:
+def _flown(simulation: Simulation, duration_s: float, show_progress: bool):
+    """``simulation.run()``, with a progress bar of simulated seconds when asked and shown."""
+    if not (show_progress and progress.shown()):
+        return simulation.run()
+    with progress.bar(duration_s, "harv run", "s") as bar:
+        ticks = 0
+        while simulation.step():
+            ticks += 1
+            if ticks % 1024 == 0:
+                bar.update(simulation.state.t_s - bar.n)
+    return simulation.log()
+
+
+def _clean(x: float) -> float:
+    return 0.0 if abs(x) < ROUND_OFF else x
+
+
+def _fly(sc: Scenario, out_dir: Path, plots: bool | None, wall0: float,
+         warn: Callable[[str], None] | None = None, show_progress: bool = False) -> dict:
     root = _root(sc)
     plant = _load_plant(sc, root)
     sim = sc.simulation
@@ -163,8 +210,11 @@ def _fly(sc: Scenario, out_dir: Path, plots: bool | None, wall0: float) -> dict:
         simulation, model_factors = build_simulation(sc, root, jsb_root, plant)
         initial = simulation.reset(sim.seed).state
         initial_throttle = simulation.adapter.throttle
+        warnings = alpha_range_warnings(sc, simulation)
+        for line in warnings if warn is not None else ():
+            warn(line)
         fly0 = time.perf_counter()
-        log = simulation.run()
+        log = _flown(simulation, sim.duration_s, show_progress)
         fly_s = time.perf_counter() - fly0
     table = log.table()
     period_s = sim.controller_every / sim.rate_hz
@@ -190,10 +240,11 @@ def _fly(sc: Scenario, out_dir: Path, plots: bool | None, wall0: float) -> dict:
         "rate_hz": sim.rate_hz,
         "controller_every": sim.controller_every,
         "controller_rate_hz": sim.rate_hz / sim.controller_every,
-        "initial": {"v_mps": initial.v_mps, "h_m": initial.h_m, "alpha_deg": math.degrees(initial.alpha_rad),
-                    "beta_deg": math.degrees(initial.beta_rad), "mu_deg": math.degrees(initial.mu_rad),
-                    "gamma_deg": math.degrees(initial.gamma_rad), "chi_deg": math.degrees(initial.chi_rad),
+        "initial": {"v_mps": initial.v_mps, "h_m": _clean(initial.h_m),
+                    **{f"{name}_deg": _clean(math.degrees(getattr(initial, f"{name}_rad")))
+                       for name in ("alpha", "beta", "mu", "gamma", "chi")},
                     "throttle": initial_throttle},
+        "warnings": warnings,
         "events": log.events,
         "jsbsim_steps": log.jsbsim_steps,
         "log_rows": log.n_rows,

@@ -116,6 +116,9 @@ class Event:
     properties: Mapping[str, float]
 
 
+PSI_WRAP_DEG = 360.0 - 5e-7      # from here up, psi_deg prints as 360 at the log's 9 significant digits
+
+
 @dataclass
 class FlightLog:
     """The rows flown (stored units), their columns and how the flight ended."""
@@ -139,7 +142,13 @@ class FlightLog:
         n_stored = self.rows.shape[1] - len(self.extras)
         order = list(self.layout.order) + list(range(n_stored, self.rows.shape[1]))
         scales = np.array([*self.layout.scales, *([1.0] * len(self.extras))])
-        return self.rows[: self.n_rows, order] * scales
+        table = self.rows[: self.n_rows, order] * scales
+        if "psi_deg" in self.layout.columns:
+            # JSBSim's psi is in [0, 2 pi): a heading a round-off below north reads 2 pi, which the
+            # log's 9 digits print as 360; it is written as 0, so that the column is in [0, 360)
+            psi = table[:, self.layout.columns.index("psi_deg")]
+            psi[psi >= PSI_WRAP_DEG] = 0.0
+        return table
 
 
 def departure_reason(sample: Sample, limits: DepartureLimits) -> str | None:

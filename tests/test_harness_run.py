@@ -13,6 +13,7 @@ import aircraft
 from aircraft.model import load_plant
 from harness.adapter import JSBSimAdapter
 from harness.cli import main
+from harness.commands import DEPARTED
 from harness.runlog import read_log
 from harness.simulation import LogLayout
 
@@ -49,8 +50,11 @@ def scenario(tmp_path: Path, text: str, name: str = "s.toml") -> Path:
 
 
 def fly(path: Path, out: Path, *extra: str) -> dict:
-    assert main(["run", str(path), "--out", str(out), *extra]) == 0
-    return json.loads((out / "meta.json").read_text())
+    """``harv run``'s meta.json; the exit status is 0 for a completed flight, DEPARTED for one that departed."""
+    status = main(["run", str(path), "--out", str(out), *extra])
+    meta = json.loads((out / "meta.json").read_text())
+    assert status == (DEPARTED if meta["status"] == "departed" else 0)
+    return meta
 
 
 def logged(run_dir: Path) -> dict:

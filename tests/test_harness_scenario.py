@@ -74,7 +74,7 @@ def test_bad_scenario_key(tmp_path, capsys, old, new, expected):
     (["--set", "duration_s=3"], "--set duration_s=3: expected section.key=value"),
     (["--set", "simulation.duration_s=-1"], "s.toml: --set [simulation] duration_s: expected a number in [0, 3600], got -1"),
     (["--set", "initial.mach=fast"], "s.toml: --set [initial] mach: expected a number in [0.01, 3], got 'fast'"),
-    (["--aero", "nowhere.xml"], "s.toml: --set [aircraft] aero: file not found: "),
+    (["--aero", "nowhere.xml"], "s.toml: --aero [aircraft] aero: file not found: "),
 ])
 def test_bad_override(tmp_path, capsys, args, expected):
     assert expected in run_bad(tmp_path, capsys, GOOD, *args)
