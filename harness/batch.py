@@ -17,9 +17,9 @@ in a temporary folder of its own and sends the files back; this process writes t
 on other machines need no access to ``--out``, but they need harv installed at the same version
 (checked before the first run) and the spec's input files (scenarios, references, aero files) at
 the same paths. A run that crashes is "failed" with its error; a worker that dies marks its run
-"failed"; Ctrl-C (SIGINT to the batch or to one of its workers) stops, keeping finished runs (exit
-130). Started with SIGINT ignored (a background job of a script), the batch and its workers ignore
-it, as every harv command does. ``--resume`` runs what is not finished (runs without a meta.json,
+"failed"; Ctrl-C (SIGINT to the batch, or to a worker of the local executor) stops, keeping
+finished runs (exit 130). Started with SIGINT ignored (a background job of a script), the batch
+and its workers ignore it, as every harv command does. ``--resume`` runs what is not finished (runs without a meta.json,
 or "failed"). ``--out`` must not exist or be empty; ``--resume`` completes the batch begun there,
 ``--force`` removes the folder first and starts afresh. The LocalCluster's workers run with
 ``DASK_CONFIG``; an existing cluster's workers keep their own configuration (set the same keys
