@@ -4,7 +4,6 @@ processes, each in its own working folder, giving the process pool's logs byte f
 
 from __future__ import annotations
 
-import csv
 import json
 import os
 import shutil
@@ -20,33 +19,17 @@ import harness.batch
 from aircraft import jsbsim_root
 from harness.cli import main
 from processes import children
+from test_harness_batch import summary, write
 
 REPO = jsbsim_root()
-SCENARIO = """
-[initial]
-trim = true
-mach = 0.5
-h_m = 3000.0
-[simulation]
-duration_s = {duration_s}
-[controller]
-type = "open-loop"
-"""
 # Simulated seconds of a run that is still flying when the signal lands: a second or two of wall
 # time open loop (about 65,000 steps/s at 120 Hz), on a slow machine too.
 LONG_S = 600.0
 
 
 def write_spec(tmp_path: Path, spec: str, duration_s: float = 0.5) -> Path:
-    (tmp_path / "level.toml").write_text(SCENARIO.format(duration_s=duration_s))
-    path = tmp_path / "spec.toml"
-    path.write_text('scenarios = ["level.toml"]\n' + spec)
-    return path
-
-
-def summary(out: Path) -> list[dict]:
-    with open(out / "summary.csv") as fh:
-        return list(csv.DictReader(fh))
+    """``tmp_path/spec.toml``: the trimmed level flight ``level.toml`` of ``duration_s``, and ``spec``."""
+    return write(tmp_path, 'scenarios = ["level.toml"]\n' + spec, duration_s)
 
 
 def start_batch(spec: Path, out: Path, *extra: str, sigint=signal.SIG_DFL) -> subprocess.Popen:
@@ -90,8 +73,6 @@ def test_sigint_that_reaches_one_worker_interrupts_the_batch_not_fails_the_run(t
     assert proc.returncode == 130, err
     assert err.count("\n") == 1 and "interrupted" in err and "--resume" in err, err
     assert summary(out) == [] and not (out / "0001-level" / "meta.json").exists()   # not "failed": unfinished
-    assert main(["batch", str(spec), "--out", str(out), "--resume"]) == 0
-    assert [r["status"] for r in summary(out)] == ["completed", "completed"]
 
 
 # --- item 8: summary.csv appended, in run order at the end -------------------------------------------

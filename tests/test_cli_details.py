@@ -28,20 +28,11 @@ from harness.cli import main
 from harness.commands import DEPARTED
 from harness.herbst import VARIANTS
 from test_cli_interrupts import AERO_XML, coarse_reference, make_study  # noqa: F401  (a fixture)
+from test_harness_batch import write
 
 REPO = jsbsim_root()
 AERO_CSV = REPO / "aircraft" / "f18harv" / "aero" / "harv_aero_alpha.csv"
 MIN_TIME = REPO / "runs" / "herbst" / "scenarios" / "min-time.toml"
-LEVEL = """
-[initial]
-trim = true
-mach = 0.5
-h_m = 3000.0
-[simulation]
-duration_s = {duration_s}
-[controller]
-type = "open-loop"
-"""
 # a start below the tables (the HARV's run from alpha -14 deg): the flight departs at once
 BELOW_THE_TABLES = """
 [initial]
@@ -133,7 +124,7 @@ def test_a_departed_run_says_so_on_stderr_and_exits_3_and_a_batch_counts_it_as_a
 
 
 def test_a_completed_run_writes_nothing_on_stderr_without_a_terminal(tmp_path):
-    (tmp_path / "level.toml").write_text(LEVEL.format(duration_s=1.0))
+    write(tmp_path, "", duration_s=1.0)        # level.toml
     status, out, err = harv("run", str(tmp_path / "level.toml"), "--out", str(tmp_path / "out"))
     assert status == 0 and err == "" and out.startswith("completed")
 
@@ -169,7 +160,7 @@ def test_a_start_at_heading_zero_is_written_as_zero_and_psi_stays_below_360(tmp_
 # --- progress on a terminal --------------------------------------------------------------------------
 
 def test_a_long_run_shows_its_progress_on_a_terminal(tmp_path):
-    (tmp_path / "level.toml").write_text(LEVEL.format(duration_s=60.0))
+    write(tmp_path, "", duration_s=60.0)
     status, out, err = harv("run", str(tmp_path / "level.toml"), "--out", str(tmp_path / "out"), terminal=True)
     assert status == 0 and out.startswith("completed")
     assert "harv run" in err and "/60" in err, err
