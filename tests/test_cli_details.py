@@ -26,7 +26,7 @@ from aircraft import jsbsim_root
 from harness import runlog
 from harness.cli import main
 from harness.commands import DEPARTED
-from harness.herbst import VARIANTS
+from harness.herbst import VARIANTS, aero_flown
 from test_cli_interrupts import AERO_XML, coarse_reference, make_study  # noqa: F401  (a fixture)
 from test_harness_batch import write
 
@@ -202,3 +202,11 @@ def test_herbst_names_its_run_folders_and_aero_files_and_shows_progress_on_a_ter
 def test_the_readme_names_run_folders_as_they_are():
     text = (REPO / "README.md").read_text()
     assert "runs/<variant>/<case>/" not in text and "runs/<variant>/0001-<case>/" in text
+
+
+def test_a_case_on_the_aircrafts_own_tables_names_the_file_its_xml_names(tmp_path):
+    write(tmp_path, "", duration_s=0.1)
+    assert main(["run", str(tmp_path / "level.toml"), "--out", str(tmp_path / "out")]) == 0
+    meta = json.loads((tmp_path / "out" / "meta.json").read_text())
+    assert meta["aircraft"]["aero_file"] is None            # no [aircraft] aero: the XML's own
+    assert aero_flown(meta) == str(REPO / "aircraft" / "f18harv" / "aero" / "harv_tables.xml")
