@@ -153,6 +153,7 @@ def claims(rows: dict[str, dict]) -> list[str]:
 
     free, tied = rows.get("paper-unconstrained"), rows.get("paper-constrained")
     remedy, fast = rows.get("paper-roll-vectoring"), rows.get("min-time")
+    flyable = rows.get("paper-feasible")
     if free:
         ok, text = tracked(free)
         out.append(f"Unconstrained aileron (daisy chain): |β| ≤ 1° and n_z within eq. 5 over the whole "
@@ -175,6 +176,10 @@ def claims(rows: dict[str, dict]) -> list[str]:
     if fast:
         ok, text = tracked(fast)
         out.append(f"Minimum-time Herbst (WLS, roll vectoring): |β| ≤ 1° and n_z within eq. 5: {verdict(ok)} ({text}).")
+    if flyable:
+        ok, text = tracked(flyable)
+        out.append(f"The paper's stage targets on a moment-feasible reference (WLS, roll vectoring): |β| ≤ 1° and "
+                   f"n_z within eq. 5: {verdict(ok)} ({text}).")
     for case, row in rows.items():
         errors = [(row.get(key), tol, name, unit) for key, tol, name, unit in END_STATE_TOLERANCES]
         if any(e is None for e, *_ in errors):

@@ -62,6 +62,8 @@ EXPECTED_CLAIMS = [
     ("harv", "Roll vectoring with WLS", "HOLDS"),
     ("harv", "Minimum-time Herbst", "HOLDS"),
     ("harv", "min-time ends where its reference ends", "HOLDS"),
+    ("harv", "The paper's stage targets on a moment-feasible reference", "HOLDS"),
+    ("harv", "paper-feasible ends where its reference ends", "DOES NOT HOLD"),    # 6.0 deg in heading
     ("paper", "Unconstrained aileron", "DOES NOT HOLD"),
     ("ideal-actuators", "Unconstrained aileron", "HOLDS"),
     ("ideal-actuators", "Roll vectoring with WLS", "HOLDS"),
@@ -97,13 +99,15 @@ def test_harv_herbst_runs_the_study_and_writes_the_summary(tmp_path):
     assert status == {name: EXPECTED_STATUS.get(name, "completed") for name in RUNS}
     text = (out / "summary.md").read_text()
     verdicts = sum(text.count(v) for v in (": HOLDS", ": DOES NOT HOLD", ": CANNOT BE JUDGED"))
-    assert verdicts == 8 * len(VARIANTS)  # four tracking claims and an end-state claim per case, each variant
+    # per case of each variant a tracking claim (the constrained case's: its comparison with the
+    # unconstrained one) and an end-state claim
+    assert verdicts == 2 * len(RUNS)
     claims = _claims(text)
     for variant, opening, verdict in EXPECTED_CLAIMS:
         line = next(c for c in claims[variant] if c.startswith(opening))
         assert f": {verdict} (" in line, line
     assert "| variant | case |" in text and "## The paper's claims" in text and "| variant | case |" in result.stdout
-    for name in ("paper-collocation", "min-time-collocation"):  # references computed afresh
+    for name in ("paper-collocation", "min-time-collocation", "paper-feasible-collocation"):  # computed afresh
         assert (out / "spec" / "optimise" / f"{name}.csv").is_file() and (out / "spec" / "optimise" / f"{name}.json").is_file()
     for name in RUNS:
         variant, case = name.split("/")

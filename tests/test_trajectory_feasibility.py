@@ -27,9 +27,9 @@ def airframe():
 
 
 def _solve(airframe, **overrides):
-    # min-time, moment-feasible, coarse mesh (12 intervals: 5-15 s each)
+    # min-time, moment-feasible, coarse mesh (12 intervals: 5-15 s each), IPOPT's exact Hessian
     cfg = hp.HerbstConfig.for_problem("min-time", moment_feasibility=True, n_intervals=12,
-                                      **overrides)
+                                      **{"hessian": "exact", **overrides})
     table, meta, sol = solve_collocation(cfg, airframe)
     margins = fz.moment_margins(table, airframe, cfg.limit_set, nozzles_free=True)
     return cfg, table, meta, sol, margins
@@ -165,3 +165,20 @@ def test_cli_annotate_writes_margins_next_to_the_table(tmp_path):
     assert meta["moment_margins"]["nozzles_free_for_moment"] is True
     assert meta["solver"]["status"] == "Solve_Succeeded"          # the rest kept
     assert meta["moment_margins"]["summary"]["pitch_stab"]["infeasible_fraction"] == 0.0
+
+
+def test_the_moment_feasible_problem_solves_with_lbfgs_to_the_exact_hessians_optimum(pitch_bound, airframe):
+    """The moment-feasible problems default to IPOPT's limited-memory Hessian (the exact one of the
+    paper problem costs 0.5 s an iteration, 283 s a solve); the optimum is the same."""
+    _, exact_table, exact_meta, _, _ = pitch_bound
+    assert hp.HerbstConfig.for_problem("min-time", moment_feasibility=True).hessian == "limited-memory"
+    cfg, table, meta, _, _ = _solve(airframe, moment_margin=0.35, hessian="limited-memory")
+    assert meta["config"]["hessian"] == "limited-memory"
+    built = hp.build(cfg, cfg.model(airframe), airframe.limit_sets[cfg.limit_set],
+                     fz.LateralModel(airframe, cfg.limit_set, nozzles_free=True))
+    assert built.ipopt_options["ipopt.hessian_approximation"] == "limited-memory"
+    assert exact_meta["cost"]["objective"] == pytest.approx(meta["cost"]["objective"], rel=1e-5)
+    assert exact_table["time_s"].iloc[-1] == pytest.approx(table["time_s"].iloc[-1], abs=1e-3)
+    assert hp.HerbstConfig.for_problem("paper").hessian == "exact"      # the paper's problems as before
+    with pytest.raises(InputError, match=r"hessian = 'newton': expected one of exact, limited-memory"):
+        hp.HerbstConfig.for_problem("paper", hessian="newton").validate()

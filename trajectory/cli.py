@@ -27,7 +27,7 @@ from aircraft.model import load_airframe
 from trajectory import bryson
 from trajectory import collocation as col
 from trajectory.feasibility import annotate_reference
-from trajectory.herbst_problems import PROBLEMS, HerbstConfig
+from trajectory.herbst_problems import HESSIANS, PROBLEMS, HerbstConfig
 from trajectory.herbst_solve import SolverFailure, solve_collocation
 from trajectory.reference import sidecar_path, write_reference
 from trajectory.steepest_descent import DescentSettings, solve_steepest_descent
@@ -75,6 +75,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                              "either limit, 1 - largest needed/available roll-yaw (default 0.1)")
     herbst.add_argument("--stage1-target", type=float, nargs=2, default=None,
                         metavar=("V_MPS", "GAMMA_DEG"), help="paper stage-1 target (30 60)")
+    herbst.add_argument("--hessian", choices=HESSIANS, default=None,
+                        help="IPOPT's Hessian: exact or limited-memory (L-BFGS; default: "
+                             "limited-memory with --moment-feasibility, else exact)")
     herbst.add_argument("--max-iter", type=int, default=3000,
                         help="iteration limit: IPOPT's, or per stage for steepest descent")
     herbst.add_argument("--sd-intervals", type=int, default=100,
@@ -101,7 +104,7 @@ def _config(args: argparse.Namespace) -> HerbstConfig:
                        ("n_intervals", args.intervals), ("vector_force", args.vector_force),
                        ("stabilator_trim_forces", args.trim_forces),
                        ("moment_feasibility", args.moment_feasibility),
-                       ("moment_margin", args.moment_margin),
+                       ("moment_margin", args.moment_margin), ("hessian", args.hessian),
                        ("stage1_target", tuple(args.stage1_target) if args.stage1_target
                         else None)):
         if value is not None:

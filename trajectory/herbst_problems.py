@@ -64,6 +64,7 @@ if TYPE_CHECKING:
     from aircraft.model import Airframe, Limits
 
 PROBLEMS = ("paper", "min-time")
+HESSIANS = ("exact", "limited-memory")
 NZ_BOUNDS_G = (-2.0, 4.3)          # eq. 5: the load-factor bounds (g), lower and upper
 
 
@@ -92,6 +93,9 @@ class HerbstConfig:
     moment_feasibility: bool = False                          # trajectory.feasibility constraints
     moment_margin: float = 0.1                                # their margin (fraction)
     lateral_margin: float | None = None                       # roll/yaw's (None: moment_margin)
+    # IPOPT's Hessian of the Lagrangian: "exact" (casadi's) or "limited-memory" (L-BFGS); the
+    # moment-feasible problem's exact Hessian costs 0.5 s an iteration, its L-BFGS 5 times less
+    hessian: str = "exact"
 
     @classmethod
     def for_problem(cls, problem: str, **overrides: Any) -> HerbstConfig:
@@ -100,7 +104,7 @@ class HerbstConfig:
         base = cls(problem=problem)
         if overrides.get("moment_feasibility"):
             base = replace(base, vector_force=False, stabilator_trim_forces=True,
-                           trim_constraint=True)
+                           trim_constraint=True, hessian="limited-memory")
         if problem == "min-time":
             base = replace(base, alpha_bounds_deg=(-14.0, 70.0), n_intervals=40, rate_weight=0.01,
                            vector_force=False, stabilator_trim_forces=True)
@@ -132,6 +136,8 @@ class HerbstConfig:
             bad("min_end_speed_mps", f"= {self.min_end_speed_mps}: expected 0..200")
         if not -500.0 <= self.h0_m <= 15000.0:
             bad("h0_m", f"= {self.h0_m}: expected -500..15000 (the atmosphere fit's range)")
+        if self.hessian not in HESSIANS:
+            bad("hessian", f"= {self.hessian!r}: expected one of {', '.join(HESSIANS)}")
         if not self.max_iterations >= 1:
             bad("max_iterations", f"= {self.max_iterations}: must be at least 1")
         if not 2 <= self.n_intervals <= 400:
@@ -363,7 +369,8 @@ def build(cfg: HerbstConfig, model: PointMassModel, limits: Limits, lateral=None
         return sum(e.duration + e.running_cost for e in ends) / 10.0
 
     return col.Problem(phases=phases, objective=objective, boundary=boundary,
-                       ipopt_options={"ipopt.max_iter": cfg.max_iterations})
+                       ipopt_options={"ipopt.max_iter": cfg.max_iterations,
+                                      "ipopt.hessian_approximation": cfg.hessian})
 
 
 # Section 3.3: the initial states of stages 2 and 3 (= end states of stages 1 and 2), in the
