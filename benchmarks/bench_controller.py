@@ -155,13 +155,13 @@ def cold_start() -> None:
             print(f"start-up, import of the controllers: {label:36s} {cpu:6.2f} s CPU")
 
 
-def _montecarlo_batch(n_seeds: int) -> tuple[int, float, float]:
+def _montecarlo_batch(n_seeds: int, study: Path) -> tuple[int, float, float]:
     """(runs, wall s, CPU s of the batch process and its workers) of ``harv batch --jobs 2`` of
     montecarlo-harv.toml cut to seeds 1..n_seeds."""
-    spec = tomllib.loads((STUDY / "montecarlo-harv.toml").read_text())
+    spec = tomllib.loads((study / "montecarlo-harv.toml").read_text())
     with tempfile.TemporaryDirectory() as tmp:
         folder = Path(tmp)
-        lines = ["scenarios = [" + ", ".join(f'"{STUDY / s}"' for s in spec["scenarios"]) + "]",
+        lines = ["scenarios = [" + ", ".join(f'"{study / s}"' for s in spec["scenarios"]) + "]",
                  "[sweep]", f"simulation.seed = {spec['sweep']['simulation']['seed'][:n_seeds]}", "[[overrides]]"]
         for section, keys in spec["overrides"][0].items():
             lines += [f"{section}.{key} = {str(value).lower() if isinstance(value, bool) else repr(value)}"
@@ -177,16 +177,16 @@ def _montecarlo_batch(n_seeds: int) -> tuple[int, float, float]:
     return len(spec["scenarios"]) * n_seeds, wall, after.ru_utime + after.ru_stime - before.ru_utime - before.ru_stime
 
 
-def montecarlo(n_seeds: int) -> None:
+def montecarlo(n_seeds: int, study: Path = STUDY) -> None:
     """The Monte Carlo on 1 and on ``n_seeds`` seeds: CPU time per run beyond the batch's start-up
     (the difference of the two), the start-up, and what they give for 1,000 runs on 2 cores."""
-    runs_1, wall_1, cpu_1 = _montecarlo_batch(1)
-    runs_n, wall_n, cpu_n = _montecarlo_batch(n_seeds)
+    runs_1, wall_1, cpu_1 = _montecarlo_batch(1, study)
+    runs_n, wall_n, cpu_n = _montecarlo_batch(n_seeds, study)
     per_run = (cpu_n - cpu_1) / (runs_n - runs_1)
     fixed = cpu_1 - runs_1 * per_run
-    print(f"Monte Carlo (montecarlo-harv.toml, harv batch --jobs 2): {runs_1} runs {wall_1:.1f} s wall {cpu_1:.1f} s "
-          f"CPU, {runs_n} runs {wall_n:.1f} s wall {cpu_n:.1f} s CPU: {per_run:.3f} s CPU a run + {fixed:.1f} s "
-          f"start-up; 1,000 runs on 2 cores at that CPU time: {fixed + 1000 * per_run / 2:.0f} s")
+    print(f"Monte Carlo ({study / 'montecarlo-harv.toml'}, harv batch --jobs 2): {runs_1} runs {wall_1:.1f} s wall "
+          f"{cpu_1:.1f} s CPU, {runs_n} runs {wall_n:.1f} s wall {cpu_n:.1f} s CPU: {per_run:.3f} s CPU a run + "
+          f"{fixed:.1f} s start-up; 1,000 runs on 2 cores at that CPU time: {fixed + 1000 * per_run / 2:.0f} s")
 
 
 def main() -> None:
@@ -196,6 +196,7 @@ def main() -> None:
     ap.add_argument("--every", type=int, default=1, help="controller every K-th JSBSim step")
     ap.add_argument("--cold", action="store_true", help="also time the start-up with the numba cache cold and warm")
     ap.add_argument("--montecarlo", type=int, metavar="N", help="also fly the Herbst Monte Carlo on N seeds")
+    ap.add_argument("--study", type=Path, default=STUDY, help="the study folder of the Monte Carlo")
     args = ap.parse_args()
     airframe = load_airframe()
     n = int(args.seconds * RATE_HZ)
@@ -224,7 +225,7 @@ def main() -> None:
     if args.cold:
         cold_start()
     if args.montecarlo:
-        montecarlo(args.montecarlo)
+        montecarlo(args.montecarlo, args.study)
 
 
 def _per_call_us(call, number: int = 20000) -> float:

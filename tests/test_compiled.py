@@ -12,6 +12,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from harness.batch import expand_spec
 from harness.herbst import default_study_dir
 
 STUDY = default_study_dir()
@@ -31,11 +32,12 @@ def _fly(spec: Path, out: Path, switch: str) -> subprocess.CompletedProcess:
 def test_herbst_cases_fly_the_same_compiled_and_plain(tmp_path):
     """Every case of study-harv.toml (daisy chain and WLS, with and without roll vectoring, the
     recommended outer loop and sensor noise), every column and row."""
+    spec = STUDY / "study-harv.toml"
     for switch in ("0", "1"):
-        result = _fly(STUDY / "study-harv.toml", tmp_path / switch, switch)
+        result = _fly(spec, tmp_path / switch, switch)
         assert result.returncode == 0, result.stderr
     runs = sorted(p.name for p in (tmp_path / "0").iterdir() if p.is_dir())
-    assert len(runs) == 4
+    assert len(runs) == len(expand_spec(spec)) >= 4
     for run in runs:
         plain, compiled = (pd.read_csv(tmp_path / switch / run / "log.csv") for switch in ("0", "1"))
         assert list(plain.columns) == list(compiled.columns) and len(plain) == len(compiled) > 1000, run
