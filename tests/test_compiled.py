@@ -57,3 +57,18 @@ def test_a_switch_value_other_than_0_or_1_is_one_line_and_exit_2(tmp_path):
     assert result.stderr.strip() == ("harv: error: environment variable HARV_NUMBA='yes': expected 0 (plain Python) "
                                      "or 1 (compiled)")
     assert not (tmp_path / "run").exists()
+
+
+def test_the_switch_chooses_machine_code_or_the_plain_functions():
+    """HARV_NUMBA=0 leaves the cores Python functions; unset, they are numba dispatchers."""
+    code = ("import controllers.activeset as a, controllers.onboard as o, controllers.compiled as c; "
+            "print(c.ENABLED, type(a.wls_active_set).__name__, type(o._loads).__name__)")
+    shown = {}
+    for switch in ("0", None):
+        env = {k: v for k, v in os.environ.items() if k != "HARV_NUMBA"}
+        if switch is not None:
+            env["HARV_NUMBA"] = switch
+        shown[switch] = subprocess.run([sys.executable, "-c", code], cwd=REPO, env=env, capture_output=True,
+                                       text=True, check=True).stdout.split()
+    assert shown["0"] == ["False", "function", "function"]
+    assert shown[None] == ["True", "CPUDispatcher", "CPUDispatcher"]
