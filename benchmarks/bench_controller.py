@@ -18,7 +18,8 @@ reference table (``ReferenceTable.at``, once a controller step: the simulation p
 the controller and logs them) and the aero table (``AeroModel.coefficients``, once a controller
 step, inside the on-board model).
 
-``--cold``: CPU seconds of a fresh process importing the controllers: compiled with an empty numba
+``--parts``: where a step of the recommended closed loop goes (JSBSim, the harness side, the
+controller's pieces). ``--cold``: CPU seconds of a fresh process importing the controllers: compiled with an empty numba
 cache (``NUMBA_CACHE_DIR`` a new folder: every core compiled), with the cache warm (loaded), and
 plain (``HARV_NUMBA=0``). ``--montecarlo N``: ``harv batch --jobs 2`` of the Monte Carlo
 ``runs/herbst/montecarlo-harv.toml`` cut to seed 1 and to seeds 1..N: wall and CPU seconds, the CPU
@@ -47,7 +48,9 @@ import pandas as pd
 import aircraft
 from aircraft.model import load_airframe, load_plant
 from controllers import compiled
+from controllers import inner
 from controllers.ndi import NDIController, NDIParams
+from controllers.onboard import evaluate, positions
 from harness.adapter import JSBSimAdapter
 from harness.simulation import DepartureLimits, Simulation, SimulationConfig
 from trajectory.reference import COLUMNS, ReferenceTable, read_reference, write_reference
@@ -120,6 +123,71 @@ def closed_loop(params: NDIParams, reference: ReferenceTable, seconds: float, ai
     elapsed = time.process_time() - t0
     assert log.status == "completed", log.reason
     return log.jsbsim_steps / elapsed, 1e6 * controller.seconds / controller.calls
+
+
+class Replay:
+    """A controller that returns its first step's commands (with their extras) every step: the
+    closed loop's harness side without the controller."""
+
+    def __init__(self, inner: Controller):
+        self.inner, self.commands = inner, None
+
+    def reset(self, initial_state: FlightState) -> None:
+        self.inner.reset(initial_state)
+
+    def step(self, t_s: float, state: FlightState, reference: Mapping[str, float]) -> EffectorCommands:
+        if self.commands is None:
+            self.commands = self.inner.step(t_s, state, reference)
+        return self.commands
+
+
+def parts(reference: ReferenceTable, seconds: float, airframe: Airframe) -> None:
+    """Where a step of the recommended closed loop goes: JSBSim, the harness side (the loop with
+    ``Replay``), and the controller's pieces, each timed on its own at one state (us, CPU)."""
+    params = NDIParams(aileron="constrained", **recommended())
+    adapter = _trimmed(params.resolved_limit_set)
+    lo, hi = airframe.aero.alpha_range_deg
+    limits = DepartureLimits(math.radians(lo), math.radians(hi), math.radians(30.0), 15.0)
+    replay = Replay(NDIController(params, airframe))
+    simulation = Simulation(adapter, replay, reference, SimulationConfig(seconds, 1, limits), lambda a: None,
+                            initialised=True)
+    t0 = time.process_time()
+    log = simulation.run()
+    loop_us = 1e6 * (time.process_time() - t0) / log.jsbsim_steps
+    bare_us = 1e6 / bare(log.jsbsim_steps)
+    print(f"a step of the recommended closed loop: JSBSim {bare_us:.1f} us, the harness side "
+          f"{loop_us - bare_us:.1f} us (the loop with the commands replayed: {loop_us:.1f} us)")
+    controller = NDIController(params, airframe)
+    state = _trimmed(params.resolved_limit_set).read().state
+    ref = dict(zip(reference.channels, reference.at(3.0)))
+    controller.reset(state)
+    controller.step(0.0, state, ref)
+    state = state._replace(t_s=1.0 / RATE_HZ)
+    u = positions(state)
+    point = evaluate(controller.model, state, u)
+    _, rates = controller.outer.rates(controller.model, state, point, u, ref)
+    moment = inner.required_moments(controller.model.inertia_rows, (state.p_rps, state.q_rps, state.r_rps), rates,
+                                    controller._inner_gains)
+    previous = controller._previous
+
+    def allocate():
+        controller._previous = previous
+        return controller.allocate(state.t_s, state, moment, u, point)
+
+    def step():
+        controller._previous = previous
+        return controller.step(state.t_s, state, ref)
+
+    result, aileron, u_cmd = allocate()
+    box = controller.allocation_limits
+    costs = (("the whole step", step), ("on-board model (evaluate)", lambda: evaluate(controller.model, state, u)),
+             ("outer loop (OuterLoop.rates)", lambda: controller.outer.rates(controller.model, state, point, u, ref)),
+             ("allocation (InversionController.allocate)", allocate),
+             ("  of it the aileron limit", lambda: box.aileron(point)),
+             ("  and the rate box", lambda: box.bounds(state.t_s, (previous[0], previous[2]))),
+             ("logged commands and flags (command_extras)", lambda: box.command_extras(u_cmd, aileron)))
+    for label, call in costs:
+        print(f"  controller: {label:44s} {_per_call_us(call, 3000):6.1f} us")
 
 
 def recommended() -> dict[str, object]:
@@ -197,6 +265,7 @@ def main() -> None:
     ap.add_argument("--cold", action="store_true", help="also time the start-up with the numba cache cold and warm")
     ap.add_argument("--montecarlo", type=int, metavar="N", help="also fly the Herbst Monte Carlo on N seeds")
     ap.add_argument("--study", type=Path, default=STUDY, help="the study folder of the Monte Carlo")
+    ap.add_argument("--parts", action="store_true", help="also where a step of the recommended closed loop goes")
     args = ap.parse_args()
     airframe = load_airframe()
     n = int(args.seconds * RATE_HZ)
@@ -217,6 +286,8 @@ def main() -> None:
         print(f"bare JSBSim                                 {b:8.0f} steps/s")
         for label, rate, cost in results:
             print(f"{label:42s}  {rate:8.0f} steps/s   ratio {rate / b:.3f}   controller {cost:6.1f} us/step")
+        if args.parts:
+            parts(reference, args.seconds, airframe)
         at = _per_call_us(lambda: reference.at(3.0))
         lookup = _per_call_us(lambda: airframe.aero.coefficients(30.0))
     print(f"look-ups per call: reference.at {at:.1f} us (once a controller step), "
@@ -229,8 +300,8 @@ def main() -> None:
 
 
 def _per_call_us(call, number: int = 20000) -> float:
-    """Best-of-5 microseconds per call of ``call`` in a tight loop."""
-    return 1e6 * min(timeit.repeat(call, number=number, repeat=5)) / number
+    """Best-of-5 microseconds (CPU) per call of ``call`` in a tight loop."""
+    return 1e6 * min(timeit.repeat(call, number=number, repeat=5, timer=time.process_time)) / number
 
 
 if __name__ == "__main__":
