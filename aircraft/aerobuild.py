@@ -57,15 +57,23 @@ AXES = (
     ("ROLL", "Cl", "metrics/bw-ft"), ("PITCH", "Cm", "metrics/cbarw-ft"), ("YAW", "Cn", "metrics/bw-ft"),
 )
 
+# A surface's effectiveness (Systems/actuators.xml, 1 unless a fault scales it) multiplies its
+# position, so every coefficient of that surface scales with it (they are linear in the deflection).
+_EFFECTIVENESS = " (fcs/effectiveness/*: 1 unless a loss-of-effectiveness fault lowers it)"
+
 # Derived inputs, each a product of properties and a constant: name -> (properties, factor, text).
 DERIVED_INPUTS = {
     "aero/harv/p-hat-deg": (("velocities/p-aero-rad_sec", "aero/bi2vel"), DEG_PER_RAD, "p b/2V in degrees"),
     "aero/harv/q-hat-deg": (("velocities/q-aero-rad_sec", "aero/ci2vel"), DEG_PER_RAD, "q cbar/2V in degrees"),
     "aero/harv/r-hat-deg": (("velocities/r-aero-rad_sec", "aero/bi2vel"), DEG_PER_RAD, "r b/2V in degrees"),
-    "aero/harv/dsl-deg": (("fcs/stab-left-pos-rad",), DEG_PER_RAD, "left stabilator position in degrees"),
-    "aero/harv/dsr-deg": (("fcs/stab-right-pos-rad",), DEG_PER_RAD, "right stabilator position in degrees"),
-    "aero/harv/da-deg": (("fcs/aileron-pos-rad",), DEG_PER_RAD, "aileron position in degrees"),
-    "aero/harv/dr-deg": (("fcs/rudder-pos-rad",), DEG_PER_RAD, "rudder position in degrees"),
+    "aero/harv/dsl-deg": (("fcs/stab-left-pos-rad", "fcs/effectiveness/stab-left"), DEG_PER_RAD,
+                          "left stabilator position in degrees, times its effectiveness" + _EFFECTIVENESS),
+    "aero/harv/dsr-deg": (("fcs/stab-right-pos-rad", "fcs/effectiveness/stab-right"), DEG_PER_RAD,
+                          "right stabilator position in degrees, times its effectiveness" + _EFFECTIVENESS),
+    "aero/harv/da-deg": (("fcs/aileron-pos-rad", "fcs/effectiveness/aileron"), DEG_PER_RAD,
+                         "aileron position in degrees, times its effectiveness" + _EFFECTIVENESS),
+    "aero/harv/dr-deg": (("fcs/rudder-pos-rad", "fcs/effectiveness/rudder"), DEG_PER_RAD,
+                         "rudder position in degrees, times its effectiveness" + _EFFECTIVENESS),
 }
 
 ALPHA_FIT_PROPERTY = "aero/harv/alpha-fit-rad"

@@ -273,9 +273,9 @@ def _read_engine(path: Path, n_engines: int) -> EngineModel:
     mil = _value(root.find("milthrust"), path, "milthrust", "LBS") / LBM_KG
     mx = _value(root.find("maxthrust"), path, "maxthrust", "LBS") / LBM_KG
     aug = next((f for f in root.iter("function") if f.get("name") == "AugThrust"), None)
-    if aug is None or aug.find("table") is None:
+    table = aug.find(".//table") if aug is not None else None      # the table, or a factor times it
+    if table is None:
         raise InputError(f"{path}: missing <function name=\"AugThrust\"> table")
-    table = aug.find("table")
     variables = [(v.get("lookup"), v.text.strip()) for v in table.findall("independentVar")]
     if variables != [("row", "velocities/mach"), ("column", "atmosphere/density-altitude")]:
         raise InputError(f"{path}: AugThrust must be rows velocities/mach, columns atmosphere/density-altitude")

@@ -17,6 +17,8 @@
   tsfc/atsfc: typical F404 values (0.81 and 1.74 lbm/h/lbf): fuel burns (about 15 lb/s for both
   engines in maximum afterburner, 0.7 % of the mass over a 16 s Herbst), from a tank at the CG,
   so the CG and the inertia stay put; set propulsion/fuel_freeze to hold the mass constant.
+  propulsion/thrust-factor[#] (this engine's, Systems/propulsion.xml; 1 unless a thrust-loss fault
+  lowers it) multiplies the dry and afterburner thrust.
 -->
 <turbine_engine name="F404-GE-400">
   <milthrust unit="LBS">   10700.0 </milthrust>
@@ -59,6 +61,8 @@
 
   <function name="MilThrust">
    <description>military thrust / milthrust: the afterburner table scaled (see header)</description>
+   <product>
+    <property>propulsion/thrust-factor[#]</property>
    <table>
     <independentVar lookup="row">velocities/mach</independentVar>
     <independentVar lookup="column">atmosphere/density-altitude</independentVar>
@@ -76,10 +80,13 @@
       0.9   1.48812  1.24313  0.91938  0.63875  0.51319  0.40281  0.23513
     </tableData>
    </table>
+   </product>
   </function>
 
   <function name="AugThrust">
    <description>maximum-afterburner thrust / maxthrust (GE real-time F404 model)</description>
+   <product>
+    <property>propulsion/thrust-factor[#]</property>
    <table>
     <independentVar lookup="row">velocities/mach</independentVar>
     <independentVar lookup="column">atmosphere/density-altitude</independentVar>
@@ -97,5 +104,6 @@
       0.9   1.48812  1.24313  0.91938  0.63875  0.51319  0.40281  0.23513
     </tableData>
    </table>
+   </product>
   </function>
 </turbine_engine>

@@ -12,6 +12,12 @@
   The paper's normalised vector commands of eq. 15 (T_y = T delta_y, T_z = T delta_z, |delta| &lt;= 1)
   are the small-angle view of the same thing: delta_z = sin(dp), delta_y = cos(dp) sin(dy)
   (see aircraft.model.normalised_vector_to_angles).
+  Faults: each actuator's JSBSim malfunctions (malfunction/fail_stuck, fail_hardover, fail_zero)
+  act on the plant; fcs/effectiveness/<effector> (1 unless a loss-of-effectiveness fault lowers it)
+  multiplies what a surface's position does in the aerodynamics (aero/harv/*-deg) and a nozzle's
+  deflection angle. The two nozzles share one yaw actuator; each then passes its yaw through its own
+  pass-through actuator (no lag, no rate limit: output = input exactly), so that one nozzle's yaw
+  vane can fail alone.
   Pilot and trim inputs (JSBSim's own, -1..1) add to the commands, so JSBSim's trim can fly it:
   pitch (fcs/elevator-cmd-norm + fcs/pitch-trim-cmd-norm) moves both stabilators (24 deg per unit,
   positive nose down) and the pitch vector (25 deg per unit, nose down) together; fcs/aileron-cmd-norm
@@ -25,6 +31,15 @@
   <property value="0">fcs/tv-pitch-cmd-rad</property>
   <property value="0">fcs/tv-yaw-cmd-rad</property>
   <property value="0">fcs/tv-roll-cmd-rad</property>
+  <property value="1">fcs/effectiveness/stab-left</property>
+  <property value="1">fcs/effectiveness/stab-right</property>
+  <property value="1">fcs/effectiveness/aileron</property>
+  <property value="1">fcs/effectiveness/rudder</property>
+  <property value="1">fcs/effectiveness/tv-pitch-left</property>
+  <property value="1">fcs/effectiveness/tv-pitch-right</property>
+  <property value="1">fcs/effectiveness/tv-yaw</property>
+  <property value="1">fcs/effectiveness/tv-yaw-left</property>
+  <property value="1">fcs/effectiveness/tv-yaw-right</property>
   <channel name="pilot and trim inputs">
     <summer name="fcs/pitch-norm">
       <input>fcs/elevator-cmd-norm</input>
@@ -189,27 +204,43 @@
       <description>differential nozzle pitch (roll vector), rad</description>
       <function><product><value>0.5</value><difference><property>fcs/tv-pitch-right-pos-rad</property><property>fcs/tv-pitch-left-pos-rad</property></difference></product></function>
     </fcs_function>
-    <pure_gain name="fcs/nozzle-left-pitch-angle">
-      <description>JSBSim thruster pitch angle is minus the paper's delta_pv</description>
-      <input>fcs/tv-pitch-left-pos-rad</input>
-      <gain>-1</gain>
+    <actuator name="fcs/tv-yaw-left-actuator">
+      <description>left nozzle's yaw vane: passes the shared yaw on (a fault can stop it alone)</description>
+      <input>fcs/tv-yaw-pos-rad</input>
+      <clipto>
+        <min>fcs/limits/tv-yaw-min-rad</min>
+        <max>fcs/limits/tv-yaw-max-rad</max>
+      </clipto>
+      <output>fcs/tv-yaw-left-pos-rad</output>
+    </actuator>
+    <actuator name="fcs/tv-yaw-right-actuator">
+      <description>right nozzle's yaw vane: passes the shared yaw on (a fault can stop it alone)</description>
+      <input>fcs/tv-yaw-pos-rad</input>
+      <clipto>
+        <min>fcs/limits/tv-yaw-min-rad</min>
+        <max>fcs/limits/tv-yaw-max-rad</max>
+      </clipto>
+      <output>fcs/tv-yaw-right-pos-rad</output>
+    </actuator>
+    <fcs_function name="fcs/nozzle-left-pitch-angle">
+      <description>JSBSim thruster pitch angle is minus the paper's delta_pv, times the nozzle's pitch effectiveness</description>
+      <function><product><value>-1</value><property>fcs/tv-pitch-left-pos-rad</property><property>fcs/effectiveness/tv-pitch-left</property></product></function>
       <output>propulsion/engine[0]/pitch-angle-rad</output>
-    </pure_gain>
-    <pure_gain name="fcs/nozzle-left-yaw-angle">
-      <input>fcs/tv-yaw-pos-rad</input>
-      <gain>1</gain>
+    </fcs_function>
+    <fcs_function name="fcs/nozzle-left-yaw-angle">
+      <description>the nozzle's yaw vane angle times the yaw effectiveness (shared and its own)</description>
+      <function><product><property>fcs/tv-yaw-left-pos-rad</property><property>fcs/effectiveness/tv-yaw</property><property>fcs/effectiveness/tv-yaw-left</property></product></function>
       <output>propulsion/engine[0]/yaw-angle-rad</output>
-    </pure_gain>
-    <pure_gain name="fcs/nozzle-right-pitch-angle">
-      <description>JSBSim thruster pitch angle is minus the paper's delta_pv</description>
-      <input>fcs/tv-pitch-right-pos-rad</input>
-      <gain>-1</gain>
+    </fcs_function>
+    <fcs_function name="fcs/nozzle-right-pitch-angle">
+      <description>JSBSim thruster pitch angle is minus the paper's delta_pv, times the nozzle's pitch effectiveness</description>
+      <function><product><value>-1</value><property>fcs/tv-pitch-right-pos-rad</property><property>fcs/effectiveness/tv-pitch-right</property></product></function>
       <output>propulsion/engine[1]/pitch-angle-rad</output>
-    </pure_gain>
-    <pure_gain name="fcs/nozzle-right-yaw-angle">
-      <input>fcs/tv-yaw-pos-rad</input>
-      <gain>1</gain>
+    </fcs_function>
+    <fcs_function name="fcs/nozzle-right-yaw-angle">
+      <description>the nozzle's yaw vane angle times the yaw effectiveness (shared and its own)</description>
+      <function><product><property>fcs/tv-yaw-right-pos-rad</property><property>fcs/effectiveness/tv-yaw</property><property>fcs/effectiveness/tv-yaw-right</property></product></function>
       <output>propulsion/engine[1]/yaw-angle-rad</output>
-    </pure_gain>
+    </fcs_function>
   </channel>
 </system>

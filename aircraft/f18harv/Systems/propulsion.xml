@@ -5,8 +5,13 @@
   through a first-order lag standing for the spool dynamics of GE's real-time F404 model (time constant
   0.625 s dry, 0.55 s in afterburner; shared/data/README.md), and recombined into JSBSim's 0..2 turbine
   throttle fcs/throttle-pos-norm[i] (augmethod 2: above 1 is afterburner).
+  Faults: propulsion/thrust-factor[i] (1 unless a thrust-loss fault lowers it) multiplies the engine's
+  dry and afterburner thrust (Engines/F404-GE-400.xml); a flame-out sets both spools'
+  malfunction/fail_zero, so the thrust spools down through the lags above to idle (zero).
 -->
 <system name="propulsion">
+  <property value="1">propulsion/thrust-factor[0]</property>
+  <property value="1">propulsion/thrust-factor[1]</property>
   <property value="1.6">propulsion/spool-lag-dry-rps</property>
   <property value="1.81818181818">propulsion/spool-lag-ab-rps</property>
   <channel name="throttles">

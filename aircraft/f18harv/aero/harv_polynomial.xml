@@ -62,20 +62,20 @@
     <product><property>velocities/r-aero-rad_sec</property><property>aero/bi2vel</property><value>57.2957795</value></product>
   </function>
   <function name="aero/harv/dsl-deg">
-    <description>left stabilator position in degrees</description>
-    <product><property>fcs/stab-left-pos-rad</property><value>57.2957795</value></product>
+    <description>left stabilator position in degrees, times its effectiveness (fcs/effectiveness/*: 1 unless a loss-of-effectiveness fault lowers it)</description>
+    <product><property>fcs/stab-left-pos-rad</property><property>fcs/effectiveness/stab-left</property><value>57.2957795</value></product>
   </function>
   <function name="aero/harv/dsr-deg">
-    <description>right stabilator position in degrees</description>
-    <product><property>fcs/stab-right-pos-rad</property><value>57.2957795</value></product>
+    <description>right stabilator position in degrees, times its effectiveness (fcs/effectiveness/*: 1 unless a loss-of-effectiveness fault lowers it)</description>
+    <product><property>fcs/stab-right-pos-rad</property><property>fcs/effectiveness/stab-right</property><value>57.2957795</value></product>
   </function>
   <function name="aero/harv/da-deg">
-    <description>aileron position in degrees</description>
-    <product><property>fcs/aileron-pos-rad</property><value>57.2957795</value></product>
+    <description>aileron position in degrees, times its effectiveness (fcs/effectiveness/*: 1 unless a loss-of-effectiveness fault lowers it)</description>
+    <product><property>fcs/aileron-pos-rad</property><property>fcs/effectiveness/aileron</property><value>57.2957795</value></product>
   </function>
   <function name="aero/harv/dr-deg">
-    <description>rudder position in degrees</description>
-    <product><property>fcs/rudder-pos-rad</property><value>57.2957795</value></product>
+    <description>rudder position in degrees, times its effectiveness (fcs/effectiveness/*: 1 unless a loss-of-effectiveness fault lowers it)</description>
+    <product><property>fcs/rudder-pos-rad</property><property>fcs/effectiveness/rudder</property><value>57.2957795</value></product>
   </function>
   <function name="aero/harv/CL">
     <description>CL: static part at zero rates and controls (no unit); polynomial of degree 4 in alpha (rad), max error 0.15 on the table</description>
