@@ -25,7 +25,9 @@ from pathlib import Path
 from aircraft.errors import InputError, did_you_mean
 
 TABLE_NAME = "effectors.toml"
-_EFFECTOR_KEYS = ("name", "command", "position", "limit", "column")
+_EFFECTOR_KEYS = ("name", "command", "position", "limit", "column", "actuator", "effectiveness", "parts")
+_PART_KEYS = ("name", "actuator", "effectiveness", "share")
+_ENGINE_KEYS = ("thrust_factor", "flameout")
 
 
 @dataclass(frozen=True)
@@ -48,15 +50,42 @@ class Channel:
 
 
 @dataclass(frozen=True)
+class Part:
+    """A piece of an effector that can fail alone (one nozzle's yaw vane of a shared yaw
+    actuator): its JSBSim actuator, its effectiveness property and its share of the effector's
+    effect (0..1)."""
+
+    name: str
+    actuator: str | None
+    effectiveness: str | None
+    share: float
+
+
+@dataclass(frozen=True)
 class Effector:
     """One actuator: its position property (rad), limit-set key (None: no limits), log column,
-    and its demand as weights of command channels (channel name, weight)."""
+    its demand as weights of command channels (channel name, weight), and what faults act on:
+    its JSBSim actuator component (``<actuator>/malfunction/fail_*``), the property multiplying
+    its effect (default 1) and the parts that can fail alone (None / () when the aircraft has
+    none)."""
 
     name: str
     position: str
     limit: str | None
     column: str
     demand: tuple[tuple[str, float], ...]
+    actuator: str | None = None
+    effectiveness: str | None = None
+    parts: tuple[Part, ...] = ()
+
+
+@dataclass(frozen=True)
+class EngineFaults:
+    """The properties engine faults set, with ``{engine}`` for the engine's index: the one
+    multiplying its thrust, and those that flame it out (the spools' ``fail_zero``)."""
+
+    thrust_factor: str | None
+    flameout: tuple[str, ...]
 
 
 @dataclass(frozen=True)
@@ -70,6 +99,7 @@ class EffectorTable:
     log_columns: tuple[str, ...] | None           # the aircraft's log column order, if it gives one
     # channel value = sum of weight * effector position, per channel: ((effector index, weight), ...)
     channel_mix: tuple[tuple[tuple[int, float], ...], ...]
+    engine_faults: EngineFaults = EngineFaults(None, ())
 
     @property
     def names(self) -> tuple[str, ...]:
@@ -126,6 +156,45 @@ def _string(entry: dict, key: str, where: str) -> str:
     return value
 
 
+def _optional_string(entry: dict, key: str, where: str) -> str | None:
+    return _string(entry, key, where) if key in entry else None
+
+
+def _parts(entry: dict, where: str) -> tuple[Part, ...]:
+    """An effector's ``[[effectors.parts]]``: name, actuator, effectiveness, share in (0, 1]."""
+    entries = entry.get("parts", [])
+    if not isinstance(entries, list):
+        raise InputError(f"{where} parts: expected [[effectors.parts]] entries")
+    parts = []
+    for n, part in enumerate(entries, start=1):
+        at = f"{where} parts #{n}"
+        unknown = [k for k in part if k not in _PART_KEYS]
+        if unknown:
+            raise InputError(f"{at}: unknown key {unknown[0]!r}{did_you_mean(unknown[0], _PART_KEYS)}")
+        share = part.get("share")
+        if isinstance(share, bool) or not isinstance(share, (int, float)) or not 0.0 < share <= 1.0:
+            raise InputError(f"{at} share: expected a number in (0, 1], got {share!r}")
+        parts.append(Part(_string(part, "name", at), _optional_string(part, "actuator", at),
+                          _optional_string(part, "effectiveness", at), float(share)))
+    return tuple(parts)
+
+
+def _engine_faults(doc: dict, path: Path) -> EngineFaults:
+    """``[engines]``: thrust_factor and flameout property patterns with ``{engine}``."""
+    table = doc.get("engines", {})
+    where = f"{path}: [engines]"
+    unknown = [k for k in table if k not in _ENGINE_KEYS]
+    if unknown:
+        raise InputError(f"{where}: unknown key {unknown[0]!r}{did_you_mean(unknown[0], _ENGINE_KEYS)}")
+    flameout = table.get("flameout", [])
+    if not isinstance(flameout, list) or not all(isinstance(p, str) and "{engine}" in p for p in flameout):
+        raise InputError(f"{where} flameout: expected a list of \"jsbsim/property\" with {{engine}}")
+    factor = _optional_string(table, "thrust_factor", where)
+    if factor is not None and "{engine}" not in factor:
+        raise InputError(f"{where} thrust_factor: expected a \"jsbsim/property\" with {{engine}}, got {factor!r}")
+    return EngineFaults(factor, tuple(flameout))
+
+
 def read_effectors(path: str | Path) -> EffectorTable:
     """Read and check an effector table (TOML); InputError naming the file and the entry."""
     path = Path(path)
@@ -164,10 +233,12 @@ def read_effectors(path: str | Path) -> EffectorTable:
         if limit is not None and not isinstance(limit, str):
             raise InputError(f"{where} limit: expected a limit-set key (string), got {limit!r}")
         effectors.append(Effector(name, _string(entry, "position", where), limit, _string(entry, "column", where),
-                                  tuple((c, float(w)) for c, w in weights.items())))
-    names = [e.name for e in effectors]
+                                  tuple((c, float(w)) for c, w in weights.items()),
+                                  _optional_string(entry, "actuator", where),
+                                  _optional_string(entry, "effectiveness", where), _parts(entry, where)))
+    names = [e.name for e in effectors] + [p.name for e in effectors for p in e.parts]
     if len(set(names)) != len(names):
-        raise InputError(f"{path}: effector names must differ, got {names}")
+        raise InputError(f"{path}: effector and part names must differ, got {names}")
     if len(channels) != len(effectors):
         raise InputError(f"{path}: {len(effectors)} effectors need as many [channels], the table "
                          f"gives {len(channels)}")
@@ -185,7 +256,7 @@ def read_effectors(path: str | Path) -> EffectorTable:
     if log_columns is not None and not (isinstance(log_columns, list) and all(isinstance(c, str) for c in log_columns)):
         raise InputError(f"{path}: [log] columns: expected a list of column names")
     return EffectorTable(path, tuple(effectors), channels, tuple(signals.items()),
-                         tuple(log_columns) if log_columns is not None else None, mix)
+                         tuple(log_columns) if log_columns is not None else None, mix, _engine_faults(doc, path))
 
 
 def effector_table_path(aircraft_folder: str | Path) -> Path:

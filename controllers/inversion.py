@@ -371,10 +371,30 @@ class InversionController:
         self.outer = OuterLoop(params, self.allocation_limits)
         self._inner_gains = (params.k_p, params.k_q, params.k_r)
         self._previous: tuple[float, np.ndarray, list[float]] | None = None   # time, active set, command
+        self._healthy_box = self.allocation_limits.position
+        self._column_scale: np.ndarray | None = None    # known losses of effectiveness, per effector
 
     def reset(self, initial_state: FlightState) -> None:
         self._previous = None
         self.outer.reset()
+        self.allocation_limits.position = self._healthy_box     # faults are told again after a reset
+        self._column_scale = None
+
+    def effector_fault(self, name: str, pinned_rad: float | None = None, effectiveness: float = 1.0) -> None:
+        """Told of a fault on effector ``name`` (a known fault): a stuck, hard-over or floating one
+        is pinned at ``pinned_rad`` (its box closes there, so the allocation and the outer loop's
+        authority count it as fixed); a loss of effectiveness multiplies its column of the
+        on-board effectiveness by ``effectiveness`` (0..1) in the allocation."""
+        j = self.effectors.index(name)
+        if pinned_rad is not None:
+            box = self.allocation_limits.position
+            lower, upper = list(box.lower), list(box.upper)
+            lower[j] = upper[j] = min(max(pinned_rad, self._healthy_box.lower[j]), self._healthy_box.upper[j])
+            self.allocation_limits.position = Bounds(tuple(lower), tuple(upper))
+        if effectiveness != 1.0:
+            if self._column_scale is None:
+                self._column_scale = np.ones(len(self.effectors.effectors))
+            self._column_scale[j] *= effectiveness
 
     def allocate(self, t_s: float, state: FlightState, moment_req_nm, u_lin: np.ndarray,
                  point: ModelPoint) -> tuple[Allocation, AileronLimit, list[float]]:
@@ -382,6 +402,8 @@ class InversionController:
         position box, the rate box from the previous command and the total equivalent aileron limit,
         warm-started from the previous working set; remembers this command. Returns the allocation,
         the aileron limit at ``point`` and the command as a list."""
+        if self._column_scale is not None:
+            point = point._replace(effectiveness=point.effectiveness * self._column_scale)
         aileron = self.allocation_limits.aileron(point)
         previous, active = None, None
         if self._previous is not None:

@@ -23,6 +23,7 @@ from controllers.types import Controller
 from harness import runlog
 from harness.adapter import (ICMismatchError, InitialCondition, JSBSimAdapter, TrimError, UnknownPropertyError,
                              check_properties)
+from harness.faults import check_engines, fault_events
 from harness.metrics import summarise
 from harness.scenario import Scenario
 from harness.simulation import DepartureLimits, Simulation, SimulationConfig
@@ -71,9 +72,11 @@ def unknown_property_message(sc: Scenario, err: UnknownPropertyError, where: str
 
 
 def check_scenario_properties(sc: Scenario, where: str) -> None:
-    """InputError unless the scenario's aircraft has every ``[properties]`` and event key (loads it once)."""
+    """InputError unless the scenario's aircraft has every ``[properties]``, event and fault key (loads it once)."""
     checks = [("[properties]", sc.properties)] + [(f"[[events]] #{n}", e.properties)
                                                    for n, e in enumerate(sc.events, start=1)]
+    checks += [(f"[[faults]] #{n}", e.properties)
+               for n, e in enumerate(fault_events(sc.faults, sc.aircraft.table), start=1)]
     if any(props for _, props in checks):
         root = _root(sc)
         for section, props in checks:
@@ -125,11 +128,14 @@ def build_simulation(sc: Scenario, root: Path, jsb_root: Path, plant: Plant) -> 
                                 sim.ground_h_m, sc.properties)
     except UnknownPropertyError as err:
         raise InputError(unknown_property_message(sc, err, str(sc.source))) from None
-    for n, event in enumerate(sc.events, start=1):
-        try:
-            check_properties(jsb_root, sc.aircraft.name, event.properties, adapter.fdm)
-        except UnknownPropertyError as err:
-            raise InputError(unknown_property_message(sc, err, str(sc.source), f"[[events]] #{n} properties")) from None
+    check_engines(sc.faults, plant.n_engines, sc.source)
+    faults = fault_events(sc.faults, plant.effectors)
+    for section, events in (("[[events]]", sc.events), ("[[faults]]", faults)):
+        for n, event in enumerate(events, start=1):
+            try:
+                check_properties(jsb_root, sc.aircraft.name, event.properties, adapter.fdm)
+            except UnknownPropertyError as err:
+                raise InputError(unknown_property_message(sc, err, str(sc.source), f"{section} #{n} properties")) from None
     _initialise(sc, adapter)             # once here: the commands at the start build the controller
     airframe = functools.cache(lambda: with_property_overrides(
         load_airframe(root=root, name=sc.aircraft.name, aero_file=sc.aircraft.aero), sc.properties))
@@ -137,9 +143,13 @@ def build_simulation(sc: Scenario, root: Path, jsb_root: Path, plant: Plant) -> 
     context = registry.ControllerContext(sc.aircraft.name, plant.effectors, airframe, adapter.commands(),
                                          sim.controller_every / sim.rate_hz, model_factors)
     controller = make_controller(sc, context)
+    known = next((n for n, f in enumerate(sc.faults, start=1) if f.known and f.effector is not None), None)
+    if known is not None and not hasattr(controller, "effector_fault"):
+        raise InputError(f"{sc.source}: [[faults]] #{known} known: the {sc.controller.type} controller cannot "
+                         f"be told of a fault; set known = false")
     config = SimulationConfig(sim.duration_s, sim.controller_every, _departure_limits(sc, plant, airframe))
     simulation = Simulation(adapter, controller, sc.reference.table, config,
-                            functools.partial(_initialise, sc), sc.events, initialised=True)
+                            functools.partial(_initialise, sc), (*sc.events, *faults), initialised=True)
     return simulation, model_factors
 
 
@@ -194,7 +204,8 @@ def _fly(sc: Scenario, out_dir: Path, plots: bool | None, wall0: float) -> dict:
                     "beta_deg": math.degrees(initial.beta_rad), "mu_deg": math.degrees(initial.mu_rad),
                     "gamma_deg": math.degrees(initial.gamma_rad), "chi_deg": math.degrees(initial.chi_rad),
                     "throttle": initial_throttle},
-        "events": log.events,
+        "events": [e for e in log.events if "fault" not in e],
+        "faults": [e for e in log.events if "fault" in e],
         "jsbsim_steps": log.jsbsim_steps,
         "log_rows": log.n_rows,
         "flight_wall_s": fly_s,

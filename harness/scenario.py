@@ -5,7 +5,8 @@ or ``trim = true``), ``[simulation]`` (duration_s, rate_hz, controller_every, se
 limits and the ground's altitude), ``[controller]`` (``type``, a name of ``controllers.registry``,
 and that type's parameters), ``[reference]`` (file and the channels it gives), ``[properties]``
 (JSBSim properties set at the start), ``[[events]]`` (JSBSim properties set at a time, ``at_s``),
-``[uncertainty]`` (``harness.uncertainty``), ``[output]`` (plots). Every problem is one
+``[[faults]]`` (timed faults on the plant, ``harness.faults``), ``[uncertainty]``
+(``harness.uncertainty``), ``[output]`` (plots). Every problem is one
 ``InputError`` line naming the file, the key and what was expected. Relative paths are relative
 to the scenario file (to the working folder for ``--set`` overrides of schema keys; a
 controller's own path keys, such as the open-loop ``table``, are always relative to the scenario
@@ -28,6 +29,7 @@ from aircraft.effectors import EffectorTable, effector_table_path, read_effector
 from aircraft.errors import InputError, did_you_mean
 from aircraft.model import LIMIT_SETS
 from controllers import registry
+from harness.faults import Fault, read_faults
 from harness.simulation import Event
 from harness.uncertainty import Uncertainty
 from trajectory.reference import RATE_CHANNELS, REFERENCE_CHANNELS, read_reference
@@ -65,6 +67,7 @@ class Key:
 
 
 DEFAULT_REFERENCE_CHANNELS = ("alpha_rad", "beta_rad", "mu_rad")
+LIST_SECTIONS = ("events", "faults")       # [[section]]: a list of entries
 EVENT_KEYS = ("at_s", "properties")
 
 SCHEMA: dict[str, dict[str, Key]] = {
@@ -112,6 +115,9 @@ SCHEMA: dict[str, dict[str, Key]] = {
     "properties": {},
     # [[events]]: JSBSim properties set at a time in the flight (checked like [properties])
     "events": {},
+    # [[faults]]: actuator and engine faults at a time (harness.faults); an override faults.<key>
+    # sets that key in every entry (in a new one when the file has none)
+    "faults": {},
     # on-board model errors and measurement noise (standard deviations), see harness.uncertainty
     "uncertainty": {},
     "output": {
@@ -201,13 +207,14 @@ class Scenario:
     events: tuple[Event, ...]
     resolved: dict = field(repr=False, compare=False)   # every key with its value, paths absolute
     overrides: dict = field(default_factory=dict, compare=False)
+    faults: tuple[Fault, ...] = ()
 
 
 def describe_schema() -> str:
     """Every section and key with its default and what it expects (for ``harv run --help``)."""
     lines = []
     for section, keys in SCHEMA.items():
-        lines.append("[[events]]" if section == "events" else f"[{section}]")
+        lines.append(f"[[{section}]]" if section in LIST_SECTIONS else f"[{section}]")
         for key, spec in keys.items():
             default = "optional" if spec.default is None else f"default {spec.default!r}"
             if (section, key) == ("simulation", "duration_s"):
@@ -223,6 +230,13 @@ def describe_schema() -> str:
         if section == "events":
             lines.append("  at_s               the time (s) in [0, duration_s], rounded to the nearest step")
             lines.append('  properties         a table of "<jsbsim/property>" = number, set at that step')
+        if section == "faults":
+            lines.append("  at_s               the onset (s) in [0, duration_s]")
+            lines.append("  effector | engine  an effector or part of the effector table, or an engine's index")
+            lines.append("  kind               effector: 'stuck', 'hardover', 'float', 'effectiveness'; "
+                         "engine: 'thrust-loss', 'flameout'")
+            lines.append("  fraction           effectiveness, thrust-loss: the fraction lost, in [0, 1]")
+            lines.append("  known              true: the controller is told at the onset; default false")
         if section == "uncertainty":
             lines.append("  control_sd, damping_sd, stability_sd, <coefficient>_sd   "
                          "relative errors of the on-board model")
@@ -310,6 +324,14 @@ def load_scenario(path: str | Path, overrides: Mapping[str, Any] | None = None,
     origin: dict[tuple[str, str], str] = {}
     for dotted, value in overrides.items():
         section, _, key = dotted.partition(".")
+        if section == "faults" and isinstance(raw.get(section, []), list):
+            entries = raw.setdefault(section, [])
+            if not entries:
+                entries.append({})
+            for entry in entries:
+                if isinstance(entry, dict):
+                    entry[key] = value
+            continue
         table = raw.setdefault(section, {})
         if not isinstance(table, dict):
             raise InputError(f"{path}: {override_origin} {dotted}: [{section}] is not a section")
@@ -325,13 +347,13 @@ def load_scenario(path: str | Path, overrides: Mapping[str, Any] | None = None,
         if section not in SCHEMA:
             raise InputError(f"{path}: unknown section [{section}]{did_you_mean(section, SCHEMA)}; "
                              f"expected one of {', '.join(SCHEMA)}")
-        if section == "events":
+        if section in LIST_SECTIONS:
             if not isinstance(table, list):
-                raise InputError(f"{path}: events: expected [[events]] entries, got {table!r}")
+                raise InputError(f"{path}: {section}: expected [[{section}]] entries, got {table!r}")
         elif not isinstance(table, dict):
             raise InputError(f"{path}: {section}: expected a [{section}] section, got {table!r}")
     for section, keys in SCHEMA.items():
-        if section == "events":
+        if section in LIST_SECTIONS:
             continue
         table = raw.get(section, {})
         out: dict[str, Any] = {}
@@ -388,6 +410,8 @@ def load_scenario(path: str | Path, overrides: Mapping[str, Any] | None = None,
     air = resolved["aircraft"]
     table = _effector_table(path, air)
     events, resolved["events"] = _events(path, raw.get("events", []), sim["duration_s"])
+    faults = read_faults(path, raw.get("faults", []), sim["duration_s"], table)
+    resolved["faults"] = [f.describe() for f in faults]
     ctrl = dict(resolved["controller"])
     ctype = registry.get(ctrl.pop("type"), f"{path}: {via('controller', 'type')}[controller] type")
     if ctype.needs_reference and ref_file is None:
@@ -436,6 +460,7 @@ def load_scenario(path: str | Path, overrides: Mapping[str, Any] | None = None,
         events=events,
         resolved={s: (paths_as_str(v) if isinstance(v, dict) else v) for s, v in resolved.items()},
         overrides=overrides,
+        faults=faults,
     )
 
 

@@ -110,10 +110,14 @@ class SimulationConfig:
 
 @dataclass(frozen=True)
 class Event:
-    """JSBSim properties set at ``at_s`` (on the step at that time, whatever the decimation)."""
+    """JSBSim properties set at ``at_s`` (on the step at that time, whatever the decimation);
+    a fault's event (``harness.faults``) also carries its description and, when the controller
+    is told of it, ``tell(fdm, controller) -> what it was told``."""
 
     at_s: float
     properties: Mapping[str, float]
+    tell: Callable[[object, Controller], dict] | None = None
+    fault: Mapping[str, object] | None = None
 
 
 @dataclass
@@ -206,22 +210,33 @@ class Simulation:
         self._status, self._reason, self._steps = "completed", "", 0
         self._rows = self._extras = None
         self._applied: list[dict] = []
-        self._apply_events(0)                 # those at t = 0, before the first read
+        told_later: list = []
+        self._apply_events(0, told_later)     # those at t = 0, before the first read
         self.sample = self.adapter.read()
         self.controller.reset(self.sample.state)
+        for applied, tell in told_later:      # a known fault at t = 0 is told to the reset controller
+            applied["told"] = tell(self.adapter.fdm, self.controller)
         self._ticks = self._fly()
         return self.sample
 
-    def _apply_events(self, step_index: int) -> int:
-        """Set the properties of the events due on step ``step_index``; the step of the next one
-        (-1: none left)."""
+    def _apply_events(self, step_index: int, told_later: list | None = None) -> int:
+        """Set the properties of the events due on step ``step_index`` and tell the controller of
+        known faults (or, with ``told_later``, list (record, tell) to do so); the step of the next
+        one (-1: none left)."""
         events, fdm = self._events, self.adapter.fdm
         while self._next_event < len(events) and events[self._next_event][0] <= step_index:
             step, _, event = events[self._next_event]
             for prop, value in event.properties.items():
                 fdm[prop] = value
-            self._applied.append({"at_s": event.at_s, "step": step, "t_s": fdm["simulation/sim-time-sec"],
-                                  "properties": dict(event.properties)})
+            applied = {"at_s": event.at_s, "step": step, "t_s": fdm["simulation/sim-time-sec"],
+                       "properties": dict(event.properties)}
+            if event.fault is not None:
+                applied["fault"] = dict(event.fault)
+            if event.tell is not None and told_later is not None:
+                told_later.append((applied, event.tell))
+            elif event.tell is not None:
+                applied["told"] = event.tell(fdm, self.controller)
+            self._applied.append(applied)
             self._next_event += 1
         return events[self._next_event][0] if self._next_event < len(events) else -1
 

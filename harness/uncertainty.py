@@ -118,6 +118,10 @@ class NoisyMeasurements:
         self._rng = _streams(self._seed)[1]
         self.controller.reset(initial_state)
 
+    def effector_fault(self, name: str, pinned_rad: float | None = None, effectiveness: float = 1.0) -> None:
+        """A known fault, told to the controller behind the noise."""
+        self.controller.effector_fault(name, pinned_rad, effectiveness)
+
     def step(self, t_s: float, state: FlightState, reference: Mapping[str, float]) -> EffectorCommands:
         da, db, dm, dp, dq, dr = (s * z for s, z in zip(self._sd, self._rng.standard_normal(6).tolist()))
         measured = state._replace(alpha_rad=state.alpha_rad + da, beta_rad=state.beta_rad + db,
