@@ -125,7 +125,7 @@ def build_simulation(sc: Scenario, root: Path, jsb_root: Path, plant: Plant) -> 
     sim = sc.simulation
     try:
         adapter = JSBSimAdapter(jsb_root, sc.aircraft.name, sim.rate_hz, plant.effectors, limit_set(sc, plant),
-                                sim.ground_h_m, sc.properties)
+                                sim.ground_h_m, {**sc.properties, **sc.atmosphere.properties(sim.seed)})
     except UnknownPropertyError as err:
         raise InputError(unknown_property_message(sc, err, str(sc.source))) from None
     check_engines(sc.faults, plant.n_engines, sc.source)
@@ -135,7 +135,8 @@ def build_simulation(sc: Scenario, root: Path, jsb_root: Path, plant: Plant) -> 
             try:
                 check_properties(jsb_root, sc.aircraft.name, event.properties, adapter.fdm)
             except UnknownPropertyError as err:
-                raise InputError(unknown_property_message(sc, err, str(sc.source), f"{section} #{n} properties")) from None
+                where = f"{section} #{n} properties"
+                raise InputError(unknown_property_message(sc, err, str(sc.source), where)) from None
     _initialise(sc, adapter)             # once here: the commands at the start build the controller
     airframe = functools.cache(lambda: with_property_overrides(
         load_airframe(root=root, name=sc.aircraft.name, aero_file=sc.aircraft.aero), sc.properties))
@@ -149,7 +150,8 @@ def build_simulation(sc: Scenario, root: Path, jsb_root: Path, plant: Plant) -> 
                          f"be told of a fault; set known = false")
     config = SimulationConfig(sim.duration_s, sim.controller_every, _departure_limits(sc, plant, airframe))
     simulation = Simulation(adapter, controller, sc.reference.table, config,
-                            functools.partial(_initialise, sc), (*sc.events, *faults), initialised=True)
+                            functools.partial(_initialise, sc), (*sc.events, *sc.atmosphere.events(), *faults),
+                            initialised=True)
     return simulation, model_factors
 
 

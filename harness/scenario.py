@@ -29,6 +29,7 @@ from aircraft.effectors import EffectorTable, effector_table_path, read_effector
 from aircraft.errors import InputError, did_you_mean
 from aircraft.model import LIMIT_SETS
 from controllers import registry
+from harness.atmosphere import TURBULENCE_TYPES, Atmosphere
 from harness.faults import Fault, read_faults
 from harness.simulation import Event
 from harness.uncertainty import Uncertainty
@@ -118,6 +119,23 @@ SCHEMA: dict[str, dict[str, Key]] = {
     # [[faults]]: actuator and engine faults at a time (harness.faults); an override faults.<key>
     # sets that key in every entry (in a new one when the file has none)
     "faults": {},
+    # turbulence, steady wind and a cosine gust (harness.atmosphere), m/s and s
+    "atmosphere": {
+        "turbulence": Key("choice", "none", choices=tuple(TURBULENCE_TYPES)),
+        "severity": Key("int", 0, lo=0, hi=7),
+        "windspeed_at_20ft_mps": Key("float", 0.0, lo=0.0, hi=100.0),
+        "wind_north_mps": Key("float", 0.0, lo=-100.0, hi=100.0),
+        "wind_east_mps": Key("float", 0.0, lo=-100.0, hi=100.0),
+        "wind_down_mps": Key("float", 0.0, lo=-100.0, hi=100.0),
+        "gust_at_s": Key("float", lo=0.0, hi=3600.0),
+        "gust_mps": Key("float", 0.0, lo=0.0, hi=100.0),
+        "gust_x": Key("float", 0.0),
+        "gust_y": Key("float", 0.0),
+        "gust_z": Key("float", 0.0),
+        "gust_rise_s": Key("float", 0.5, lo=0.0, hi=3600.0),
+        "gust_steady_s": Key("float", 1.0, lo=0.0, hi=3600.0),
+        "gust_fall_s": Key("float", 0.5, lo=0.0, hi=3600.0),
+    },
     # on-board model errors and measurement noise (standard deviations), see harness.uncertainty
     "uncertainty": {},
     "output": {
@@ -208,6 +226,7 @@ class Scenario:
     resolved: dict = field(repr=False, compare=False)   # every key with its value, paths absolute
     overrides: dict = field(default_factory=dict, compare=False)
     faults: tuple[Fault, ...] = ()
+    atmosphere: Atmosphere | None = None
 
 
 def describe_schema() -> str:
@@ -411,6 +430,17 @@ def load_scenario(path: str | Path, overrides: Mapping[str, Any] | None = None,
     table = _effector_table(path, air)
     events, resolved["events"] = _events(path, raw.get("events", []), sim["duration_s"])
     faults = read_faults(path, raw.get("faults", []), sim["duration_s"], table)
+    atm = resolved["atmosphere"]
+    if atm["gust_at_s"] is not None:
+        if atm["gust_at_s"] > sim["duration_s"]:
+            raise InputError(f"{path}: {via('atmosphere', 'gust_at_s')}[atmosphere] gust_at_s: expected a time in "
+                             f"the flight, [0, {sim['duration_s']:g}] s, got {atm['gust_at_s']:g}")
+        if not (atm["gust_x"] or atm["gust_y"] or atm["gust_z"]):
+            raise InputError(f"{path}: [atmosphere] gust_x: the gust needs a direction (gust_x, gust_y, gust_z "
+                             f"not all zero)")
+    if atm["turbulence"] != "none" and atm["severity"] == 0 and atm["windspeed_at_20ft_mps"] == 0.0:
+        raise InputError(f"{path}: [atmosphere] severity: turbulence {atm['turbulence']!r} with severity 0 and no "
+                         f"wind at 20 ft is still air; give a severity (1..7)")
     resolved["faults"] = [f.describe() for f in faults]
     ctrl = dict(resolved["controller"])
     ctype = registry.get(ctrl.pop("type"), f"{path}: {via('controller', 'type')}[controller] type")
@@ -461,6 +491,7 @@ def load_scenario(path: str | Path, overrides: Mapping[str, Any] | None = None,
         resolved={s: (paths_as_str(v) if isinstance(v, dict) else v) for s, v in resolved.items()},
         overrides=overrides,
         faults=faults,
+        atmosphere=Atmosphere.from_resolved(atm),
     )
 
 
