@@ -42,3 +42,174 @@ def test_the_recommended_controller_survives_a_rudder_stuck_at_its_onset(tmp_pat
     assert meta["status"] == "completed"
     assert meta["metrics"]["max_abs_beta_deg"] < 1.0
     assert abs(meta["metrics"]["heading_error_deg"]) < 5.0
+
+
+# --- [[faults]]: the scenario section (harness.faults) -------------------------------------------
+
+LEVEL = REPO / "runs" / "demo-level.toml"
+
+
+def _fly(tmp_path, text: str, args=(), name="out"):
+    """Run a scenario text; (exit code, meta or None, log columns by name or None)."""
+    scenario = tmp_path / f"{name}.toml"
+    scenario.write_text(text)
+    out = tmp_path / name
+    code = main(["run", str(scenario), "--out", str(out), *args])
+    if code != 0:
+        return code, None, None
+    columns, table = read_log(out)
+    return code, json.loads((out / "meta.json").read_text()), {c: table[:, i] for i, c in enumerate(columns)}
+
+
+def _min_time(faults: str) -> str:
+    text = (REPO / "runs" / "herbst" / "scenarios" / "min-time.toml").read_text().replace(
+        "../../optimise/", str(REPO / "runs" / "optimise") + "/")
+    return text + "\n" + faults
+
+
+def _harv_args():
+    return [a for kv in HARV for a in ("--set", kv)]
+
+
+def test_a_known_stuck_rudder_is_pinned_where_it_stuck(tmp_path):
+    """Told at the onset, the allocator holds the rudder's command at the position JSBSim froze it
+    at (to the float: the box closes there), where the unknown case keeps commanding it."""
+    code, meta, col = _fly(tmp_path, _min_time('[[faults]]\nat_s = 2.0\neffector = "rudder"\nkind = "stuck"\n'
+                                               'known = true\n'), _harv_args())
+    assert code == 0
+    told = meta["faults"][0]["told"]
+    after = col["time_s"] > 2.0 + 0.01
+    assert np.ptp(col["dr_deg"][after]) == 0.0
+    assert col["dr_deg"][after][0] == pytest.approx(np.degrees(told["pinned_rad"]), abs=1e-7)   # the CSV keeps 8 decimals
+    assert np.allclose(col["rudder_cmd_deg"][after], np.degrees(told["pinned_rad"]), atol=1e-7)
+    assert meta["status"] == "completed"
+
+
+def test_loss_of_effectiveness_scales_the_surfaces_aero_contribution(tmp_path):
+    """A 30 % loss on the left stabilator: JSBSim's Cm_dsl moment per unit dynamic pressure,
+    coefficient and deflection is 0.7 of the healthy one (the effectiveness multiplies the position in the aero)."""
+    from harness.adapter import InitialCondition, JSBSimAdapter
+    from aircraft.effectors import read_effectors
+    table = read_effectors(REPO / "aircraft" / "f18harv" / "effectors.toml")
+    moments = []
+    for factor in (1.0, 0.7):
+        adapter = JSBSimAdapter(REPO, "f18harv", 120.0, table, "paper", 0.0)
+        adapter.set_initial(InitialCondition(150.0, 3000.0, 0.1, 0, 0, 0, 0, 0, 0, 0, 1.0))
+        adapter.fdm["fcs/effectiveness/stab-left"] = factor
+        adapter.fdm["fcs/stab-left-cmd-rad"] = 0.1
+        for _ in range(60):
+            adapter.fdm.run()
+        fdm = adapter.fdm      # the moment per unit of what else multiplies it (the flights differ)
+        moments.append(fdm["aero/moment/Cm_dsl"] / (fdm["aero/qbar-psf"] * fdm["aero/harv/Cm_dsl"]
+                                                    * fdm["fcs/stab-left-pos-rad"]))
+    assert moments[0] != 0.0
+    assert moments[1] == pytest.approx(0.7 * moments[0], rel=1e-12)
+
+
+def test_engine_faults_lose_thrust_and_flame_out_with_spool_down(tmp_path):
+    """Engine 1 at half thrust from 1 s; engine 0 flamed out at 2 s: its thrust spools down
+    through the dry/afterburner lags (0.625 / 0.55 s), not at once, to idle (zero)."""
+    faults = ('[[faults]]\nat_s = 1.0\nengine = 1\nkind = "thrust-loss"\nfraction = 0.5\n'
+              '[[faults]]\nat_s = 2.0\nengine = 0\nkind = "flameout"\n')
+    from harness.adapter import JSBSimAdapter, InitialCondition
+    from harness.faults import fault_events, read_faults
+    from aircraft.effectors import read_effectors
+    import tomllib
+    table = read_effectors(REPO / "aircraft" / "f18harv" / "effectors.toml")
+    events = fault_events(read_faults(tmp_path / "x.toml", tomllib.loads(faults)["faults"], 5.0, table), table)
+    adapter = JSBSimAdapter(REPO, "f18harv", 120.0, table, "paper", 0.0)
+    adapter.set_initial(InitialCondition(150.0, 3000.0, 0.1, 0, 0, 0, 0, 0, 0, 0, 1.0))
+    thrust = {}
+    for step in range(int(5.0 * 120)):
+        for event in events:
+            if step == round(event.at_s * 120):
+                for prop, value in event.properties.items():
+                    adapter.fdm[prop] = value
+        adapter.fdm.run()
+        thrust[step] = (adapter.fdm["propulsion/engine[0]/thrust-lbs"], adapter.fdm["propulsion/engine[1]/thrust-lbs"])
+    before0, before1 = thrust[119]
+    assert thrust[125][1] == pytest.approx(0.5 * before1, rel=0.01)      # same flight condition, half
+    assert thrust[240 + 12][0] > 0.5 * thrust[239][0]                     # 0.1 s after: still spooling
+    assert thrust[599][0] < 0.02 * thrust[239][0]                         # 3 s after: idle
+
+
+def test_one_nozzles_yaw_vane_fails_alone(tmp_path):
+    """tv_yaw_left floating: the left nozzle's yaw goes to zero, the right one follows the shared
+    yaw actuator; told, the controller halves the yaw vector's effectiveness."""
+    code, meta, col = _fly(tmp_path, _min_time('[[faults]]\nat_s = 1.0\neffector = "tv_yaw_left"\nkind = "float"\n'
+                                               'known = true\n'), [*_harv_args(), "--set", "simulation.duration_s=3.0"])
+    assert code == 0
+    assert meta["faults"][0]["told"] == {"effector": "tv_yaw", "effectiveness": 0.5}
+    assert meta["faults"][0]["properties"] == {"fcs/tv-yaw-left-actuator/malfunction/fail_zero": 1.0}
+    assert np.ptp(col["tv_yaw_deg"][col["time_s"] > 1.5]) > 0.5         # the shared actuator still moves
+
+
+def test_a_vane_fault_zeroes_its_nozzle_only():
+    from harness.adapter import InitialCondition, JSBSimAdapter
+    from aircraft.effectors import read_effectors
+    table = read_effectors(REPO / "aircraft" / "f18harv" / "effectors.toml")
+    adapter = JSBSimAdapter(REPO, "f18harv", 120.0, table, "paper", 0.0)
+    adapter.set_initial(InitialCondition(150.0, 3000.0, 0.1, 0, 0, 0, 0, 0, 0, 0, 1.0))
+    adapter.fdm["fcs/tv-yaw-left-actuator/malfunction/fail_zero"] = 1.0
+    adapter.fdm["fcs/tv-yaw-cmd-rad"] = 0.2
+    for _ in range(240):
+        adapter.fdm.run()
+    assert adapter.fdm["propulsion/engine[0]/yaw-angle-rad"] == 0.0
+    assert adapter.fdm["propulsion/engine[1]/yaw-angle-rad"] == pytest.approx(adapter.fdm["fcs/tv-yaw-pos-rad"])
+    assert adapter.fdm["fcs/tv-yaw-pos-rad"] > 0.1
+
+
+@pytest.mark.parametrize("fault, key", [
+    ('effector = "canard"\nkind = "stuck"', "effector"),
+    ('effector = "rudder"\nkind = "jammed"', "kind"),
+    ('effector = "rudder"\nkind = "stuck"\nat_s = 99.0', "at_s"),
+    ('effector = "rudder"\nkind = "effectiveness"\nfraction = 1.5', "fraction"),
+    ('engine = 0\nkind = "thrust-loss"\nfraction = -0.1', "fraction"),
+    ('engine = 2\nkind = "flameout"', "engine"),
+    ('effector = "rudder"\nkind = "stuck"\nknown = true', "known"),      # open loop: nothing to tell
+])
+def test_bad_faults_are_one_line_naming_the_file_and_key(tmp_path, capsys, fault, key):
+    if "at_s" not in fault:
+        fault += "\nat_s = 1.0"
+    scenario = tmp_path / "bad.toml"
+    scenario.write_text(LEVEL.read_text() + f"\n[[faults]]\n{fault}\n")
+    out = tmp_path / "out"
+    assert main(["run", str(scenario), "--out", str(out)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1
+    assert str(scenario) in err and f"[[faults]] #1 {key}" in err
+    assert not out.exists() or not any(out.iterdir())
+
+
+def test_a_fault_on_an_effector_the_aircraft_cannot_fail_is_refused(tmp_path, capsys):
+    """The F-16's effector table declares no actuators: a stuck fault has nothing to act on."""
+    text = (REPO / "runs" / "f16-open-loop.toml").read_text().replace(
+        '"f16/', f'"{REPO / "runs" / "f16"}/')
+    scenario = tmp_path / "f16.toml"
+    from aircraft.effectors import read_effectors
+    name = read_effectors(REPO / "runs" / "f16" / "effectors.toml").names[0]
+    scenario.write_text(text + f'\n[[faults]]\nat_s = 1.0\neffector = "{name}"\nkind = "stuck"\n')
+    assert main(["run", str(scenario), "--out", str(tmp_path / "out")]) == 2
+    err = capsys.readouterr().err
+    assert "[[faults]] #1 effector" in err and "no JSBSim actuator" in err
+
+
+# --- [atmosphere] ----------------------------------------------------------------------------------
+
+def test_turbulence_reruns_are_byte_identical_and_follow_the_seed(tmp_path):
+    """Moderate MIL-spec turbulence, a steady wind and a gust on 3 s of level flight: the same
+    seed gives the same bytes, another seed another flight, and the air moves the aircraft."""
+    text = LEVEL.read_text().replace("duration_s = 20.0", "duration_s = 3.0") + (
+        '\n[atmosphere]\nturbulence = "milspec"\nseverity = 4\nwindspeed_at_20ft_mps = 15.0\n'
+        'wind_east_mps = 5.0\ngust_at_s = 1.0\ngust_mps = 5.0\ngust_z = 1.0\n')
+    logs = []
+    for name, seed in (("a", 3), ("b", 3), ("c", 4), ("still", None)):
+        body = text if seed is not None else LEVEL.read_text().replace("duration_s = 20.0", "duration_s = 3.0")
+        code, meta, col = _fly(tmp_path, body, ["--set", f"simulation.seed={seed or 3}"], name)
+        assert code == 0
+        logs.append((tmp_path / name / "log.csv").read_bytes())
+        if name == "a":
+            assert meta["events"][0]["properties"] == {"atmosphere/cosine-gust/start": 1.0}
+    assert logs[0] == logs[1]
+    assert logs[0] != logs[2]
+    assert logs[0] != logs[3]
