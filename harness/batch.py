@@ -7,6 +7,7 @@ A spec (TOML) lists base scenarios and how to vary them; paths are relative to t
     initial.h_m = [3000.0, 7620.0]
     [[overrides]]                          # optional: override sets, each crossed with the sweep
     simulation.duration_s = 5.0
+    faults = [{ at_s = 2.0, effector = "rudder", kind = "stuck" }]   # a run's [[faults]], all of them
 
 Runs are numbered in that order (scenario, sweep point, override set): ``DIR/0001-<scenario>/``
 holds ``log.csv`` and ``meta.json``; ``DIR/batch.json`` the run list; ``DIR/summary.csv`` one row
@@ -75,8 +76,10 @@ def _flatten(table: dict, where: str, prefix: str = "") -> dict:
         dotted = f"{prefix}{key}"
         if isinstance(value, dict):
             out.update(_flatten(value, where, dotted + "."))
+        elif dotted == "faults" and isinstance(value, list):     # a run's whole [[faults]] list
+            out[dotted] = value
         elif "." not in dotted:
-            raise InputError(f"{where} {dotted}: expected section.key (e.g. initial.h_m)")
+            raise InputError(f"{where} {dotted}: expected section.key (e.g. initial.h_m), or faults = [...]")
         else:
             out[dotted] = value
     return out

@@ -1,4 +1,4 @@
-"""``harv run``, ``harv batch`` and ``harv plot``."""
+"""``harv run``, ``harv batch``, ``harv plot`` and ``harv report``."""
 
 from __future__ import annotations
 
@@ -10,6 +10,7 @@ from pathlib import Path
 from aircraft.interrupts import INTERRUPTED
 
 from harness import batch as batch_module
+from harness import report as report_module
 from harness.batch import run_batch
 from harness.run import run_scenario
 from harness.scenario import describe_schema, load_scenario, parse_override
@@ -55,6 +56,12 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                            "nothing else is touched")
     plot.set_defaults(func=_plot)
 
+    report = subparsers.add_parser("report", help="a robustness batch's report.md and envelope figures",
+                                   formatter_class=argparse.RawDescriptionHelpFormatter,
+                                   description=report_module.__doc__)
+    report.add_argument("batch_dir", metavar="BATCH_DIR", help="a batch folder (batch.json and the runs)")
+    report.set_defaults(func=_report)
+
 
 def _run(args: argparse.Namespace) -> int:
     overrides = dict(parse_override(text) for text in args.overrides)
@@ -82,4 +89,10 @@ def _plot(args: argparse.Namespace) -> int:
     from harness.plots import plot_run
     written = plot_run(Path(args.run_dir), Path(args.out) if args.out else None)
     print(f"wrote {len(written)} figures to {written[0].parent if written else args.run_dir}")
+    return 0
+
+
+def _report(args: argparse.Namespace) -> int:
+    path = report_module.write_report(Path(args.batch_dir))
+    print(f"wrote {path}")
     return 0

@@ -343,6 +343,9 @@ def load_scenario(path: str | Path, overrides: Mapping[str, Any] | None = None,
     origin: dict[tuple[str, str], str] = {}
     for dotted, value in overrides.items():
         section, _, key = dotted.partition(".")
+        if dotted == "faults":          # the whole [[faults]] list (a batch's override set)
+            raw["faults"] = value
+            continue
         if section == "faults" and isinstance(raw.get(section, []), list):
             entries = raw.setdefault(section, [])
             if not entries:

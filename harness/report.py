@@ -1,0 +1,177 @@
+"""``harv report BATCH_DIR``: a robustness campaign's ``report.md`` and figures.
+
+A run succeeds when it completes with |heading error| <= 10 deg and max |beta| <= 3 deg (issue 8's
+end-state test: the heading of the reference's end, ``harness.metrics.heading_error_deg``). Runs are
+grouped into conditions by their scenario and the overrides that vary across the batch, the seed
+aside (a condition's seeds are its Monte Carlo). The report gives the success rate per condition,
+the worst runs, and envelope figures: |heading error| and max |beta| against each numeric key that
+varies (onset time, severity, fraction), the bounds drawn in.
+"""
+
+from __future__ import annotations
+
+import io
+import json
+import math
+from pathlib import Path
+
+from aircraft.errors import InputError
+from aircraft.files import atomic_write
+from harness.batch import BATCH_FILE
+
+HEADING_BOUND_DEG = 10.0
+BETA_BOUND_DEG = 3.0
+SEED_KEY = "simulation.seed"
+REPORT_FILE = "report.md"
+
+
+def success(meta: dict) -> tuple[bool, str]:
+    """Whether a run meets the bounds, and why not."""
+    if meta.get("status") != "completed":
+        return False, f"{meta.get('status')}: {meta.get('reason', '')}"
+    metrics = meta.get("metrics", {})
+    heading, beta = metrics.get("heading_error_deg"), metrics.get("max_abs_beta_deg")
+    if heading is None or beta is None:
+        return False, "no heading error or beta in the metrics"
+    if abs(heading) > HEADING_BOUND_DEG:
+        return False, f"|heading error| {abs(heading):.1f} deg > {HEADING_BOUND_DEG:g}"
+    if beta > BETA_BOUND_DEG:
+        return False, f"max |beta| {beta:.2f} deg > {BETA_BOUND_DEG:g}"
+    return True, ""
+
+
+def _fault_label(faults: list) -> str:
+    parts = []
+    for f in faults:
+        what = f.get("effector", f"engine {f.get('engine')}")
+        fraction = f" {f['fraction']:g}" if "fraction" in f else ""
+        parts.append(f"{what} {f.get('kind')}{fraction} @{f.get('at_s', 0):g}s {'known' if f.get('known') else 'unknown'}")
+    return " + ".join(parts) or "healthy"
+
+
+def _condition(run: dict, varying: list[str]) -> str:
+    label = [Path(run["scenario"]).stem]
+    overrides = run["overrides"]
+    fault_keys = [k for k in varying if k == "faults" or k.startswith("faults.")]
+    if fault_keys:
+        label.append(_fault_label(run["meta"].get("scenario", {}).get("faults", [])))
+    label += [f"{k}={overrides[k]}" for k in varying if k in overrides and k not in fault_keys]
+    return ", ".join(label)
+
+
+def load_runs(batch_dir: Path) -> list[dict]:
+    """The batch's runs with their meta.json (failed runs too); InputError for a folder that is not a batch."""
+    try:
+        runs = json.loads((batch_dir / BATCH_FILE).read_text())["runs"]
+    except FileNotFoundError:
+        raise InputError(f"{batch_dir}: not a batch folder (no {BATCH_FILE})") from None
+    except (json.JSONDecodeError, KeyError):
+        raise InputError(f"{batch_dir / BATCH_FILE}: not a batch run list") from None
+    out = []
+    for run in runs:
+        path = batch_dir / run["id"] / "meta.json"
+        if path.is_file():
+            out.append({**run, "meta": json.loads(path.read_text())})
+    if not out:
+        raise InputError(f"{batch_dir}: no finished runs to report on")
+    return out
+
+
+def _varying(runs: list[dict]) -> list[str]:
+    keys = list(dict.fromkeys(k for r in runs for k in r["overrides"]))
+    return [k for k in keys if k != SEED_KEY
+            and len({json.dumps(r["overrides"].get(k), sort_keys=True) for r in runs}) > 1]
+
+
+def _onset(run: dict) -> float | None:
+    faults = run["meta"].get("scenario", {}).get("faults", [])
+    return min(f["at_s"] for f in faults) if faults else None
+
+
+def write_report(batch_dir: str | Path) -> Path:
+    """Write ``report.md`` and ``report-*.png`` into the batch folder; returns the report's path."""
+    batch_dir = Path(batch_dir)
+    runs = load_runs(batch_dir)
+    varying = _varying(runs)
+    for run in runs:
+        run["ok"], run["why"] = success(run["meta"])
+        run["condition"] = _condition(run, varying)
+        m = run["meta"].get("metrics", {})
+        run["heading"] = abs(m["heading_error_deg"]) if m.get("heading_error_deg") is not None else math.nan
+        run["beta"] = m.get("max_abs_beta_deg", math.nan)
+    conditions: dict[str, list[dict]] = {}
+    for run in runs:
+        conditions.setdefault(run["condition"], []).append(run)
+    figures = _figures(batch_dir, runs, varying)
+
+    def write(fh: io.TextIOBase) -> None:
+        fh.write(f"# Robustness report: {batch_dir.name}\n\n")
+        fh.write(f"{len(runs)} runs. Success: completed, |heading error| <= {HEADING_BOUND_DEG:g} deg and "
+                 f"max |beta| <= {BETA_BOUND_DEG:g} deg.\n\n## Success rate per condition\n\n")
+        fh.write("| condition | runs | success | worst abs heading error (deg) | worst max abs beta (deg) | "
+                 "why not (first) |\n|---|---|---|---|---|---|\n")
+        for name, group in conditions.items():
+            n_ok = sum(r["ok"] for r in group)
+            why = next((r["why"] for r in group if not r["ok"]), "")
+            fh.write(f"| {name} | {len(group)} | {n_ok}/{len(group)} ({100 * n_ok / len(group):.0f} %) | "
+                     f"{max(r['heading'] for r in group):.2f} | {max(r['beta'] for r in group):.2f} | {why} |\n")
+        fh.write("\n## Worst runs\n\n| run | condition | seed | status | abs heading error (deg) | "
+                 "max abs beta (deg) | why |\n|---|---|---|---|---|---|---|\n")
+
+        def badness(r: dict) -> float:
+            if r["meta"].get("status") != "completed":
+                return math.inf
+            return max(r["heading"] / HEADING_BOUND_DEG, r["beta"] / BETA_BOUND_DEG)
+
+        for r in sorted(runs, key=badness, reverse=True)[:10]:
+            fh.write(f"| {r['id']} | {r['condition']} | {r['overrides'].get(SEED_KEY, '')} | "
+                     f"{r['meta'].get('status')} | {r['heading']:.2f} | {r['beta']:.2f} | {r['why']} |\n")
+        if figures:
+            fh.write("\n## Envelopes\n\n")
+            fh.write("".join(f"![{f.stem}]({f.name})\n\n" for f in figures))
+
+    path = batch_dir / REPORT_FILE
+    atomic_write(path, write)
+    return path
+
+
+def _figures(batch_dir: Path, runs: list[dict], varying: list[str]) -> list[Path]:
+    """|heading error| and max |beta| against each numeric varying key (and the faults' onset)."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    axes: dict[str, list[float | None]] = {}
+    for key in varying:
+        values = [r["overrides"].get(key) for r in runs]
+        if all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in values):
+            axes[key] = values
+    onsets = [_onset(r) for r in runs]
+    if "faults.at_s" not in axes and len({o for o in onsets if o is not None}) > 1:
+        axes["fault onset_s"] = onsets
+    written = []
+    for key, xs in axes.items():
+        fig, (ax_h, ax_b) = plt.subplots(1, 2, figsize=(10, 4))
+        for scenario in dict.fromkeys(Path(r["scenario"]).stem for r in runs):
+            for ok, marker in ((True, "o"), (False, "x")):
+                pts = [(x, r) for x, r in zip(xs, runs) if x is not None and r["ok"] == ok
+                       and Path(r["scenario"]).stem == scenario]
+                if pts:
+                    label = f"{scenario} ({'success' if ok else 'fails'})"
+                    ax_h.plot([x for x, _ in pts], [r["heading"] for _, r in pts], marker, label=label, alpha=0.7)
+                    ax_b.plot([x for x, _ in pts], [r["beta"] for _, r in pts], marker, label=label, alpha=0.7)
+        ax_h.axhline(HEADING_BOUND_DEG, color="k", ls="--", lw=0.8)
+        ax_b.axhline(BETA_BOUND_DEG, color="k", ls="--", lw=0.8)
+        ax_h.set(xlabel=key, ylabel="|heading error| (deg)", yscale="symlog")
+        ax_b.set(xlabel=key, ylabel="max |beta| (deg)", yscale="symlog")
+        ax_b.legend(fontsize=7)
+        fig.tight_layout()
+        path = batch_dir / f"report-{key.replace('.', '-').replace(' ', '-')}.png"
+
+        def save(fh, fig=fig) -> None:
+            fig.savefig(fh, format="png", dpi=90)
+
+        atomic_write(path, save, binary=True)
+        plt.close(fig)
+        written.append(path)
+    return written
