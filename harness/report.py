@@ -45,7 +45,8 @@ def _fault_label(faults: list) -> str:
     for f in faults:
         what = f.get("effector", f"engine {f.get('engine')}")
         fraction = f" {f['fraction']:g}" if "fraction" in f else ""
-        parts.append(f"{what} {f.get('kind')}{fraction} @{f.get('at_s', 0):g}s {'known' if f.get('known') else 'unknown'}")
+        known = "known" if f.get("known") else "unknown"
+        parts.append(f"{what} {f.get('kind')}{fraction} @{f.get('at_s', 0):g}s {known}")
     return " + ".join(parts) or "healthy"
 
 
