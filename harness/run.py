@@ -25,9 +25,10 @@ from harness.adapter import (ICMismatchError, InitialCondition, JSBSimAdapter, T
                              check_properties)
 from harness.faults import check_engines, fault_events
 from harness.metrics import summarise
+from harness.plant import actuator_properties, draw_plant, scattered_root
 from harness.scenario import Scenario
 from harness.simulation import DepartureLimits, Simulation, SimulationConfig
-from harness.uncertainty import NOISE_KEYS, NoisyMeasurements, draw_model_factors
+from harness.uncertainty import BIAS_KEYS, DELAY_KEY, NOISE_KEYS, NoisyMeasurements, draw_model_factors
 
 # Departure bounds on alpha for an aircraft whose aero tables the on-board model cannot read
 ALPHA_RANGE_UNKNOWN_DEG = (-90.0, 90.0)
@@ -119,13 +120,16 @@ def _departure_limits(sc: Scenario, plant: Plant, airframe) -> DepartureLimits:
     return DepartureLimits(math.radians(a_lo), math.radians(a_hi), math.radians(sim.beta_max_deg), sim.v_min_mps)
 
 
-def build_simulation(sc: Scenario, root: Path, jsb_root: Path, plant: Plant) -> tuple[Simulation, dict]:
+def build_simulation(sc: Scenario, root: Path, jsb_root: Path, plant: Plant,
+                     plant_properties: dict[str, float] | None = None) -> tuple[Simulation, dict]:
     """The scenario's Simulation (not yet reset) on the aircraft under ``jsb_root``, and the drawn
-    on-board model factors."""
+    on-board model factors. ``plant_properties``: the plant's scattered actuator properties, set
+    on JSBSim only (the controller knows the scenario's)."""
     sim = sc.simulation
     try:
         adapter = JSBSimAdapter(jsb_root, sc.aircraft.name, sim.rate_hz, plant.effectors, limit_set(sc, plant),
-                                sim.ground_h_m, {**sc.properties, **sc.atmosphere.properties(sim.seed)})
+                                sim.ground_h_m, {**sc.properties, **sc.atmosphere.properties(sim.seed),
+                                                 **(plant_properties or {})})
     except UnknownPropertyError as err:
         raise InputError(unknown_property_message(sc, err, str(sc.source))) from None
     check_engines(sc.faults, plant.n_engines, sc.source)
@@ -169,10 +173,15 @@ def _fly(sc: Scenario, out_dir: Path, plots: bool | None, wall0: float) -> dict:
     plant = _load_plant(sc, root)
     sim = sc.simulation
     with tempfile.TemporaryDirectory(prefix="harv-aero-") as work:
-        jsb_root = root
-        if sc.aircraft.aero is not None:
+        jsb_root, plant_draw, plant_properties = root, {}, {}
+        if sc.plant.active:         # a scattered copy of the aircraft: the shipped files are only read
+            plant_draw = draw_plant(sc.plant, sim.seed)
+            jsb_root = scattered_root(plant_draw, sc.aircraft.name, root, sc.aircraft.aero, Path(work))
+            plant_properties = actuator_properties(plant_draw, jsb_root / "aircraft" / sc.aircraft.name,
+                                                   plant.effectors, sc.properties)
+        elif sc.aircraft.aero is not None:
             jsb_root = aero_override_root(sc.aircraft.aero, Path(work), name=sc.aircraft.name, root=root)
-        simulation, model_factors = build_simulation(sc, root, jsb_root, plant)
+        simulation, model_factors = build_simulation(sc, root, jsb_root, plant, plant_properties)
         initial = simulation.reset(sim.seed).state
         initial_throttle = simulation.adapter.throttle
         fly0 = time.perf_counter()
@@ -198,7 +207,11 @@ def _fly(sc: Scenario, out_dir: Path, plots: bool | None, wall0: float) -> dict:
         "git": runlog.git_commit(),
         "seed": sim.seed,
         "uncertainty": {"model_factors": model_factors,
-                        "noise_sd": {k: getattr(sc.uncertainty, k) for k in NOISE_KEYS}},
+                        "noise_sd": {k: getattr(sc.uncertainty, k) for k in NOISE_KEYS},
+                        "bias_sd": {k: getattr(sc.uncertainty, k) for k in BIAS_KEYS},
+                        "bias_rad": list(getattr(simulation.controller, "bias_rad", ())),
+                        DELAY_KEY: sc.uncertainty.delay_steps},
+        "plant": {"drawn": plant_draw, "actuator_properties": plant_properties},
         "rate_hz": sim.rate_hz,
         "controller_every": sim.controller_every,
         "controller_rate_hz": sim.rate_hz / sim.controller_every,

@@ -31,6 +31,7 @@ from aircraft.model import LIMIT_SETS
 from controllers import registry
 from harness.atmosphere import TURBULENCE_TYPES, Atmosphere
 from harness.faults import Fault, read_faults
+from harness.plant import PlantScatter
 from harness.simulation import Event
 from harness.uncertainty import Uncertainty
 from trajectory.reference import RATE_CHANNELS, REFERENCE_CHANNELS, read_reference
@@ -136,8 +137,10 @@ SCHEMA: dict[str, dict[str, Key]] = {
         "gust_steady_s": Key("float", 1.0, lo=0.0, hi=3600.0),
         "gust_fall_s": Key("float", 0.5, lo=0.0, hi=3600.0),
     },
-    # on-board model errors and measurement noise (standard deviations), see harness.uncertainty
+    # on-board model errors and measurement noise, bias and delay, see harness.uncertainty
     "uncertainty": {},
+    # scatter of the plant JSBSim flies (aero, mass, inertia, CG, thrust, actuators), harness.plant
+    "plant": {},
     "output": {
         "plots": Key("bool", False),
     },
@@ -227,6 +230,7 @@ class Scenario:
     overrides: dict = field(default_factory=dict, compare=False)
     faults: tuple[Fault, ...] = ()
     atmosphere: Atmosphere | None = None
+    plant: PlantScatter = PlantScatter({})
 
 
 def describe_schema() -> str:
@@ -261,6 +265,14 @@ def describe_schema() -> str:
                          "relative errors of the on-board model")
             lines.append("  alpha_noise_sd_deg, beta_noise_sd_deg, mu_noise_sd_deg, rate_noise_sd_dps   "
                          "measurement noise")
+            lines.append("  alpha_bias_sd_deg, beta_bias_sd_deg, mu_bias_sd_deg, rate_bias_sd_dps   "
+                         "sensor biases (drawn once)")
+            lines.append("  delay_steps        the measurements' delay in controller steps")
+        if section == "plant":
+            lines.append("  control_sd, damping_sd, stability_sd, <coefficient>_sd   "
+                         "relative scatter of the plant's aero coefficients")
+            lines.append("  mass_sd, inertia_sd, cg_x_sd_m, thrust_sd, bandwidth_sd, rate_sd   "
+                         "mass, inertia, CG (m), thrust, actuator bandwidth and rate limits")
         if section == "properties":
             lines.append('  "<jsbsim/property>" a number set on the aircraft before the start, '
                          'e.g. "fcs/limits/stab-rate-dps"')
@@ -381,8 +393,8 @@ def load_scenario(path: str | Path, overrides: Mapping[str, Any] | None = None,
         out: dict[str, Any] = {}
         for key, value in table.items():
             if key not in keys:
-                if section in ("controller", "uncertainty"):
-                    out[key] = value        # the controller's own parameter, or checked by Uncertainty
+                if section in ("controller", "uncertainty", "plant"):
+                    out[key] = value        # the controller's own parameter, or checked by Uncertainty, PlantScatter
                     continue
                 if section == "properties":  # checked against the aircraft when it is loaded
                     out[key] = _property_value(f"{path}: [properties]", key, value)
@@ -495,6 +507,7 @@ def load_scenario(path: str | Path, overrides: Mapping[str, Any] | None = None,
         overrides=overrides,
         faults=faults,
         atmosphere=Atmosphere.from_resolved(atm),
+        plant=PlantScatter.from_mapping(resolved["plant"], str(path), {k: via("plant", k) for k in resolved["plant"]}),
     )
 
 

@@ -8,12 +8,16 @@ derivative (``*_dsl, *_dsr, *_da, *_dr``), ``damping_sd`` for the rate derivativ
 ``<coefficient>_sd`` (``Cm_sd``, ``Cl_da_sd``, ...) for one coefficient, overriding its group.
 Measurement noise is white and Gaussian, drawn at every controller step: ``alpha_noise_sd_deg``,
 ``beta_noise_sd_deg``, ``mu_noise_sd_deg`` on the wind angles and ``rate_noise_sd_dps`` on each of
-p, q, r. Same seed, same draws: a Monte-Carlo batch sweeps ``simulation.seed``.
+p, q, r. Sensor biases (``alpha_bias_sd_deg``, ``beta_bias_sd_deg``, ``mu_bias_sd_deg``,
+``rate_bias_sd_dps``) are drawn once per run and added to every measurement; ``delay_steps``
+delays what the controller sees by that many controller steps (the first steps see the initial
+state). Same seed, same draws: a Monte-Carlo batch sweeps ``simulation.seed``.
 """
 
 from __future__ import annotations
 
 import math
+from collections import deque
 from dataclasses import dataclass
 from collections.abc import Mapping
 
@@ -29,9 +33,12 @@ GROUPS = {
     "stability_sd": ("", "beta"),
 }
 NOISE_KEYS = ("alpha_noise_sd_deg", "beta_noise_sd_deg", "mu_noise_sd_deg", "rate_noise_sd_dps")
+BIAS_KEYS = ("alpha_bias_sd_deg", "beta_bias_sd_deg", "mu_bias_sd_deg", "rate_bias_sd_dps")
+DELAY_KEY = "delay_steps"
+MAX_DELAY_STEPS = 100
 COEFFICIENT_KEYS = tuple(f"{name}_sd" for name in COEFFICIENTS)
-KEYS = (*GROUPS, *NOISE_KEYS, *COEFFICIENT_KEYS)
-_MAX_SD = {"rate_noise_sd_dps": 100.0}      # others: 1 (relative) or 10 deg
+KEYS = (*GROUPS, *NOISE_KEYS, *BIAS_KEYS, DELAY_KEY, *COEFFICIENT_KEYS)
+_MAX_SD = {"rate_noise_sd_dps": 100.0, "rate_bias_sd_dps": 100.0}      # others: 1 (relative) or 10 deg
 
 
 def _group(name: str) -> str:
@@ -50,10 +57,16 @@ class Uncertainty:
     beta_noise_sd_deg: float = 0.0
     mu_noise_sd_deg: float = 0.0
     rate_noise_sd_dps: float = 0.0
+    alpha_bias_sd_deg: float = 0.0
+    beta_bias_sd_deg: float = 0.0
+    mu_bias_sd_deg: float = 0.0
+    rate_bias_sd_dps: float = 0.0
+    delay_steps: int = 0
 
     @property
     def noisy(self) -> bool:
-        return any(getattr(self, key) > 0.0 for key in NOISE_KEYS)
+        """Whether the controller's measurements differ from the truth (noise, bias or delay)."""
+        return any(getattr(self, key) > 0.0 for key in (*NOISE_KEYS, *BIAS_KEYS, DELAY_KEY))
 
     @property
     def active(self) -> bool:
@@ -71,29 +84,47 @@ class Uncertainty:
                 raise InputError(f"{where}: unknown key{did_you_mean(key, KEYS)}; expected a group "
                                  f"({', '.join(GROUPS)}), a noise ({', '.join(NOISE_KEYS)}) or <coefficient>_sd "
                                  f"for a coefficient of the aero tables")
+            if key == DELAY_KEY:
+                if isinstance(value, bool) or not isinstance(value, int) or not 0 <= value <= MAX_DELAY_STEPS:
+                    raise InputError(f"{where}: expected a whole number of controller steps in "
+                                     f"[0, {MAX_DELAY_STEPS}], got {value!r}")
+                values[key] = value
+                continue
             upper = _MAX_SD.get(key, 10.0 if key.endswith("_deg") else 1.0)
             if isinstance(value, bool) or not isinstance(value, (int, float)) or not 0.0 <= value <= upper:
                 raise InputError(f"{where}: expected a standard deviation in [0, {upper:g}], got {value!r}")
             values[key] = float(value)
-        model_sd = {}
-        for name in COEFFICIENTS:
-            sd = values.get(f"{name}_sd", values.get(_group(name), 0.0))
-            if sd > 0.0:
-                model_sd[name] = sd
-        return cls(model_sd, **{key: values.get(key, 0.0) for key in NOISE_KEYS})
+        return cls(coefficient_sds(values), **{key: values.get(key, 0.0) for key in (*NOISE_KEYS, *BIAS_KEYS)},
+                   delay_steps=int(values.get(DELAY_KEY, 0)))
 
 
-def _streams(seed: int) -> tuple[np.random.Generator, np.random.Generator]:
-    """Independent generators for the model errors and the noise, from one seed."""
-    model, noise = np.random.SeedSequence(seed).spawn(2)
-    return np.random.default_rng(model), np.random.default_rng(noise)
+def coefficient_sds(values: Mapping[str, float]) -> dict[str, float]:
+    """The standard deviation per coefficient (zeros left out) from group keys and
+    ``<coefficient>_sd`` keys, the latter overriding their group."""
+    out = {}
+    for name in COEFFICIENTS:
+        sd = values.get(f"{name}_sd", values.get(_group(name), 0.0))
+        if sd > 0.0:
+            out[name] = sd
+    return out
+
+
+def _streams(seed: int) -> tuple[np.random.Generator, ...]:
+    """Independent generators from one seed: the model errors, the noise, the plant's scatter
+    (``harness.plant``) and the sensor biases (SeedSequence children 0..3: adding one leaves the
+    others' draws as they were)."""
+    return tuple(np.random.default_rng(child) for child in np.random.SeedSequence(seed).spawn(4))
+
+
+def plant_stream(seed: int) -> np.random.Generator:
+    """The generator of the plant's scatter."""
+    return _streams(seed)[2]
 
 
 def draw_model_factors(uncertainty: Uncertainty, seed: int) -> dict[str, float]:
     """The on-board model's factor per uncertain coefficient, ``1 + sd * N(0, 1)``, in
     COEFFICIENTS order (so a seed gives the same factors whatever else the scenario says)."""
-    rng, _ = _streams(seed)
-    draws = rng.standard_normal(len(COEFFICIENTS))
+    draws = _streams(seed)[0].standard_normal(len(COEFFICIENTS))
     return {name: 1.0 + uncertainty.model_sd[name] * z
             for name, z in zip(COEFFICIENTS, draws.tolist()) if name in uncertainty.model_sd}
 
@@ -107,23 +138,36 @@ class NoisyMeasurements:
         self._sd = tuple(map(math.radians, (uncertainty.alpha_noise_sd_deg, uncertainty.beta_noise_sd_deg,
                                             uncertainty.mu_noise_sd_deg, uncertainty.rate_noise_sd_dps,
                                             uncertainty.rate_noise_sd_dps, uncertainty.rate_noise_sd_dps)))
+        self._bias_sd = tuple(map(math.radians, (uncertainty.alpha_bias_sd_deg, uncertainty.beta_bias_sd_deg,
+                                                 uncertainty.mu_bias_sd_deg, uncertainty.rate_bias_sd_dps,
+                                                 uncertainty.rate_bias_sd_dps, uncertainty.rate_bias_sd_dps)))
+        self._delay = uncertainty.delay_steps
         self._seed = seed
         self._rng: np.random.Generator | None = None     # drawn afresh at every reset
+        self.bias_rad: tuple[float, ...] = (0.0,) * 6     # alpha, beta, mu (rad), p, q, r (rad/s)
+        self._past: deque[FlightState] = deque()
 
     def reseed(self, seed: int) -> None:
         """Draw from ``seed`` from the next reset on."""
         self._seed = seed
 
     def reset(self, initial_state: FlightState) -> None:
-        self._rng = _streams(self._seed)[1]
+        streams = _streams(self._seed)
+        self._rng = streams[1]
+        self.bias_rad = tuple(s * z for s, z in zip(self._bias_sd, streams[3].standard_normal(6).tolist()))
+        self._past = deque([initial_state] * self._delay)
         self.controller.reset(initial_state)
 
     def effector_fault(self, name: str, pinned_rad: float | None = None, effectiveness: float = 1.0) -> None:
-        """A known fault, told to the controller behind the noise."""
+        """A known fault, told to the controller behind the measurements."""
         self.controller.effector_fault(name, pinned_rad, effectiveness)
 
     def step(self, t_s: float, state: FlightState, reference: Mapping[str, float]) -> EffectorCommands:
-        da, db, dm, dp, dq, dr = (s * z for s, z in zip(self._sd, self._rng.standard_normal(6).tolist()))
+        if self._delay:
+            self._past.append(state)
+            state = self._past.popleft()
+        da, db, dm, dp, dq, dr = (s * z + b for s, z, b in zip(self._sd, self._rng.standard_normal(6).tolist(),
+                                                               self.bias_rad))
         measured = state._replace(alpha_rad=state.alpha_rad + da, beta_rad=state.beta_rad + db,
                            mu_rad=state.mu_rad + dm, p_rps=state.p_rps + dp, q_rps=state.q_rps + dq,
                            r_rps=state.r_rps + dr)
