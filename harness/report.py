@@ -5,7 +5,8 @@ end-state test: the heading of the reference's end, ``harness.metrics.heading_er
 grouped into conditions by their scenario and the overrides that vary across the batch, the seed
 aside (a condition's seeds are its Monte Carlo). The report gives the success rate per condition,
 the worst runs, and envelope figures: |heading error| and max |beta| against each numeric key that
-varies (onset time, severity, fraction), the bounds drawn in.
+varies (onset time, severity, fraction), the bounds drawn in; for a batch that varies only the
+seed, their distributions.
 """
 
 from __future__ import annotations
@@ -151,28 +152,43 @@ def _figures(batch_dir: Path, runs: list[dict], varying: list[str]) -> list[Path
     if "faults.at_s" not in axes and len({o for o in onsets if o is not None}) > 1:
         axes["fault onset_s"] = onsets
     written = []
+    if not axes:        # a Monte Carlo over seeds: the distributions
+        fig, (ax_h, ax_b) = plt.subplots(1, 2, figsize=(10, 4))
+        ax_h.hist([r["heading"] for r in runs], bins=30)
+        ax_b.hist([r["beta"] for r in runs], bins=30)
+        ax_h.axvline(HEADING_BOUND_DEG, color="k", ls="--", lw=0.8)
+        ax_b.axvline(BETA_BOUND_DEG, color="k", ls="--", lw=0.8)
+        ax_h.set(xlabel="|heading error| (deg)", ylabel="runs")
+        ax_b.set(xlabel="max |beta| (deg)", ylabel="runs")
+        fig.tight_layout()
+        written.append(_save(batch_dir / "report-distribution.png", fig, plt))
     for key, xs in axes.items():
         fig, (ax_h, ax_b) = plt.subplots(1, 2, figsize=(10, 4))
-        for scenario in dict.fromkeys(Path(r["scenario"]).stem for r in runs):
+        for group in dict.fromkeys(map(_series, runs)):
             for ok, marker in ((True, "o"), (False, "x")):
-                pts = [(x, r) for x, r in zip(xs, runs) if x is not None and r["ok"] == ok
-                       and Path(r["scenario"]).stem == scenario]
+                pts = [(x, r) for x, r in zip(xs, runs) if x is not None and r["ok"] == ok and _series(r) == group]
                 if pts:
-                    label = f"{scenario} ({'success' if ok else 'fails'})"
+                    label = f"{group} ({'success' if ok else 'fails'})"
                     ax_h.plot([x for x, _ in pts], [r["heading"] for _, r in pts], marker, label=label, alpha=0.7)
                     ax_b.plot([x for x, _ in pts], [r["beta"] for _, r in pts], marker, label=label, alpha=0.7)
         ax_h.axhline(HEADING_BOUND_DEG, color="k", ls="--", lw=0.8)
         ax_b.axhline(BETA_BOUND_DEG, color="k", ls="--", lw=0.8)
-        ax_h.set(xlabel=key, ylabel="|heading error| (deg)", yscale="symlog")
-        ax_b.set(xlabel=key, ylabel="max |beta| (deg)", yscale="symlog")
+        for ax, name in ((ax_h, "|heading error| (deg)"), (ax_b, "max |beta| (deg)")):
+            ax.set_yscale("symlog", linthresh=1.0)
+            ax.set(xlabel=key, ylabel=name, ylim=(0.0, None))
         ax_b.legend(fontsize=7)
         fig.tight_layout()
-        path = batch_dir / f"report-{key.replace('.', '-').replace(' ', '-')}.png"
-
-        def save(fh, fig=fig) -> None:
-            fig.savefig(fh, format="png", dpi=90)
-
-        atomic_write(path, save, binary=True)
-        plt.close(fig)
-        written.append(path)
+        written.append(_save(batch_dir / f"report-{key.replace('.', '-').replace(' ', '-')}.png", fig, plt))
     return written
+
+
+def _series(run: dict) -> str:
+    """A figure's series: the scenario, and the controller type when the batch sets it."""
+    ctype = run["overrides"].get("controller.type")
+    return Path(run["scenario"]).stem + (f" {ctype}" if ctype else "")
+
+
+def _save(path: Path, fig, plt) -> Path:
+    atomic_write(path, lambda fh: fig.savefig(fh, format="png", dpi=90), binary=True)
+    plt.close(fig)
+    return path
