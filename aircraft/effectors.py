@@ -22,7 +22,7 @@ from dataclasses import dataclass
 from fractions import Fraction
 from pathlib import Path
 
-from aircraft.errors import InputError, did_you_mean
+from aircraft.errors import InputError, did_you_mean, reject_unknown_keys
 
 TABLE_NAME = "effectors.toml"
 _EFFECTOR_KEYS = ("name", "command", "position", "limit", "column", "actuator", "effectiveness", "parts")
@@ -168,9 +168,7 @@ def _parts(entry: dict, where: str) -> tuple[Part, ...]:
     parts = []
     for n, part in enumerate(entries, start=1):
         at = f"{where} parts #{n}"
-        unknown = [k for k in part if k not in _PART_KEYS]
-        if unknown:
-            raise InputError(f"{at}: unknown key {unknown[0]!r}{did_you_mean(unknown[0], _PART_KEYS)}")
+        reject_unknown_keys(part, _PART_KEYS, at)
         share = part.get("share")
         if isinstance(share, bool) or not isinstance(share, (int, float)) or not 0.0 < share <= 1.0:
             raise InputError(f"{at} share: expected a number in (0, 1], got {share!r}")
@@ -183,9 +181,7 @@ def _engine_faults(doc: dict, path: Path) -> EngineFaults:
     """``[engines]``: thrust_factor and flameout property patterns with ``{engine}``."""
     table = doc.get("engines", {})
     where = f"{path}: [engines]"
-    unknown = [k for k in table if k not in _ENGINE_KEYS]
-    if unknown:
-        raise InputError(f"{where}: unknown key {unknown[0]!r}{did_you_mean(unknown[0], _ENGINE_KEYS)}")
+    reject_unknown_keys(table, _ENGINE_KEYS, where)
     flameout = table.get("flameout", [])
     if not isinstance(flameout, list) or not all(isinstance(p, str) and "{engine}" in p for p in flameout):
         raise InputError(f"{where} flameout: expected a list of \"jsbsim/property\" with {{engine}}")
@@ -215,9 +211,7 @@ def read_effectors(path: str | Path) -> EffectorTable:
     effectors = []
     for n, entry in enumerate(entries, start=1):
         where = f"{path}: [[effectors]] #{n}"
-        unknown = [k for k in entry if k not in _EFFECTOR_KEYS]
-        if unknown:
-            raise InputError(f"{where}: unknown key {unknown[0]!r}{did_you_mean(unknown[0], _EFFECTOR_KEYS)}")
+        reject_unknown_keys(entry, _EFFECTOR_KEYS, where)
         name = _string(entry, "name", where)
         command = entry.get("command")
         weights = {command: 1.0} if isinstance(command, str) else command

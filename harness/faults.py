@@ -33,7 +33,7 @@ from pathlib import Path
 from typing import Any
 
 from aircraft.effectors import Effector, EffectorTable, Part
-from aircraft.errors import InputError, did_you_mean
+from aircraft.errors import InputError, did_you_mean, reject_unknown_keys
 from harness.simulation import Event
 
 FAULT_KEYS = ("at_s", "effector", "engine", "kind", "fraction", "known")
@@ -82,10 +82,7 @@ def read_faults(path: Path, entries: Any, duration_s: float, table: EffectorTabl
         where = f"{path}: [[faults]] #{n}"
         if not isinstance(entry, dict):
             raise InputError(f"{where}: expected a table with at_s, effector or engine, kind, known")
-        unknown = [k for k in entry if k not in FAULT_KEYS]
-        if unknown:
-            raise InputError(f"{where}: unknown key {unknown[0]!r}{did_you_mean(unknown[0], FAULT_KEYS)}; "
-                             f"expected {', '.join(FAULT_KEYS)}")
+        reject_unknown_keys(entry, FAULT_KEYS, where, ", ".join(FAULT_KEYS))
         at_s = entry.get("at_s")
         if isinstance(at_s, bool) or not isinstance(at_s, (int, float)) or not 0.0 <= at_s <= duration_s:
             raise InputError(f"{where} at_s: expected an onset time in the flight, [0, {duration_s:g}] s, "

@@ -28,7 +28,7 @@ from aircraft.aerobuild import COEFFICIENT_PREFIX, COEFFICIENTS
 from aircraft.effectors import EffectorTable
 from aircraft.errors import InputError, did_you_mean
 from aircraft.swap import aero_override_root
-from harness.uncertainty import COEFFICIENT_KEYS, GROUPS, coefficient_sds, plant_stream
+from harness.uncertainty import COEFFICIENT_KEYS, GROUPS, coefficient_sds, plant_stream, standard_deviation
 
 OTHER_KEYS = ("mass_sd", "inertia_sd", "cg_x_sd_m", "thrust_sd", "bandwidth_sd", "rate_sd")
 KEYS = (*GROUPS, *COEFFICIENT_KEYS, *OTHER_KEYS)
@@ -66,10 +66,7 @@ class PlantScatter:
             if key not in KEYS:
                 raise InputError(f"{where}: unknown key{did_you_mean(key, KEYS)}; expected a group "
                                  f"({', '.join(GROUPS)}), <coefficient>_sd or one of {', '.join(OTHER_KEYS)}")
-            upper = 5.0 if key == "cg_x_sd_m" else 1.0
-            if isinstance(value, bool) or not isinstance(value, (int, float)) or not 0.0 <= value <= upper:
-                raise InputError(f"{where}: expected a standard deviation in [0, {upper:g}], got {value!r}")
-            values[key] = float(value)
+            values[key] = standard_deviation(where, value, 5.0 if key == "cg_x_sd_m" else 1.0)
         return cls(coefficient_sds(values), **{k: values.get(k, 0.0) for k in OTHER_KEYS})
 
 

@@ -26,7 +26,7 @@ import jsbsim
 
 import aircraft
 from aircraft.effectors import EffectorTable, effector_table_path, read_effectors
-from aircraft.errors import InputError, did_you_mean
+from aircraft.errors import InputError, did_you_mean, reject_unknown_keys
 from aircraft.model import LIMIT_SETS
 from controllers import registry
 from harness.atmosphere import TURBULENCE_TYPES, Atmosphere
@@ -529,10 +529,7 @@ def _events(path: Path, entries: list, duration_s: float) -> tuple[tuple[Event, 
         where = f"{path}: [[events]] #{n}"
         if not isinstance(entry, dict):
             raise InputError(f"{where}: expected a table with at_s and properties, got {entry!r}")
-        unknown = [k for k in entry if k not in EVENT_KEYS]
-        if unknown:
-            raise InputError(f"{where}: unknown key {unknown[0]!r}{did_you_mean(unknown[0], EVENT_KEYS)}; "
-                             f"expected at_s and properties")
+        reject_unknown_keys(entry, EVENT_KEYS, where, "at_s and properties")
         at_s = _check_value(f"{where} at_s", Key("float", lo=0.0, hi=duration_s), entry.get("at_s"), path.parent)
         props = entry.get("properties")
         if not isinstance(props, dict) or not props:

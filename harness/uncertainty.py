@@ -90,12 +90,16 @@ class Uncertainty:
                                      f"[0, {MAX_DELAY_STEPS}], got {value!r}")
                 values[key] = value
                 continue
-            upper = _MAX_SD.get(key, 10.0 if key.endswith("_deg") else 1.0)
-            if isinstance(value, bool) or not isinstance(value, (int, float)) or not 0.0 <= value <= upper:
-                raise InputError(f"{where}: expected a standard deviation in [0, {upper:g}], got {value!r}")
-            values[key] = float(value)
+            values[key] = standard_deviation(where, value, _MAX_SD.get(key, 10.0 if key.endswith("_deg") else 1.0))
         return cls(coefficient_sds(values), **{key: values.get(key, 0.0) for key in (*NOISE_KEYS, *BIAS_KEYS)},
                    delay_steps=int(values.get(DELAY_KEY, 0)))
+
+
+def standard_deviation(where: str, value: object, upper: float) -> float:
+    """A standard deviation in [0, upper], else one-line InputError at ``where``."""
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not 0.0 <= value <= upper:
+        raise InputError(f"{where}: expected a standard deviation in [0, {upper:g}], got {value!r}")
+    return float(value)
 
 
 def coefficient_sds(values: Mapping[str, float]) -> dict[str, float]:
