@@ -71,18 +71,41 @@ def _harv_args():
     return [a for kv in HARV for a in ("--set", kv)]
 
 
-def test_a_known_stuck_rudder_is_pinned_where_it_stuck(tmp_path):
-    """Told at the onset, the allocator holds the rudder's command at the position JSBSim froze it
-    at (to the float: the box closes there), where the unknown case keeps commanding it."""
-    code, meta, col = _fly(tmp_path, _min_time('[[faults]]\nat_s = 2.0\neffector = "rudder"\nkind = "stuck"\n'
-                                               'known = true\n'), _harv_args())
+@pytest.mark.parametrize("onset_s", [0.0, 2.0])
+def test_a_known_stuck_rudder_is_pinned_where_it_stuck(tmp_path, onset_s):
+    """Told at the onset (at t = 0 too, after the controller's reset), the allocator holds the
+    rudder's command at the position JSBSim froze it at (to the CSV's 8 decimals: the box closes
+    there), where the unknown case keeps commanding it."""
+    code, meta, col = _fly(tmp_path, _min_time(f'[[faults]]\nat_s = {onset_s}\neffector = "rudder"\n'
+                                               'kind = "stuck"\nknown = true\n'), _harv_args())
     assert code == 0
     told = meta["faults"][0]["told"]
-    after = col["time_s"] > 2.0 + 0.01
+    after = col["time_s"] > onset_s + 0.01
     assert np.ptp(col["dr_deg"][after]) == 0.0
     assert col["dr_deg"][after][0] == pytest.approx(np.degrees(told["pinned_rad"]), abs=1e-7)   # the CSV keeps 8 decimals
     assert np.allclose(col["rudder_cmd_deg"][after], np.degrees(told["pinned_rad"]), atol=1e-7)
     assert meta["status"] == "completed"
+
+
+@pytest.mark.parametrize("fault, properties", [
+    ('effector = "stab_left"\nkind = "effectiveness"\nfraction = 0.3', {"fcs/effectiveness/stab-left": 0.7}),
+    ('effector = "tv_yaw_right"\nkind = "effectiveness"\nfraction = 0.25', {"fcs/effectiveness/tv-yaw-right": 0.75}),
+    ('engine = 1\nkind = "thrust-loss"\nfraction = 0.2', {"propulsion/thrust-factor[1]": 0.8}),
+    ('effector = "aileron"\nkind = "stuck"', {"fcs/aileron-actuator/malfunction/fail_stuck": 1.0}),
+    ('effector = "rudder"\nkind = "hardover"', {"fcs/rudder-actuator/malfunction/fail_hardover": 1.0}),
+    ('effector = "tv_yaw_left"\nkind = "float"', {"fcs/tv-yaw-left-actuator/malfunction/fail_zero": 1.0}),
+    ('engine = 0\nkind = "flameout"', {"fcs/throttle-dry-spool[0]/malfunction/fail_zero": 1.0,
+                                        "fcs/throttle-ab-spool[0]/malfunction/fail_zero": 1.0}),
+])
+def test_each_fault_sets_the_properties_the_effector_table_names(tmp_path, fault, properties):
+    import tomllib
+    from aircraft.effectors import read_effectors
+    from harness.faults import fault_events, read_faults
+    table = read_effectors(REPO / "aircraft" / "f18harv" / "effectors.toml")
+    entries = tomllib.loads(f"[[faults]]\nat_s = 1.0\n{fault}\n")["faults"]
+    (event,) = fault_events(read_faults(tmp_path / "x.toml", entries, 5.0, table), table)
+    assert event.at_s == 1.0
+    assert event.properties == pytest.approx(properties, rel=1e-15)
 
 
 def test_loss_of_effectiveness_scales_the_surfaces_aero_contribution(tmp_path):
