@@ -41,6 +41,11 @@ def success(meta: dict) -> tuple[bool, str]:
     return True, ""
 
 
+def _cell(text: object) -> str:
+    """Text for a markdown table cell (its own pipes escaped)."""
+    return str(text).replace("|", "\\|")
+
+
 def _fault_label(faults: list) -> str:
     parts = []
     for f in faults:
@@ -115,8 +120,8 @@ def write_report(batch_dir: str | Path) -> Path:
         for name, group in conditions.items():
             n_ok = sum(r["ok"] for r in group)
             why = next((r["why"] for r in group if not r["ok"]), "")
-            fh.write(f"| {name} | {len(group)} | {n_ok}/{len(group)} ({100 * n_ok / len(group):.0f} %) | "
-                     f"{max(r['heading'] for r in group):.2f} | {max(r['beta'] for r in group):.2f} | {why} |\n")
+            fh.write(f"| {_cell(name)} | {len(group)} | {n_ok}/{len(group)} ({100 * n_ok / len(group):.0f} %) | "
+                     f"{max(r['heading'] for r in group):.2f} | {max(r['beta'] for r in group):.2f} | {_cell(why)} |\n")
         fh.write("\n## Worst runs\n\n| run | condition | seed | status | abs heading error (deg) | "
                  "max abs beta (deg) | why |\n|---|---|---|---|---|---|---|\n")
 
@@ -126,8 +131,8 @@ def write_report(batch_dir: str | Path) -> Path:
             return max(r["heading"] / HEADING_BOUND_DEG, r["beta"] / BETA_BOUND_DEG)
 
         for r in sorted(runs, key=badness, reverse=True)[:10]:
-            fh.write(f"| {r['id']} | {r['condition']} | {r['overrides'].get(SEED_KEY, '')} | "
-                     f"{r['meta'].get('status')} | {r['heading']:.2f} | {r['beta']:.2f} | {r['why']} |\n")
+            fh.write(f"| {r['id']} | {_cell(r['condition'])} | {r['overrides'].get(SEED_KEY, '')} | "
+                     f"{r['meta'].get('status')} | {r['heading']:.2f} | {r['beta']:.2f} | {_cell(r['why'])} |\n")
         if figures:
             fh.write("\n## Envelopes\n\n")
             fh.write("".join(f"![{f.stem}]({f.name})\n\n" for f in figures))
