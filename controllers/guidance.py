@@ -121,6 +121,10 @@ class GuidedController:
     def reset(self, initial_state: FlightState) -> None:
         self.controller.reset(initial_state)
 
+    def effector_fault(self, name: str, pinned_rad: float | None = None, effectiveness: float = 1.0) -> None:
+        """A known fault, told to the controller the loop commands."""
+        self.controller.effector_fault(name, pinned_rad, effectiveness)
+
     def step(self, t_s: float, state: FlightState, reference: Mapping[str, float]) -> EffectorCommands:
         alpha_c, mu_c = guided_attitude(self.model, state, reference, self.params)
         cmd = self.controller.step(t_s, state, {**reference, "alpha_rad": alpha_c, "mu_rad": mu_c})

@@ -5,8 +5,8 @@ or ``trim = true``), ``[simulation]`` (duration_s, rate_hz, controller_every, se
 limits and the ground's altitude), ``[controller]`` (``type``, a name of ``controllers.registry``,
 and that type's parameters), ``[reference]`` (file and the channels it gives), ``[properties]``
 (JSBSim properties set at the start), ``[[events]]`` (JSBSim properties set at a time, ``at_s``),
-``[uncertainty]`` (``harness.uncertainty``), ``[guidance]`` (``controllers.guidance``), ``[output]``
-(plots). Every problem is one
+``[[faults]]`` (timed faults on the plant, ``harness.faults``), ``[uncertainty]``
+(``harness.uncertainty``), ``[guidance]`` (``controllers.guidance``), ``[output]`` (plots). Every problem is one
 ``InputError`` line naming the file, the key and what was expected. Relative paths are relative
 to the scenario file (to the working folder for ``--set`` overrides of schema keys; a
 controller's own path keys, such as the open-loop ``table``, are always relative to the scenario
@@ -26,11 +26,14 @@ import jsbsim
 
 import aircraft
 from aircraft.effectors import EffectorTable, effector_table_path, read_effectors
-from aircraft.errors import InputError, did_you_mean
+from aircraft.errors import InputError, did_you_mean, reject_unknown_keys
 from aircraft.model import LIMIT_SETS
 from controllers import registry
 from controllers.guidance import CHANNELS as GUIDANCE_CHANNELS
 from controllers.guidance import GuidanceParams
+from harness.atmosphere import TURBULENCE_TYPES, Atmosphere
+from harness.faults import Fault, read_faults
+from harness.plant import PlantScatter
 from harness.simulation import Event
 from harness.uncertainty import Uncertainty
 from trajectory.reference import RATE_CHANNELS, REFERENCE_CHANNELS, read_reference
@@ -70,6 +73,7 @@ class Key:
 
 
 DEFAULT_REFERENCE_CHANNELS = ("alpha_rad", "beta_rad", "mu_rad")
+LIST_SECTIONS = ("events", "faults")       # [[section]]: a list of entries
 EVENT_KEYS = ("at_s", "properties")
 
 SCHEMA: dict[str, dict[str, Key]] = {
@@ -117,10 +121,32 @@ SCHEMA: dict[str, dict[str, Key]] = {
     "properties": {},
     # [[events]]: JSBSim properties set at a time in the flight (checked like [properties])
     "events": {},
-    # on-board model errors and measurement noise (standard deviations), see harness.uncertainty
+    # [[faults]]: actuator and engine faults at a time (harness.faults); an override faults.<key>
+    # sets that key in every entry (in a new one when the file has none)
+    "faults": {},
+    # turbulence, steady wind and a cosine gust (harness.atmosphere), m/s and s
+    "atmosphere": {
+        "turbulence": Key("choice", "none", choices=tuple(TURBULENCE_TYPES)),
+        "severity": Key("int", 0, lo=0, hi=7),
+        "windspeed_at_20ft_mps": Key("float", 0.0, lo=0.0, hi=100.0),
+        "wind_north_mps": Key("float", 0.0, lo=-100.0, hi=100.0),
+        "wind_east_mps": Key("float", 0.0, lo=-100.0, hi=100.0),
+        "wind_down_mps": Key("float", 0.0, lo=-100.0, hi=100.0),
+        "gust_at_s": Key("float", lo=0.0, hi=3600.0),
+        "gust_mps": Key("float", 0.0, lo=0.0, hi=100.0),
+        "gust_x": Key("float", 0.0),
+        "gust_y": Key("float", 0.0),
+        "gust_z": Key("float", 0.0),
+        "gust_rise_s": Key("float", 0.5, lo=0.0, hi=3600.0),
+        "gust_steady_s": Key("float", 1.0, lo=0.0, hi=3600.0),
+        "gust_fall_s": Key("float", 0.5, lo=0.0, hi=3600.0),
+    },
+    # on-board model errors and measurement noise, bias and delay, see harness.uncertainty
     "uncertainty": {},
     # the guidance loop on the reference's flight path, see controllers.guidance
     "guidance": {},
+    # scatter of the plant JSBSim flies (aero, mass, inertia, CG, thrust, actuators), harness.plant
+    "plant": {},
     "output": {
         "plots": Key("bool", False),
     },
@@ -209,13 +235,16 @@ class Scenario:
     events: tuple[Event, ...]
     resolved: dict = field(repr=False, compare=False)   # every key with its value, paths absolute
     overrides: dict = field(default_factory=dict, compare=False)
+    faults: tuple[Fault, ...] = ()
+    atmosphere: Atmosphere | None = None
+    plant: PlantScatter = PlantScatter({})
 
 
 def describe_schema() -> str:
     """Every section and key with its default and what it expects (for ``harv run --help``)."""
     lines = []
     for section, keys in SCHEMA.items():
-        lines.append("[[events]]" if section == "events" else f"[{section}]")
+        lines.append(f"[[{section}]]" if section in LIST_SECTIONS else f"[{section}]")
         for key, spec in keys.items():
             default = "optional" if spec.default is None else f"default {spec.default!r}"
             if (section, key) == ("simulation", "duration_s"):
@@ -233,11 +262,26 @@ def describe_schema() -> str:
         if section == "events":
             lines.append("  at_s               the time (s) in [0, duration_s], rounded to the nearest step")
             lines.append('  properties         a table of "<jsbsim/property>" = number, set at that step')
+        if section == "faults":
+            lines.append("  at_s               the onset (s) in [0, duration_s]")
+            lines.append("  effector | engine  an effector or part of the effector table, or an engine's index")
+            lines.append("  kind               effector: 'stuck', 'hardover', 'float', 'effectiveness'; "
+                         "engine: 'thrust-loss', 'flameout'")
+            lines.append("  fraction           effectiveness, thrust-loss: the fraction lost, in [0, 1]")
+            lines.append("  known              true: the controller is told at the onset; default false")
         if section == "uncertainty":
             lines.append("  control_sd, damping_sd, stability_sd, <coefficient>_sd   "
                          "relative errors of the on-board model")
             lines.append("  alpha_noise_sd_deg, beta_noise_sd_deg, mu_noise_sd_deg, rate_noise_sd_dps   "
                          "measurement noise")
+            lines.append("  alpha_bias_sd_deg, beta_bias_sd_deg, mu_bias_sd_deg, rate_bias_sd_dps   "
+                         "sensor biases (drawn once)")
+            lines.append("  delay_steps        the measurements' delay in controller steps")
+        if section == "plant":
+            lines.append("  control_sd, damping_sd, stability_sd, <coefficient>_sd   "
+                         "relative scatter of the plant's aero coefficients")
+            lines.append("  mass_sd, inertia_sd, cg_x_sd_m, thrust_sd, bandwidth_sd, rate_sd   "
+                         "mass, inertia, CG (m), thrust, actuator bandwidth and rate limits")
         if section == "properties":
             lines.append('  "<jsbsim/property>" a number set on the aircraft before the start, '
                          'e.g. "fcs/limits/stab-rate-dps"')
@@ -322,6 +366,17 @@ def load_scenario(path: str | Path, overrides: Mapping[str, Any] | None = None,
     origin: dict[tuple[str, str], str] = {}
     for dotted, value in overrides.items():
         section, _, key = dotted.partition(".")
+        if dotted == "faults":          # the whole [[faults]] list (a batch's override set)
+            raw["faults"] = value
+            continue
+        if section == "faults" and isinstance(raw.get(section, []), list):
+            entries = raw.setdefault(section, [])
+            if not entries:
+                entries.append({})
+            for entry in entries:
+                if isinstance(entry, dict):
+                    entry[key] = value
+            continue
         table = raw.setdefault(section, {})
         if not isinstance(table, dict):
             raise InputError(f"{path}: {override_origin} {dotted}: [{section}] is not a section")
@@ -337,20 +392,20 @@ def load_scenario(path: str | Path, overrides: Mapping[str, Any] | None = None,
         if section not in SCHEMA:
             raise InputError(f"{path}: unknown section [{section}]{did_you_mean(section, SCHEMA)}; "
                              f"expected one of {', '.join(SCHEMA)}")
-        if section == "events":
+        if section in LIST_SECTIONS:
             if not isinstance(table, list):
-                raise InputError(f"{path}: events: expected [[events]] entries, got {table!r}")
+                raise InputError(f"{path}: {section}: expected [[{section}]] entries, got {table!r}")
         elif not isinstance(table, dict):
             raise InputError(f"{path}: {section}: expected a [{section}] section, got {table!r}")
     for section, keys in SCHEMA.items():
-        if section == "events":
+        if section in LIST_SECTIONS:
             continue
         table = raw.get(section, {})
         out: dict[str, Any] = {}
         for key, value in table.items():
             if key not in keys:
-                if section in ("controller", "uncertainty", "guidance"):
-                    out[key] = value        # the controller's own, or checked by Uncertainty / GuidanceParams
+                if section in ("controller", "uncertainty", "guidance", "plant"):
+                    out[key] = value    # checked by the controller type, Uncertainty, GuidanceParams, PlantScatter
                     continue
                 if section == "properties":  # checked against the aircraft when it is loaded
                     out[key] = _property_value(f"{path}: [properties]", key, value)
@@ -407,6 +462,19 @@ def load_scenario(path: str | Path, overrides: Mapping[str, Any] | None = None,
     air = resolved["aircraft"]
     table = _effector_table(path, air)
     events, resolved["events"] = _events(path, raw.get("events", []), sim["duration_s"])
+    faults = read_faults(path, raw.get("faults", []), sim["duration_s"], table)
+    atm = resolved["atmosphere"]
+    if atm["gust_at_s"] is not None:
+        if atm["gust_at_s"] > sim["duration_s"]:
+            raise InputError(f"{path}: {via('atmosphere', 'gust_at_s')}[atmosphere] gust_at_s: expected a time in "
+                             f"the flight, [0, {sim['duration_s']:g}] s, got {atm['gust_at_s']:g}")
+        if not (atm["gust_x"] or atm["gust_y"] or atm["gust_z"]):
+            raise InputError(f"{path}: [atmosphere] gust_x: the gust needs a direction (gust_x, gust_y, gust_z "
+                             f"not all zero)")
+    if atm["turbulence"] != "none" and atm["severity"] == 0 and atm["windspeed_at_20ft_mps"] == 0.0:
+        raise InputError(f"{path}: [atmosphere] severity: turbulence {atm['turbulence']!r} with severity 0 and no "
+                         f"wind at 20 ft is still air; give a severity (1..7)")
+    resolved["faults"] = [f.describe() for f in faults]
     ctrl = dict(resolved["controller"])
     ctype = registry.get(ctrl.pop("type"), f"{path}: {via('controller', 'type')}[controller] type")
     if ctype.needs_reference and ref_file is None:
@@ -459,6 +527,9 @@ def load_scenario(path: str | Path, overrides: Mapping[str, Any] | None = None,
         events=events,
         resolved={s: (paths_as_str(v) if isinstance(v, dict) else v) for s, v in resolved.items()},
         overrides=overrides,
+        faults=faults,
+        atmosphere=Atmosphere.from_resolved(atm),
+        plant=PlantScatter.from_mapping(resolved["plant"], str(path), {k: via("plant", k) for k in resolved["plant"]}),
     )
 
 
@@ -480,10 +551,7 @@ def _events(path: Path, entries: list, duration_s: float) -> tuple[tuple[Event, 
         where = f"{path}: [[events]] #{n}"
         if not isinstance(entry, dict):
             raise InputError(f"{where}: expected a table with at_s and properties, got {entry!r}")
-        unknown = [k for k in entry if k not in EVENT_KEYS]
-        if unknown:
-            raise InputError(f"{where}: unknown key {unknown[0]!r}{did_you_mean(unknown[0], EVENT_KEYS)}; "
-                             f"expected at_s and properties")
+        reject_unknown_keys(entry, EVENT_KEYS, where, "at_s and properties")
         at_s = _check_value(f"{where} at_s", Key("float", lo=0.0, hi=duration_s), entry.get("at_s"), path.parent)
         props = entry.get("properties")
         if not isinstance(props, dict) or not props:
