@@ -60,6 +60,12 @@ _CORE_PROPS = tuple(_Core())
 # NamedTuple(*values) without the NamedTuple's Python-level __new__ (half its cost): _Core, FlightState, Sample
 _new_tuple = tuple.__new__
 THRUST_PROP = "propulsion/engine[{}]/thrust-lbs"
+# JSBSim's standard atmosphere, shifted: a temperature bias (Rankine, at every altitude) and the
+# sea-level pressure (psf); what it gives at the aircraft: temperature (Rankine) and pressure (psf)
+TEMPERATURE_BIAS_PROP = "atmosphere/delta-T"
+SL_PRESSURE_PROP = "atmosphere/P-sl-psf"
+_AIR_PROPS = ("atmosphere/T-R", "atmosphere/P-psf")
+RANKINE_K = 5.0 / 9.0
 THROTTLE_PROP = "fcs/throttle-cmd-norm[{}]"
 LIMIT_SET_PROP = "fcs/limit-set"
 
@@ -234,9 +240,12 @@ class JSBSimAdapter:
         self.fdm["ic/mach"] = 1.0
         return self.fdm["ic/vt-fps"] * FT_M
 
-    def set_initial(self, ic: InitialCondition) -> None:
+    def set_initial(self, ic: InitialCondition, commands: tuple[float, ...] = ()) -> None:
         """Set the state from body velocities and Euler angles (pilot and trim inputs zero), run_ic,
-        and check that JSBSim holds the requested state."""
+        and check that JSBSim holds the requested state. ``commands`` (channel values, as in
+        ``EffectorCommands``; none: all zero) are where the actuators start: given, run_ic is
+        repeated (each time the state set again, the FCS and the engines' lags stepping on) until
+        the actuators hold still there, and the throttle's lags with them."""
         phi, theta, psi = kin.euler_from_wind(ic.mu_rad, ic.gamma_rad, ic.chi_rad, ic.alpha_rad, ic.beta_rad)
         u, v, w = kin.body_velocity(ic.v_mps, ic.alpha_rad, ic.beta_rad)
         self._place(ic.h_m)
@@ -245,7 +254,9 @@ class JSBSimAdapter:
                             ("ic/p-rad_sec", ic.p_rps), ("ic/q-rad_sec", ic.q_rps),
                             ("ic/r-rad_sec", ic.r_rps)):
             self.fdm[prop] = value
-        self._start(ic.throttle)
+        self._start(ic.throttle, commands)
+        if commands:
+            self._settle()
         self._check({"v_mps": ic.v_mps, "alpha_rad": ic.alpha_rad, "beta_rad": ic.beta_rad, "mu_rad": ic.mu_rad,
                      "gamma_rad": ic.gamma_rad, "chi_rad": ic.chi_rad, "p_rps": ic.p_rps, "q_rps": ic.q_rps,
                      "r_rps": ic.r_rps, "h_m": ic.h_m})
@@ -298,18 +309,31 @@ class JSBSimAdapter:
             self.fdm[prop] = value
         self.write(EffectorCommands(self.effectors.channels_from_positions(s.effectors_rad), self.throttle))
 
-    def _start(self, throttle: float) -> None:
+    def _start(self, throttle: float, commands: tuple[float, ...] = ()) -> None:
         """Reset every model (time 0, full tanks, filters and actuators at rest), then run_ic with
-        the engines running at steady state, so each start is independent of earlier flights."""
+        the engines running at steady state and the actuators at ``commands``, so each start is
+        independent of earlier flights."""
         self.fdm.reset_to_initial_conditions(_DONT_RUN_IC)
         self._set_limit_set()
         for prop, value in (*self._properties.items(), *self._pilot_zero):
             self.fdm[prop] = value
         self.fdm["propulsion/set-running"] = -1
-        self.write(EffectorCommands(throttle=throttle))
+        self.write(EffectorCommands(commands, throttle))
         if not self.fdm.run_ic():
             raise RuntimeError("JSBSim run_ic failed")
         self.fdm.get_propulsion().get_steady_state()
+
+    def _settle(self, max_repeats: int = 1000) -> None:
+        """run_ic again until no effector moves from one to the next (JSBSim's actuators take a
+        frame of lag and rate limit at each run_ic)."""
+        before = self.read().state.effectors_rad
+        for _ in range(max_repeats):
+            self.fdm.run_ic()
+            now = self.read().state.effectors_rad
+            if now == before:
+                return
+            before = now
+        raise ICMismatchError(f"the actuators did not settle on their commands in {max_repeats} run_ic")
 
     @property
     def throttle(self) -> float:
@@ -320,6 +344,23 @@ class JSBSimAdapter:
         """The commands the channels and the throttle hold now (after a trim: the trim's)."""
         return EffectorCommands(tuple(map(_get_double, self._command_nodes[:len(self._zero_commands)])),
                                 self.throttle)
+
+    def shift_atmosphere(self, temperature_bias_k: float, sea_level_pressure_pa: float) -> None:
+        """From the next start on, JSBSim's standard atmosphere with its temperature raised by
+        ``temperature_bias_k`` at every altitude and its sea-level pressure ``sea_level_pressure_pa``
+        (hydrostatic above), so that a flight can meet a recorded air temperature and density."""
+        self._properties[TEMPERATURE_BIAS_PROP] = temperature_bias_k / RANKINE_K
+        self._properties[SL_PRESSURE_PROP] = sea_level_pressure_pa / PSF_PA
+
+    def air(self) -> tuple[float, float]:
+        """(temperature K, static pressure Pa) of the atmosphere at the aircraft."""
+        t_r, p_psf = (self.fdm[p] for p in _AIR_PROPS)
+        return t_r * RANKINE_K, p_psf * PSF_PA
+
+    def write_throttles(self, throttles: tuple[float, ...]) -> None:
+        """Each engine's throttle command (0..1, 1 = maximum afterburner), in engine order."""
+        for node, value in zip(self._command_nodes[len(self._zero_commands):], throttles, strict=True):
+            _set_double(node, value)
 
     # --- stepping ---------------------------------------------------------------------------
 

@@ -1,0 +1,234 @@
+"""A flight record replayed through the JSBSim model, and the constant surface offsets that match it.
+
+The replay starts from the record's first state (airspeed, alpha, beta, body rates, Euler angles,
+altitude) and drives, at every JSBSim step, the recorded stabilator, aileron, rudder and
+thrust-vectoring commands (interpolated linearly) and each engine's recorded thrust; the
+atmosphere is shifted so that the record's Mach and dynamic pressure hold at the start (a
+temperature bias and a sea-level pressure), and the aircraft is flown at the record's weight, CG
+and inertia when the record has them (a copy of the aircraft, ``aircraft.swap.mass_override_root``).
+
+**Offsets.** What the model cannot know (its trim differs from the aircraft's: flaps that the
+record schedules and the model has not, table errors, a CG that moves the pitching moment) shows
+as a constant error in each moment; constant offsets added to the recorded stabilator, aileron
+and rudder absorb it. They are fitted by output error: the replay's response minus the record's,
+over the span, each channel divided by the RMS of its own residual (the maximum-likelihood
+weighting of output-error estimation, re-estimated once from the fitted residuals: Klein &
+Morelli, *Aircraft System Identification*, 2006, ch. 6), minimised with scipy's ``least_squares``;
+the standard errors are the Cramér-Rao bounds from its Jacobian, (JᵀJ)⁻¹. They are lower bounds:
+the residuals are coloured, not white.
+"""
+
+from __future__ import annotations
+
+import os
+import tempfile
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+from scipy.optimize import least_squares
+
+import aircraft
+from aircraft import DEFAULT_AIRCRAFT
+from aircraft.effectors import effector_table_path, read_effectors
+from aircraft.model import load_airframe
+from aircraft.swap import aero_override_root, mass_override_root
+from aircraft.units import DEG_PER_RAD, FT_M, PSF_PA, RAD_PER_DEG
+from controllers.types import EffectorCommands
+from harness import kinematics as kin
+from harness.adapter import InitialCondition, JSBSimAdapter
+from harness.flightrecord import CHANNELS, FlightRecord
+
+RATE_HZ = 120.0
+LIMIT_SET = "aircraft"                 # the real aircraft's surface limits (the record flew them)
+STANDARD_SL_PRESSURE_PA = 101325.0
+# The record's input columns -> the command channels they drive, with the sign that turns the
+# record's convention into the model's (found by replaying both ways: the records' aileron, yaw
+# vector and roll vector are the model's opposite; tests/test_replay.py)
+RECORD_INPUTS = {"stab_deg": (("stab_left", 1.0), ("stab_right", 1.0)), "aileron_deg": (("aileron", -1.0),),
+                 "rudder_deg": (("rudder", 1.0),), "tv_pitch_deg": (("tv_pitch", 1.0),),
+                 "tv_yaw_deg": (("tv_yaw", -1.0),), "tv_roll_deg": (("tv_roll", -1.0),)}
+OFFSETS = ("stab_deg", "aileron_deg", "rudder_deg")    # the fitted offsets, added to these record columns
+OFFSET_BOUND_DEG = 15.0       # an offset larger than this is no trim offset: the fit stops there
+# Each engine's spool lag (Systems/propulsion.xml) set to 2 / dt: the lag then passes the mean of its
+# last two inputs, so the recorded thrust (already the engine's output) is not lagged again.
+SPOOL_LAGS = ("propulsion/spool-lag-dry-rps", "propulsion/spool-lag-ab-rps")
+# The state read from the model, per channel: (FlightState field, factor to the record's unit)
+_STATE = {"alpha_deg": ("alpha_rad", DEG_PER_RAD), "beta_deg": ("beta_rad", DEG_PER_RAD),
+          "p_dps": ("p_rps", DEG_PER_RAD), "q_dps": ("q_rps", DEG_PER_RAD), "r_dps": ("r_rps", DEG_PER_RAD),
+          "vt_fps": ("v_mps", 1.0 / FT_M), "phi_deg": ("phi_rad", DEG_PER_RAD),
+          "theta_deg": ("theta_rad", DEG_PER_RAD)}
+_FIELDS = tuple(_STATE[c][0] for c in CHANNELS)
+_FACTORS = np.array([_STATE[c][1] for c in CHANNELS])
+
+
+@dataclass(frozen=True)
+class Atmosphere:
+    """The atmosphere flown: JSBSim's standard one shifted (temperature bias K, sea-level pressure Pa),
+    and what it gives at the start against the standard one."""
+
+    temperature_bias_k: float
+    sea_level_pressure_pa: float
+    temperature_k: float
+    pressure_pa: float
+    standard_temperature_k: float
+    standard_pressure_pa: float
+
+
+@dataclass(frozen=True)
+class Fit:
+    """Fitted offsets (deg, in ``OFFSETS`` order), their standard errors, and the weights (the RMS
+    of each channel's residual, in ``CHANNELS`` order) they were fitted with."""
+
+    offsets_deg: np.ndarray
+    std_errors_deg: np.ndarray
+    weights: np.ndarray
+    evaluations: int
+
+
+class Replay:
+    """The record's first ``span_s`` seconds, flown by the model under ``root`` (a JSBSim root)."""
+
+    def __init__(self, record: FlightRecord, span_s: float, root: str | os.PathLike,
+                 name: str = DEFAULT_AIRCRAFT, rate_hz: float = RATE_HZ):
+        t = record.time_s
+        keep = t <= span_s + 1e-9
+        self.record, self.span_s, self.rate_hz = record, span_s, rate_hz
+        self.time_s = t[keep]
+        self.observed = np.column_stack([record.data[c][keep] for c in CHANNELS])
+        table = read_effectors(effector_table_path(aircraft.aircraft_dir(name, root)))
+        self.adapter = JSBSimAdapter(root, name, rate_hz, table, LIMIT_SET,
+                                     properties={p: 2.0 * rate_hz for p in SPOOL_LAGS})
+        engine = load_airframe(root, name).engine
+        self._dry_fraction = engine.milthrust_lbf / engine.maxthrust_lbf
+        steps = int(round(self.time_s[-1] * rate_hz))
+        self._step_t = np.arange(steps + 1) / rate_hz          # JSBSim's times; a step's commands at its start
+        index = {c.name: i for i, c in enumerate(table.channels)}
+        self._channels = np.zeros((len(self._step_t), len(table.channels)))
+        self._offset_map = np.zeros((len(OFFSETS), len(table.channels)))
+        for column, targets in RECORD_INPUTS.items():
+            values = np.interp(self._step_t, t, record.data[column]) * RAD_PER_DEG
+            for channel, sign in targets:
+                self._channels[:, index[channel]] += sign * values
+                if column in OFFSETS:
+                    self._offset_map[OFFSETS.index(column), index[channel]] = sign * RAD_PER_DEG
+        self._thrust_lbf = np.column_stack([np.interp(self._step_t, t, record.data[c])
+                                            for c in ("thrust_left_lbf", "thrust_right_lbf")])
+        self.atmosphere = self._match_atmosphere()
+        self._max_thrust_lbf = self._max_thrust_at_start()
+
+    # --- the start ----------------------------------------------------------------------------
+
+    def _initial(self, throttle: float) -> InitialCondition:
+        """The record's first state (as recorded: its noise included), at ``throttle``."""
+        r = self.record
+        x = {c: r.first(c) for c in CHANNELS}
+        v_mps, h_m = x["vt_fps"] * FT_M, r.first("alt_ft") * FT_M
+        alpha, beta = x["alpha_deg"] * RAD_PER_DEG, x["beta_deg"] * RAD_PER_DEG
+        mu, gamma, chi = kin.wind_angles(x["phi_deg"] * RAD_PER_DEG, x["theta_deg"] * RAD_PER_DEG,
+                                         r.first("psi_deg") * RAD_PER_DEG, alpha, beta)
+        return InitialCondition(v_mps, h_m, alpha, beta, mu, gamma, chi, x["p_dps"] * RAD_PER_DEG,
+                                x["q_dps"] * RAD_PER_DEG, x["r_dps"] * RAD_PER_DEG, throttle)
+
+    def _match_atmosphere(self) -> Atmosphere:
+        """Shift the atmosphere until the start's Mach and dynamic pressure are the record's: the
+        temperature sets the speed of sound (v / Mach), the pressure then the density (2 qbar / v^2).
+        The temperature bias is exact at once; the pressure, whose profile the bias changes, in two."""
+        mach, qbar_pa = self.record.first("mach"), self.record.first("qbar_psf") * PSF_PA
+        bias_k, sl_pa = 0.0, STANDARD_SL_PRESSURE_PA
+        standard = None
+        for _ in range(3):
+            self.adapter.shift_atmosphere(bias_k, sl_pa)
+            self.adapter.set_initial(self._initial(0.5))
+            state = self.adapter.read().state
+            temperature_k, pressure_pa = self.adapter.air()
+            standard = standard or (temperature_k, pressure_pa)
+            wanted_t = temperature_k * (state.mach / mach) ** 2       # a ~ sqrt(T), at the same airspeed
+            wanted_p = pressure_pa * (qbar_pa / state.qbar_pa) * (wanted_t / temperature_k)   # rho ~ p / T
+            bias_k += wanted_t - temperature_k
+            sl_pa *= wanted_p / pressure_pa
+        self.adapter.shift_atmosphere(bias_k, sl_pa)
+        self.adapter.set_initial(self._initial(0.5))
+        temperature_k, pressure_pa = self.adapter.air()
+        return Atmosphere(bias_k, sl_pa, temperature_k, pressure_pa, *standard)
+
+    def _max_thrust_at_start(self) -> float:
+        """One engine's maximum-afterburner thrust (lbf) in the matched atmosphere at the start."""
+        self.adapter.set_initial(self._initial(1.0))
+        return self.adapter.read().thrust_lbf / self.adapter.n_engines
+
+    def _throttle(self, thrust_lbf: np.ndarray) -> np.ndarray:
+        """The throttle (0..1) whose steady thrust is ``thrust_lbf``: JSBSim's turbine law, dry thrust
+        military * (2 throttle)^2 up to 0.5, then linear in the afterburner to maximum at 1."""
+        x = np.clip(thrust_lbf / self._max_thrust_lbf, 0.0, 1.0)
+        dry = self._dry_fraction
+        return np.where(x <= dry, 0.5 * np.sqrt(x / dry), 0.5 + 0.5 * (x - dry) / (1.0 - dry))
+
+    # --- flying -------------------------------------------------------------------------------
+
+    def fly(self, offsets_deg: np.ndarray | None = None) -> np.ndarray:
+        """The model's response (samples x ``CHANNELS``, the record's units) at the record's times,
+        with ``offsets_deg`` (``OFFSETS`` order; none: zero) added to the recorded surfaces."""
+        offset = np.zeros(len(OFFSETS)) if offsets_deg is None else np.asarray(offsets_deg, float)
+        channels = self._channels + offset @ self._offset_map
+        throttles = self._throttle(self._thrust_lbf)
+        adapter = self.adapter
+        adapter.set_initial(self._initial(float(throttles[0, 0])), tuple(channels[0]))
+        out = np.empty((len(self._step_t), len(CHANNELS)))
+        for k in range(len(self._step_t)):
+            state = adapter.read().state
+            out[k] = [getattr(state, field) for field in _FIELDS]
+            if k + 1 < len(self._step_t):
+                adapter.write(EffectorCommands(tuple(channels[k]), 0.0))
+                adapter.write_throttles(tuple(throttles[k]))
+                adapter.step()
+        out *= _FACTORS
+        return np.column_stack([np.interp(self.time_s, self._step_t, out[:, j]) for j in range(len(CHANNELS))])
+
+    def residuals(self, offsets_deg: np.ndarray | None = None) -> np.ndarray:
+        return self.fly(offsets_deg) - self.observed
+
+    def fit(self) -> Fit:
+        """Offsets by output error (module docstring): weights from the unoffset replay's residuals,
+        fitted, the weights re-estimated from the fit's residuals, fitted again from there."""
+        x = np.zeros(len(OFFSETS))
+        weights = _rms(self.residuals(x))
+        evaluations = 0
+        for _ in range(2):
+            w = weights
+
+            def scaled(offsets, w=w):
+                return (self.residuals(offsets) / w).ravel()
+
+            result = least_squares(scaled, x, bounds=(-OFFSET_BOUND_DEG, OFFSET_BOUND_DEG), diff_step=1e-3,
+                                   x_scale=1.0, xtol=1e-6, ftol=1e-8)
+            x, evaluations = result.x, evaluations + result.nfev * (len(x) + 1)
+            weights = _rms(self.residuals(x))
+        jac = (least_squares(lambda o: (self.residuals(o) / weights).ravel(), x, max_nfev=1,
+                             diff_step=1e-3).jac)
+        cov = np.linalg.inv(jac.T @ jac)
+        return Fit(x, np.sqrt(np.diag(cov)), weights, evaluations)
+
+
+def _rms(residuals: np.ndarray) -> np.ndarray:
+    return np.sqrt(np.mean(residuals ** 2, axis=0))
+
+
+def replay_root(record: FlightRecord, workdir: str | os.PathLike, aero_file: str | os.PathLike | None = None,
+                root: str | os.PathLike | None = None) -> Path:
+    """The JSBSim root a record is replayed on: the shipped aircraft, or a copy under ``workdir``
+    with ``aero_file`` and the record's mass properties (when it has them)."""
+    jsb_root = aircraft.jsbsim_root(root)
+    if aero_file is not None:
+        jsb_root = aero_override_root(aero_file, workdir, root=jsb_root)
+    mass = record.mass()
+    if mass is not None:
+        jsb_root = mass_override_root(mass, workdir, root=jsb_root)
+    return jsb_root
+
+
+def replay_record(record: FlightRecord, span_s: float, aero_file=None) -> tuple[Replay, Fit]:
+    with tempfile.TemporaryDirectory(prefix="harv-replay-") as work:
+        replay = Replay(record, span_s, replay_root(record, work, aero_file))
+        return replay, replay.fit()
+
