@@ -18,7 +18,7 @@ from aircraft.errors import InputError
 from aircraft.interrupts import INTERRUPTED, sigint_held
 
 SUBCOMMAND_MODULES = ("aircraft.cli", "harness.commands", "trajectory.cli", "harness.compare", "harness.herbst",
-                      "harness.acmi")
+                      "harness.acmi", "harness.replay_report")
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -21,7 +21,6 @@ the residuals are coloured, not white.
 from __future__ import annotations
 
 import os
-import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -115,7 +114,7 @@ class Replay:
         self._thrust_lbf = np.column_stack([np.interp(self._step_t, t, record.data[c])
                                             for c in ("thrust_left_lbf", "thrust_right_lbf")])
         self.atmosphere = self._match_atmosphere()
-        self._max_thrust_lbf = self._max_thrust_at_start()
+        self.max_thrust_lbf = self._max_thrust_at_start()
 
     # --- the start ----------------------------------------------------------------------------
 
@@ -160,7 +159,7 @@ class Replay:
     def _throttle(self, thrust_lbf: np.ndarray) -> np.ndarray:
         """The throttle (0..1) whose steady thrust is ``thrust_lbf``: JSBSim's turbine law, dry thrust
         military * (2 throttle)^2 up to 0.5, then linear in the afterburner to maximum at 1."""
-        x = np.clip(thrust_lbf / self._max_thrust_lbf, 0.0, 1.0)
+        x = np.clip(thrust_lbf / self.max_thrust_lbf, 0.0, 1.0)
         dry = self._dry_fraction
         return np.where(x <= dry, 0.5 * np.sqrt(x / dry), 0.5 + 0.5 * (x - dry) / (1.0 - dry))
 
@@ -225,10 +224,4 @@ def replay_root(record: FlightRecord, workdir: str | os.PathLike, aero_file: str
     if mass is not None:
         jsb_root = mass_override_root(mass, workdir, root=jsb_root)
     return jsb_root
-
-
-def replay_record(record: FlightRecord, span_s: float, aero_file=None) -> tuple[Replay, Fit]:
-    with tempfile.TemporaryDirectory(prefix="harv-replay-") as work:
-        replay = Replay(record, span_s, replay_root(record, work, aero_file))
-        return replay, replay.fit()
 
