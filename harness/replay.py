@@ -165,14 +165,21 @@ class Replay:
 
     # --- flying -------------------------------------------------------------------------------
 
-    def fly(self, offsets_deg: np.ndarray | None = None) -> np.ndarray:
-        """The model's response (samples x ``CHANNELS``, the record's units) at the record's times,
-        with ``offsets_deg`` (``OFFSETS`` order; none: zero) added to the recorded surfaces."""
+    def start(self, offsets_deg: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+        """Put the model at the record's first state, its actuators settled on the first recorded
+        commands plus ``offsets_deg`` (``OFFSETS`` order; none: zero); returns the commands of every
+        step (steps x channels, rad) and the throttles (steps x engines)."""
         offset = np.zeros(len(OFFSETS)) if offsets_deg is None else np.asarray(offsets_deg, float)
         channels = self._channels + offset @ self._offset_map
         throttles = self._throttle(self._thrust_lbf)
+        self.adapter.set_initial(self._initial(float(throttles[0, 0])), tuple(channels[0]))
+        return channels, throttles
+
+    def fly(self, offsets_deg: np.ndarray | None = None) -> np.ndarray:
+        """The model's response (samples x ``CHANNELS``, the record's units) at the record's times,
+        with ``offsets_deg`` added to the recorded surfaces (``start``)."""
+        channels, throttles = self.start(offsets_deg)
         adapter = self.adapter
-        adapter.set_initial(self._initial(float(throttles[0, 0])), tuple(channels[0]))
         out = np.empty((len(self._step_t), len(CHANNELS)))
         for k in range(len(self._step_t)):
             state = adapter.read().state

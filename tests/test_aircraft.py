@@ -1,5 +1,5 @@
 """The f18harv JSBSim model against its data: loading, mass, aerodynamics, vectoring, actuators,
-trim and recorded flights. Everything flies plain JSBSim (no harness)."""
+trim. Everything flies plain JSBSim (no harness); the flight records are replayed in test_replay.py."""
 
 from __future__ import annotations
 
@@ -21,8 +21,6 @@ from aircraft import aerobuild, jsbsim_root
 from aircraft.errors import InputError
 from aircraft.model import load_airframe, normalised_vector_to_angles
 from aircraft.swap import aero_override_root
-
-from flightdata import CHANNELS, replay
 
 DATA = Path(__file__).parent / "data"
 AERO_DIR = jsbsim_root() / "aircraft" / "f18harv" / "aero"
@@ -397,42 +395,6 @@ def test_high_alpha_trim_with_thrust_vectoring():
     assert report["tv_pitch_deg"] > 1.0  # the nozzles share the nose-up moment
     assert report["throttle"] > 0.5  # afterburner
     assert abs(fdm["accelerations/qdot-rad_sec2"]) < 1e-3
-
-
-# --- recorded flights -----------------------------------------------------------------------
-
-# Input signs of the records relative to the model, found by replaying both ways (see the README
-# of tests/data/flight): the records' aileron and yaw-vector signs are the model's opposite.
-RECORD_SIGNS = {"aileron_deg": -1.0, "tv_yaw_deg": -1.0, "tv_roll_deg": -1.0}
-
-# Bounds on the 3-s replay error (RMS, max). The model has no flap schedule, a CG 3.3 in forward
-# of the records', static weights and inertias, and linear-in-beta lateral tables, so errors of a
-# degree in alpha and beta and of a few deg/s in the rates are expected; the bounds sit about 30 %
-# above what this model gives and far below the error of the untrimmed model (alpha off by 16 deg).
-BOUNDS = {
-    "harv_flight250_longitudinal_alpha20.csv": {"alpha_deg": (0.6, 1.6), "q_dps": (1.0, 2.6),
-                                                "theta_deg": (1.2, 1.9), "vt_fps": (2.5, 4.5)},
-    "harv_flight342_lateral_alpha40.csv": {"alpha_deg": (2.1, 4.0), "beta_deg": (2.5, 4.2), "p_dps": (2.3, 5.4),
-                                           "r_dps": (0.9, 1.6), "phi_deg": (0.9, 1.4)},
-}
-
-
-@pytest.mark.parametrize("record", sorted(BOUNDS))
-def test_recorded_flight_is_matched_over_three_seconds(record):
-    result = replay(record, 3.0, RECORD_SIGNS)
-    print(f"{record}: stab offset {result.stab_offset_deg:.2f} deg; " +
-          ", ".join(f"{c} rms {result.rms_error(c):.2f} max {result.max_error(c):.2f}" for c in CHANNELS))
-    for channel, (rms, peak) in BOUNDS[record].items():
-        assert result.rms_error(channel) < rms, channel
-        assert result.max_error(channel) < peak, channel
-
-
-def test_lateral_record_signs_fit_better_than_the_opposite():
-    record = "harv_flight342_lateral_alpha40.csv"
-    chosen = replay(record, 3.0, RECORD_SIGNS)
-    opposite = replay(record, 3.0, {k: -v for k, v in RECORD_SIGNS.items()})
-    assert chosen.rms_error("phi_deg") < opposite.rms_error("phi_deg")
-    assert chosen.rms_error("r_dps") < opposite.rms_error("r_dps")
 
 
 # --- finding the aircraft ---------------------------------------------------------------------

@@ -1,0 +1,199 @@
+"""``harv replay``: the HARV flight records replayed through the model with fitted trim offsets
+(tests/data/flight/, copies of shared/data/flight/), the estimator on a record of known offsets,
+the matched start (atmosphere, mass, actuators), and the command's files and bad input."""
+
+from __future__ import annotations
+
+import math
+import tempfile
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+
+import harness.replay
+from aircraft.units import PSF_PA
+from harness.cli import main
+from harness.flightrecord import CHANNELS, read_record
+from harness.replay import OFFSETS, Replay, replay_root
+from harness.replay_report import KINDS, replay
+
+FLIGHT = Path(__file__).parent / "data" / "flight"
+F250 = FLIGHT / "harv_flight250_longitudinal_alpha20.csv"
+F342 = FLIGHT / "harv_flight342_lateral_alpha40.csv"
+SPAN_S = 3.0
+
+# RMS bounds over 3 s (record units). Where the issue's goal is met (alpha, beta <= 0.5 deg,
+# p <= 1.5 deg/s, q <= 1 deg/s, phi, theta <= 0.5 deg) the goal is the bound; where it is not, the
+# bound is about 15 % above what the model gives now, so that a change that makes it worse fails,
+# and the comment says why the goal is missed. The record's own noise (sample-to-sample scatter:
+# alpha 0.17 / 0.34 deg, beta 0.10 / 0.21 deg, p 0.46 / 0.83 deg/s in flights 250 / 342) is part of
+# every RMS error.
+BOUNDS = {
+    F250: {"alpha_deg": 0.5, "q_dps": 1.0, "phi_deg": 0.5, "theta_deg": 0.5, "r_dps": 0.30, "vt_fps": 2.6,
+           # goal missed: the model's sideslip drifts 0.6 deg from the record's steady +0.3 deg, and
+           # the roll rate misses the record's roll at 2.3-3 s (no differential stabilator recorded)
+           "beta_deg": 0.76, "p_dps": 2.2},
+    F342: {"q_dps": 1.0, "p_dps": 1.5, "phi_deg": 0.5, "theta_deg": 0.5, "alpha_deg": 0.5, "r_dps": 0.71,
+           "vt_fps": 2.2,
+           # goal missed: beta follows the record's trend but lags it by about 0.7 deg from 1 s on
+           "beta_deg": 0.87},
+}
+# channels where the record's first value, held, is closer than the model: the record barely
+# moves there, within the noise, and the model's drift exceeds it (named in the closing note)
+HOLD_BEATS_MODEL = {F250: {"beta_deg"}, F342: {"alpha_deg"}}
+
+
+@pytest.fixture(scope="module")
+def replays():
+    return {path: replay(read_record(path), SPAN_S)[1] for path in BOUNDS}
+
+
+@pytest.mark.parametrize("path", sorted(BOUNDS), ids=lambda p: p.stem)
+def test_a_recorded_flight_is_matched_over_three_seconds_with_offsets(replays, path):
+    result = replays[path]
+    rms = dict(zip(CHANNELS, result.rms("with offsets")))
+    print(path.name, {c: round(v, 3) for c, v in rms.items()}, result.fit.offsets_deg)
+    for channel, bound in BOUNDS[path].items():
+        assert rms[channel] <= bound, (channel, rms[channel])
+
+
+@pytest.mark.parametrize("path", sorted(BOUNDS), ids=lambda p: p.stem)
+def test_the_offsets_beat_the_model_without_them_and_holding_the_first_value(replays, path):
+    result = replays[path]
+    with_, without, held = (dict(zip(CHANNELS, result.rms(k))) for k in KINDS)
+    # the pitch axis is where the model's trim differs most: without the stabilator offset it
+    # diverges by degrees within the span
+    for channel in ("alpha_deg", "q_dps", "theta_deg"):
+        assert with_[channel] < 0.2 * without[channel], channel
+    for channel in set(CHANNELS) - HOLD_BEATS_MODEL[path]:
+        assert with_[channel] < held[channel], channel
+
+
+def test_the_estimator_recovers_the_offsets_of_a_record_the_model_flew(tmp_path):
+    """A record made by the model itself with known offsets (its response written over the recorded
+    one): the fit finds them, to far less than a hundredth of a degree (only JSBSim's output
+    rounding to 9 digits and the solver's tolerance stand between)."""
+    record = read_record(F250)
+    known = np.array([1.5, -0.8, 0.6])
+    with tempfile.TemporaryDirectory() as work:
+        flown = Replay(record, 2.0, replay_root(record, work)).fly(known)
+    frame = pd.read_csv(F250)
+    frame = frame[frame.time_s <= 2.0 + 1e-9].copy()
+    for j, channel in enumerate(CHANNELS):
+        frame[channel] = flown[:, j]
+    path = tmp_path / "synthetic.csv"
+    frame.to_csv(path, index=False, float_format="%.9g")
+    synthetic = read_record(path)
+    with tempfile.TemporaryDirectory() as work:
+        fit = Replay(synthetic, 2.0, replay_root(synthetic, work)).fit()
+    assert np.allclose(fit.offsets_deg, known, atol=0.005), fit.offsets_deg
+
+
+def test_the_replay_starts_at_the_records_air_data_mass_and_surfaces():
+    record = read_record(F342)
+    with tempfile.TemporaryDirectory() as work:
+        flight = Replay(record, 1.0, replay_root(record, work))
+    flight.start(np.array([-3.0, 1.0, 2.0]))
+    adapter = flight.adapter
+    state = adapter.read().state
+    assert state.mach == pytest.approx(record.first("mach"), rel=1e-6)
+    assert state.qbar_pa / PSF_PA == pytest.approx(record.first("qbar_psf"), rel=1e-6)
+    mass = record.mass()
+    fdm = adapter.fdm
+    assert fdm["inertia/weight-lbs"] == pytest.approx(mass.weight_lbf, rel=1e-9)
+    assert [fdm[f"inertia/cg-{a}-in"] for a in "xyz"] == pytest.approx(list(mass.cg_in), rel=1e-9)
+    assert fdm["inertia/iyy-slugs_ft2"] == pytest.approx(mass.iyy, rel=1e-9)
+    # the surfaces start where the record (plus the offsets) puts them, not at zero
+    stab = math.radians(record.first("stab_deg") - 3.0)
+    assert state.effectors_rad[0] == pytest.approx(stab, abs=1e-12)
+
+
+def test_the_lateral_record_signs_fit_better_than_the_opposite(monkeypatch):
+    record = read_record(F342)
+
+    def fitted_rms():
+        with tempfile.TemporaryDirectory() as work:
+            flight = Replay(record, SPAN_S, replay_root(record, work))
+        fit = flight.fit()
+        return dict(zip(CHANNELS, np.sqrt(np.mean(flight.residuals(fit.offsets_deg) ** 2, axis=0))))
+
+    chosen = fitted_rms()
+    flipped = {k: tuple((ch, -s if k in ("aileron_deg", "tv_yaw_deg", "tv_roll_deg") else s) for ch, s in v)
+               for k, v in harness.replay.RECORD_INPUTS.items()}
+    monkeypatch.setattr(harness.replay, "RECORD_INPUTS", flipped)
+    opposite = fitted_rms()
+    assert chosen["phi_deg"] < opposite["phi_deg"]
+    assert chosen["p_dps"] < opposite["p_dps"]
+
+
+# --- the command -----------------------------------------------------------------------------------
+
+def test_harv_replay_writes_the_report_samples_and_figures_and_keeps_the_out_rule(tmp_path, capsys):
+    out = tmp_path / "r250"
+    assert main(["replay", str(F250), "--out", str(out), "--span-s", "1.5"]) == 0
+    names = {p.name for p in out.iterdir()}
+    assert {"report.md", "replay.csv", "meta.json", *(f"{c}.png" for c in CHANNELS)} == names
+    samples = pd.read_csv(out / "replay.csv")
+    assert list(samples.columns) == ["time_s"] + [f"{c}_{e}" for c in CHANNELS for e in ("record", "model")]
+    assert samples.time_s.iloc[-1] == pytest.approx(1.5)
+    report = (out / "report.md").read_text()
+    for channel in CHANNELS:        # the report's RMS with offsets is the CSV's, recomputed
+        rms = np.sqrt(np.mean((samples[f"{channel}_model"] - samples[f"{channel}_record"]) ** 2))
+        row = next(line for line in report.splitlines() if line.startswith(f"| {channel} |"))
+        assert float(row.split("|")[2]) == pytest.approx(rms, abs=6e-4), channel
+    for name in OFFSETS:
+        assert f"| {name} |" in report
+    capsys.readouterr()
+    before = (out / "replay.csv").read_bytes()
+    assert main(["replay", str(F250), "--out", str(out), "--span-s", "1.0"]) == 2
+    assert "already holds files" in capsys.readouterr().err
+    assert (out / "replay.csv").read_bytes() == before
+    assert main(["replay", str(F250), "--out", str(out), "--span-s", "1.0", "--force"]) == 0
+    assert pd.read_csv(out / "replay.csv").time_s.iloc[-1] == pytest.approx(1.0)
+
+
+def _broken(tmp_path: Path, how: str) -> Path:
+    lines = F250.read_text().splitlines(keepends=True)[:60]
+    path = tmp_path / "broken.csv"
+    if how == "binary":
+        path.write_bytes(bytes(range(256)) * 8)
+        return path
+    if how == "missing":
+        frame = pd.read_csv(F250).drop(columns=["qbar_psf"])
+        frame.to_csv(path, index=False)
+        return path
+    row = lines[10].split(",")
+    if how == "nan":
+        row[3] = "nan"                  # alpha_deg
+    elif how == "text":
+        row[13] = "x"                   # stab_deg
+    elif how == "time":
+        row[0] = "0.01"                 # before the row above it (0.16 s)
+    lines[10] = ",".join(row)
+    path.write_text("".join(lines))
+    return path
+
+
+@pytest.mark.parametrize("how, needle", [
+    ("binary", "broken.csv: a binary file"),
+    ("missing", "broken.csv: missing columns qbar_psf"),
+    ("nan", "broken.csv: line 11, column alpha_deg: not a finite number"),
+    ("text", "broken.csv: line 11, column stab_deg: not a finite number"),
+    ("time", "broken.csv: line 11, column time_s: time must increase"),
+])
+def test_a_malformed_record_is_one_line_naming_it_and_nothing_is_written(tmp_path, capsys, how, needle):
+    path = _broken(tmp_path, how)
+    assert main(["replay", str(path), "--out", str(tmp_path / "out")]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and needle in err, err
+    assert not (tmp_path / "out").exists()
+    assert [p.name for p in tmp_path.iterdir()] == ["broken.csv"]
+
+
+def test_a_span_outside_the_record_is_one_line_and_nothing_is_written(tmp_path, capsys):
+    assert main(["replay", str(F250), "--out", str(tmp_path / "out"), "--span-s", "20"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "--span-s" in err, err
+    assert not (tmp_path / "out").exists()
