@@ -49,6 +49,8 @@ RECORD_INPUTS = {"stab_deg": (("stab_left", 1.0), ("stab_right", 1.0)), "aileron
                  "tv_yaw_deg": (("tv_yaw", -1.0),), "tv_roll_deg": (("tv_roll", -1.0),)}
 OFFSETS = ("stab_deg", "aileron_deg", "rudder_deg")    # the fitted offsets, added to these record columns
 OFFSET_BOUND_DEG = 15.0       # an offset larger than this is no trim offset: the fit stops there
+FIRST_STAGE_S = 3.0           # the fit's first stage (``Replay.fit``)
+DIFF_STEP_DEG = 1e-3          # finite-difference step of the Jacobian (relative to max(1, |offset|) in the fit)
 # Each engine's spool lag (Systems/propulsion.xml) set to 2 / dt: the lag then passes the mean of its
 # last two inputs, so the recorded thrust (already the engine's output) is not lagged again.
 SPOOL_LAGS = ("propulsion/spool-lag-dry-rps", "propulsion/spool-lag-ab-rps")
@@ -175,43 +177,52 @@ class Replay:
         self.adapter.set_initial(self._initial(float(throttles[0, 0])), tuple(channels[0]))
         return channels, throttles
 
-    def fly(self, offsets_deg: np.ndarray | None = None) -> np.ndarray:
-        """The model's response (samples x ``CHANNELS``, the record's units) at the record's times,
-        with ``offsets_deg`` added to the recorded surfaces (``start``)."""
+    def fly(self, offsets_deg: np.ndarray | None = None, samples: int | None = None) -> np.ndarray:
+        """The model's response (samples x ``CHANNELS``, the record's units) at the record's times
+        (the first ``samples`` of them; none: all), with ``offsets_deg`` added to the recorded
+        surfaces (``start``)."""
+        samples = len(self.time_s) if samples is None else samples
+        steps = int(np.searchsorted(self._step_t, self.time_s[samples - 1] - 1e-9)) + 1
         channels, throttles = self.start(offsets_deg)
         adapter = self.adapter
-        out = np.empty((len(self._step_t), len(CHANNELS)))
-        for k in range(len(self._step_t)):
+        out = np.empty((steps, len(CHANNELS)))
+        for k in range(steps):
             state = adapter.read().state
             out[k] = [getattr(state, field) for field in _FIELDS]
-            if k + 1 < len(self._step_t):
+            if k + 1 < steps:
                 adapter.write(EffectorCommands(tuple(channels[k]), 0.0))
                 adapter.write_throttles(tuple(throttles[k]))
                 adapter.step()
         out *= _FACTORS
-        return np.column_stack([np.interp(self.time_s, self._step_t, out[:, j]) for j in range(len(CHANNELS))])
+        t = self.time_s[:samples]
+        return np.column_stack([np.interp(t, self._step_t[:steps], out[:, j]) for j in range(len(CHANNELS))])
 
-    def residuals(self, offsets_deg: np.ndarray | None = None) -> np.ndarray:
-        return self.fly(offsets_deg) - self.observed
+    def residuals(self, offsets_deg: np.ndarray | None = None, samples: int | None = None) -> np.ndarray:
+        """Model minus record (samples x ``CHANNELS``) over the first ``samples`` (none: all)."""
+        return self.fly(offsets_deg, samples) - self.observed[:samples]
 
     def fit(self) -> Fit:
-        """Offsets by output error (module docstring): weights from the unoffset replay's residuals,
-        fitted, the weights re-estimated from the fit's residuals, fitted again from there."""
+        """Offsets by output error (module docstring). The span is fitted in stages, each twice as long
+        as the one before and started from its offsets, the first no longer than
+        ``FIRST_STAGE_S`` (a model that diverges over a long span has minima that a start from zero
+        falls into; Klein & Morelli's advice for output error on long records); each stage takes its
+        weights from the residuals it starts from, fits, re-estimates them and fits again."""
         x = np.zeros(len(OFFSETS))
-        weights = _rms(self.residuals(x))
+        stages = [self.time_s[-1]]
+        while stages[0] > FIRST_STAGE_S:
+            stages.insert(0, stages[0] / 2.0)
         evaluations = 0
-        for _ in range(2):
-            w = weights
-
-            def scaled(offsets, w=w):
-                return (self.residuals(offsets) / w).ravel()
-
-            result = least_squares(scaled, x, bounds=(-OFFSET_BOUND_DEG, OFFSET_BOUND_DEG), diff_step=1e-3,
-                                   x_scale=1.0, xtol=1e-6, ftol=1e-8)
-            x, evaluations = result.x, evaluations + result.nfev * (len(x) + 1)
-            weights = _rms(self.residuals(x))
-        jac = (least_squares(lambda o: (self.residuals(o) / weights).ravel(), x, max_nfev=1,
-                             diff_step=1e-3).jac)
+        for stage_s in stages:
+            n = int(np.searchsorted(self.time_s, stage_s + 1e-9))
+            weights = _rms(self.residuals(x, n))
+            for _ in range(2):
+                result = least_squares(lambda o, n=n, w=weights: (self.residuals(o, n) / w).ravel(), x,
+                                       bounds=(-OFFSET_BOUND_DEG, OFFSET_BOUND_DEG), diff_step=DIFF_STEP_DEG,
+                                       xtol=1e-6, ftol=1e-8)
+                x, evaluations = result.x, evaluations + result.nfev + result.njev * len(x)
+                weights = _rms(self.residuals(x, n))
+        jac = np.column_stack([(self.residuals(x + h) - self.residuals(x - h)).ravel() / (2 * DIFF_STEP_DEG)
+                               for h in np.eye(len(x)) * DIFF_STEP_DEG]) / np.tile(weights, len(self.time_s))[:, None]
         cov = np.linalg.inv(jac.T @ jac)
         return Fit(x, np.sqrt(np.diag(cov)), weights, evaluations)
 
