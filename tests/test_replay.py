@@ -32,12 +32,13 @@ SPAN_S = 3.0
 # every RMS error.
 BOUNDS = {
     F250: {"alpha_deg": 0.5, "q_dps": 1.0, "phi_deg": 0.5, "theta_deg": 0.5, "r_dps": 0.30, "vt_fps": 2.6,
-           # goal missed: the model's sideslip drifts 0.6 deg from the record's steady +0.3 deg, and
-           # the roll rate misses the record's roll at 2.3-3 s (no differential stabilator recorded)
+           # goal missed. beta: the record's own kinematics (beta integrated from its p, r, phi and a_y)
+           # drift 0.3-0.5 deg below its recorded beta within 1-3 s, and so does the model's; p: the
+           # model misses the record's roll at 2.3-3 s (no differential stabilator is recorded)
            "beta_deg": 0.76, "p_dps": 2.2},
     F342: {"q_dps": 1.0, "p_dps": 1.5, "phi_deg": 0.5, "theta_deg": 0.5, "alpha_deg": 0.5, "r_dps": 0.71,
            "vt_fps": 2.2,
-           # goal missed: beta follows the record's trend but lags it by about 0.7 deg from 1 s on
+           # goal missed: beta, as in flight 250 (the kinematic drift is 0.25-0.6 deg here)
            "beta_deg": 0.87},
 }
 # channels where the record's first value, held, is closer than the model: the record barely
@@ -152,6 +153,9 @@ def test_harv_replay_writes_the_report_samples_and_figures_and_keeps_the_out_rul
     assert (out / "replay.csv").read_bytes() == before
     assert main(["replay", str(F250), "--out", str(out), "--span-s", "1.0", "--force"]) == 0
     assert pd.read_csv(out / "replay.csv").time_s.iloc[-1] == pytest.approx(1.0)
+    # the same record and span, the same bytes
+    assert main(["replay", str(F250), "--out", str(tmp_path / "again"), "--span-s", "1.0"]) == 0
+    assert (tmp_path / "again" / "replay.csv").read_bytes() == (out / "replay.csv").read_bytes()
 
 
 def _broken(tmp_path: Path, how: str) -> Path:
