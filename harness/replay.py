@@ -36,7 +36,7 @@ from aircraft.units import DEG_PER_RAD, FT_M, PSF_PA, RAD_PER_DEG
 from controllers.types import EffectorCommands
 from harness import kinematics as kin
 from harness.adapter import InitialCondition, JSBSimAdapter
-from harness.flightrecord import CHANNELS, FlightRecord
+from harness.flightrecord import CHANNELS, THRUST, FlightRecord
 
 RATE_HZ = 120.0
 LIMIT_SET = "aircraft"                 # the real aircraft's surface limits (the record flew them)
@@ -114,7 +114,7 @@ class Replay:
                 if column in OFFSETS:
                     self._offset_map[OFFSETS.index(column), index[channel]] = sign * RAD_PER_DEG
         self._thrust_lbf = np.column_stack([np.interp(self._step_t, t, record.data[c])
-                                            for c in ("thrust_left_lbf", "thrust_right_lbf")])
+                                            for c in THRUST])
         self.atmosphere = self._match_atmosphere()
         self.max_thrust_lbf = self._max_thrust_at_start()
 
@@ -122,19 +122,18 @@ class Replay:
 
     def _initial(self, throttle: float) -> InitialCondition:
         """The record's first state (as recorded: its noise included), at ``throttle``."""
-        r = self.record
-        x = {c: r.first(c) for c in CHANNELS}
-        v_mps, h_m = x["vt_fps"] * FT_M, r.first("alt_ft") * FT_M
-        alpha, beta = x["alpha_deg"] * RAD_PER_DEG, x["beta_deg"] * RAD_PER_DEG
-        mu, gamma, chi = kin.wind_angles(x["phi_deg"] * RAD_PER_DEG, x["theta_deg"] * RAD_PER_DEG,
-                                         r.first("psi_deg") * RAD_PER_DEG, alpha, beta)
-        return InitialCondition(v_mps, h_m, alpha, beta, mu, gamma, chi, x["p_dps"] * RAD_PER_DEG,
-                                x["q_dps"] * RAD_PER_DEG, x["r_dps"] * RAD_PER_DEG, throttle)
+        first = {c: self.record.first(c) * (1.0 if c in ("vt_fps", "alt_ft") else RAD_PER_DEG)
+                 for c in (*CHANNELS, "psi_deg", "alt_ft")}
+        alpha, beta = first["alpha_deg"], first["beta_deg"]
+        mu, gamma, chi = kin.wind_angles(first["phi_deg"], first["theta_deg"], first["psi_deg"], alpha, beta)
+        return InitialCondition(first["vt_fps"] * FT_M, first["alt_ft"] * FT_M, alpha, beta, mu, gamma, chi,
+                                first["p_dps"], first["q_dps"], first["r_dps"], throttle)
 
     def _match_atmosphere(self) -> Atmosphere:
         """Shift the atmosphere until the start's Mach and dynamic pressure are the record's: the
         temperature sets the speed of sound (v / Mach), the pressure then the density (2 qbar / v^2).
-        The temperature bias is exact at once; the pressure, whose profile the bias changes, in two."""
+        The temperature bias is exact at once; the pressure, whose profile the bias changes, at the
+        second pass (three are run)."""
         mach, qbar_pa = self.record.first("mach"), self.record.first("qbar_psf") * PSF_PA
         bias_k, sl_pa = 0.0, STANDARD_SL_PRESSURE_PA
         standard = None
