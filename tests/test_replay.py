@@ -4,6 +4,7 @@ the matched start (atmosphere, mass, actuators), and the command's files and bad
 
 from __future__ import annotations
 
+import json
 import math
 import tempfile
 from pathlib import Path
@@ -201,3 +202,16 @@ def test_a_span_outside_the_record_is_one_line_and_nothing_is_written(tmp_path, 
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "--span-s" in err, err
     assert not (tmp_path / "out").exists()
+
+
+def test_replay_flies_another_aero_file_and_records_its_hash(tmp_path):
+    """The researcher's case: other tables against the same record. The polynomial fit of the tables
+    trims elsewhere, so its stabilator offset differs; meta.json names the file and its SHA-256."""
+    poly = Path(__file__).parents[1] / "aircraft" / "f18harv" / "aero" / "harv_polynomial.xml"
+    runs = {}
+    for name, extra in (("tables", []), ("poly", ["--aero", str(poly)])):
+        assert main(["replay", str(F250), "--out", str(tmp_path / name), "--span-s", "1.0", *extra]) == 0
+        runs[name] = json.loads((tmp_path / name / "meta.json").read_text())
+    assert abs(runs["poly"]["offsets_deg"]["stab_deg"] - runs["tables"]["offsets_deg"]["stab_deg"]) > 0.1
+    assert len(runs["poly"]["input_files_sha256"][str(poly)]) == 64
+    assert runs["tables"]["aero_file"] is None
