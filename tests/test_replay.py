@@ -34,12 +34,12 @@ SPAN_S = 3.0
 BOUNDS = {
     F250: {"alpha_deg": 0.5, "q_dps": 1.0, "phi_deg": 0.5, "theta_deg": 0.5, "r_dps": 0.30, "vt_fps": 2.6,
            # goal missed. beta: the record's own kinematics (beta integrated from its p, r, phi and a_y)
-           # drift 0.3-0.5 deg below its recorded beta within 1-3 s, and so does the model's; p: the
+           # fall 0.3-0.8 deg below its recorded beta over 1-3 s, and so does the model's; p: the
            # model misses the record's roll at 2.3-3 s (no differential stabilator is recorded)
            "beta_deg": 0.76, "p_dps": 2.2},
     F342: {"q_dps": 1.0, "p_dps": 1.5, "phi_deg": 0.5, "theta_deg": 0.5, "alpha_deg": 0.5, "r_dps": 0.71,
            "vt_fps": 2.2,
-           # goal missed: beta, as in flight 250 (the kinematic drift is 0.25-0.6 deg here)
+           # goal missed: beta, as in flight 250 (the kinematic drift is 0.1-0.6 deg here)
            "beta_deg": 0.87},
 }
 # channels where the record's first value, held, is closer than the model: the record barely
@@ -71,6 +71,30 @@ def test_the_offsets_beat_the_model_without_them_and_holding_the_first_value(rep
         assert with_[channel] < 0.2 * without[channel], channel
     for channel in set(CHANNELS) - HOLD_BEATS_MODEL[path]:
         assert with_[channel] < held[channel], channel
+
+
+def _kinematic_beta_deg(record) -> np.ndarray:
+    """beta integrated from the record's own p, r, alpha, theta, phi, V and a_y (deg): the sideslip
+    its rates and lateral acceleration imply, from its first recorded beta (small-beta form)."""
+    d, g = record.data, 32.174
+    alpha, theta, phi = (np.radians(d[c]) for c in ("alpha_deg", "theta_deg", "phi_deg"))
+    ay_g = pd.read_csv(record.path).ay_g.to_numpy()
+    rate = (d["p_dps"] * np.sin(alpha) - d["r_dps"] * np.cos(alpha)
+            + np.degrees(g / d["vt_fps"] * (np.cos(theta) * np.sin(phi) + ay_g)))
+    steps = 0.5 * (rate[1:] + rate[:-1]) * np.diff(record.time_s)
+    return d["beta_deg"][0] + np.concatenate([[0.0], np.cumsum(steps)])
+
+
+@pytest.mark.parametrize("path, least_deg", [(F250, 0.25), (F342, 0.10)], ids=["250", "342"])
+def test_the_records_beta_disagrees_with_its_own_rates(path, least_deg):
+    """Why the beta bounds miss the goal: over 1-3 s the recorded beta stays above the beta the
+    record's own kinematics give, by more than its noise averaged over 0.2 s (0.03-0.07 deg)."""
+    record = read_record(path)
+    kinematic = _kinematic_beta_deg(record)
+    for t in (1.0, 1.5, 2.0, 2.5, 3.0):
+        window = np.abs(record.time_s - t) <= 0.1
+        gap = np.mean(record.data["beta_deg"][window] - kinematic[window])
+        assert gap > least_deg, (t, gap)
 
 
 def test_the_estimator_recovers_the_offsets_of_a_record_the_model_flew(tmp_path):
