@@ -42,10 +42,13 @@ RATE_HZ = 120.0
 LIMIT_SET = "aircraft"                 # the real aircraft's surface limits (the record flew them)
 STANDARD_SL_PRESSURE_PA = 101325.0
 # The record's input columns -> the command channels they drive, with the sign that turns the
-# record's convention into the model's (found by replaying both ways: the records' aileron, yaw
-# vector and roll vector are the model's opposite; tests/test_replay.py)
+# record's convention into the model's, found by replaying both ways (tests/test_replay.py): the
+# records' aileron, yaw vector and roll vector are the model's opposite (the lateral response fits
+# worse the other way), and so is their pitch vector, positive nose down as their stabilator is
+# (the other way, flight 342's stabilator offset moves by 9 deg between segments whose pitch vector
+# differs by 2 deg)
 RECORD_INPUTS = {"stab_deg": (("stab_left", 1.0), ("stab_right", 1.0)), "aileron_deg": (("aileron", -1.0),),
-                 "rudder_deg": (("rudder", 1.0),), "tv_pitch_deg": (("tv_pitch", 1.0),),
+                 "rudder_deg": (("rudder", 1.0),), "tv_pitch_deg": (("tv_pitch", -1.0),),
                  "tv_yaw_deg": (("tv_yaw", -1.0),), "tv_roll_deg": (("tv_roll", -1.0),)}
 OFFSETS = ("stab_deg", "aileron_deg", "rudder_deg")    # the fitted offsets, added to these record columns
 OFFSET_BOUND_DEG = 15.0       # an offset larger than this is no trim offset: the fit stops there

@@ -37,14 +37,14 @@ BOUNDS = {
            # fall 0.3-0.8 deg below its recorded beta over 1-3 s, and so does the model's; p: the
            # model misses the record's roll at 2.3-3 s (no differential stabilator is recorded)
            "beta_deg": 0.76, "p_dps": 2.2},
-    F342: {"q_dps": 1.0, "p_dps": 1.5, "phi_deg": 0.5, "theta_deg": 0.5, "alpha_deg": 0.5, "r_dps": 0.71,
-           "vt_fps": 2.2,
-           # goal missed: beta, as in flight 250 (the kinematic drift is 0.1-0.6 deg here)
-           "beta_deg": 0.87},
+    F342: {"q_dps": 1.0, "p_dps": 1.5, "phi_deg": 0.5, "theta_deg": 0.5, "r_dps": 0.71, "vt_fps": 2.1,
+           # goal missed: beta, as in flight 250 (the kinematic drift is 0.1-0.6 deg here); alpha by
+           # 0.03 deg, the record's alpha noise being 0.34 deg RMS
+           "beta_deg": 0.87, "alpha_deg": 0.62},
 }
 # channels where the record's first value, held, is closer than the model: the record barely
 # moves there, within the noise, and the model's drift exceeds it (named in the closing note)
-HOLD_BEATS_MODEL = {F250: {"beta_deg"}, F342: {"alpha_deg"}}
+HOLD_BEATS_MODEL = {F250: {"beta_deg"}, F342: {"alpha_deg", "q_dps"}}
 
 
 @pytest.fixture(scope="module")
@@ -152,6 +152,38 @@ def test_the_lateral_record_signs_fit_better_than_the_opposite(monkeypatch):
     opposite = fitted_rms()
     assert chosen["phi_deg"] < opposite["phi_deg"]
     assert chosen["p_dps"] < opposite["p_dps"]
+
+
+def _segment(path: Path, start_s: float, folder: Path) -> Path:
+    """The record from ``start_s`` on, its time counted from there: another record of the format."""
+    frame = pd.read_csv(path)
+    frame = frame[frame.time_s >= start_s - 1e-9].copy()
+    frame["time_s"] -= frame.time_s.iloc[0]
+    out = folder / f"{path.stem}_from_{start_s:g}s.csv"
+    frame.to_csv(out, index=False, float_format="%.9g")
+    return out
+
+
+def test_the_pitch_vector_sign_keeps_the_stabilator_offset_constant_through_a_flight(tmp_path, monkeypatch):
+    """A trim offset of the model does not depend on how the nozzles are pitched. Over flight 342
+    the recorded pitch vector moves from about -1 deg (0-3 s) to +1 deg (18-21 s); with the records'
+    sign taken as the model's opposite, the stabilator offsets fitted on 3-s segments there stay
+    within 4 deg of each other, the other way they spread over 9 deg."""
+    segments = [read_record(_segment(F342, t, tmp_path)) for t in (0.0, 9.0, 18.0)]
+
+    def stabilator_offsets():
+        offsets = []
+        for record in segments:
+            with tempfile.TemporaryDirectory() as work:
+                offsets.append(Replay(record, SPAN_S, replay_root(record, work)).fit().offsets_deg[0])
+        return np.ptp(offsets)
+
+    chosen = stabilator_offsets()
+    sign = dict(harness.replay.RECORD_INPUTS["tv_pitch_deg"])["tv_pitch"]
+    monkeypatch.setattr(harness.replay, "RECORD_INPUTS",
+                        harness.replay.RECORD_INPUTS | {"tv_pitch_deg": (("tv_pitch", -sign),)})
+    opposite = stabilator_offsets()
+    assert chosen < 4.0 < opposite, (chosen, opposite)
 
 
 # --- the command -----------------------------------------------------------------------------------
