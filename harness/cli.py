@@ -21,7 +21,7 @@ from aircraft.interrupts import INTERRUPTED, sigint_held
 from harness import runlog
 
 SUBCOMMAND_MODULES = ("aircraft.cli", "harness.commands", "trajectory.cli", "harness.compare", "harness.herbst",
-                      "harness.acmi")
+                      "harness.acmi", "harness.replay_report")
 
 
 DESCRIPTION = ("harv: a JSBSim flight-simulation harness for post-stall manoeuvre research on the F-18 HARV "
