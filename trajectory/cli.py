@@ -8,7 +8,9 @@ Ctrl-C exits 130 and writes nothing.
 (``HerbstConfig.vector_force``, ``stabilator_trim_forces``; defaults per problem);
 ``--moment-feasibility`` the moment-feasible one (``trajectory.feasibility``). Every table gets
 its moment margins: FILE.margins.csv per row, the summary in FILE.json (``moment_margins``);
-``annotate FILE.csv ...`` adds them to tables written before.
+``annotate FILE.csv ...`` adds them to tables written before. Every path constraint is checked on
+the table as written (FILE.json's ``dense_check``); one beyond its tolerance after the mesh
+refinements is a warning line on stderr (exit status 0: the table is written, and says so).
 """
 
 from __future__ import annotations
@@ -55,8 +57,13 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                         help="min-time end speed floor, m/s (default 50)")
     herbst.add_argument("--alpha-max-deg", type=float, default=None,
                         help="largest alpha, deg (paper 90, min-time 70)")
+    herbst.add_argument("--nz-max-g", type=float, default=None,
+                        help="largest load factor n_z, g (eq. 5; default 4.3)")
     herbst.add_argument("--intervals", type=int, default=None,
                         help="collocation intervals per stage (paper 20, min-time 40)")
+    herbst.add_argument("--mesh-refinements", type=int, default=None,
+                        help="collocation: at most this many doublings of the intervals while "
+                             "the table leaves a path constraint beyond tolerance (default 2)")
     herbst.add_argument("--trim-constraint", choices=("on", "off"), default=None,
                         help="pitch-trim path constraint (default: on for min-time only)")
     herbst.add_argument("--vector-force", action=argparse.BooleanOptionalAction, default=None,
@@ -99,6 +106,7 @@ def _config(args: argparse.Namespace) -> HerbstConfig:
     for key, value in (("final_speed_mps", args.final_speed_mps),
                        ("min_end_speed_mps", args.min_end_speed_mps),
                        ("n_intervals", args.intervals), ("vector_force", args.vector_force),
+                       ("mesh_refinements", args.mesh_refinements),
                        ("stabilator_trim_forces", args.trim_forces),
                        ("moment_feasibility", args.moment_feasibility),
                        ("moment_margin", args.moment_margin),
@@ -111,6 +119,8 @@ def _config(args: argparse.Namespace) -> HerbstConfig:
     cfg = HerbstConfig.for_problem(args.problem, **overrides)
     if args.alpha_max_deg is not None:
         cfg = replace(cfg, alpha_bounds_deg=(cfg.alpha_bounds_deg[0], args.alpha_max_deg))
+    if args.nz_max_g is not None:
+        cfg = replace(cfg, nz_bounds_g=(cfg.nz_bounds_g[0], args.nz_max_g))
     cfg.validate("harv optimise herbst")
     return cfg
 
@@ -161,6 +171,12 @@ def _herbst(args: argparse.Namespace) -> int:
           f"{meta['solver']['status']}, final time {cost['final_time_s']:.3f} s, "
           f"wall {meta['wall_time_s']['total']:.2f} s")
     print(_margin_line(margins))
+    check = meta["dense_check"]
+    if len(check["mesh_intervals_per_stage"] or ()) > 1:
+        print("mesh refined: " + " -> ".join(map(str, check["mesh_intervals_per_stage"])) +
+              " intervals per stage")
+    if check["warning"]:
+        print(f"harv optimise: warning: {out}: {check['warning']}", file=sys.stderr)
     return 0
 
 

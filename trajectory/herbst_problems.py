@@ -44,6 +44,9 @@ flight starts in level equilibrium (gamma' = 0, mu = 0, vectors neutral), h >= h
 for the default h0 = 0, sea level). The quasi-static pitch-trim condition (``PointMassModel.
 trim_margins``) is a hard path constraint when ``trim_constraint`` is set (default: min-time only,
 so that the paper problem stays the paper's formulation and can be checked against it).
+``trajectory.path_constraints`` lists these path constraints and checks them on the output table;
+while the table leaves one by more than its tolerance, the solve is repeated on twice the
+intervals, at most ``mesh_refinements`` times.
 """
 
 from __future__ import annotations
@@ -92,6 +95,7 @@ class HerbstConfig:
     moment_feasibility: bool = False                          # trajectory.feasibility constraints
     moment_margin: float = 0.1                                # their margin (fraction)
     lateral_margin: float | None = None                       # roll/yaw's (None: moment_margin)
+    mesh_refinements: int = 2       # doublings of n_intervals while the table leaves a constraint
 
     @classmethod
     def for_problem(cls, problem: str, **overrides: Any) -> HerbstConfig:
@@ -136,6 +140,8 @@ class HerbstConfig:
             bad("max_iterations", f"= {self.max_iterations}: must be at least 1")
         if not 2 <= self.n_intervals <= 400:
             bad("n_intervals", f"= {self.n_intervals}: expected 2..400")
+        if not 0 <= self.mesh_refinements <= 4:
+            bad("mesh_refinements", f"= {self.mesh_refinements}: expected 0..4")
         for key in ("stage1_target", "stage2_target"):
             if not getattr(self, key)[0] > 0.0:
                 bad(key, f"= {getattr(self, key)}: speed must be positive")

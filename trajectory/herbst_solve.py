@@ -4,13 +4,15 @@
 its formulation (``HerbstConfig.model``: with or without the stabilator trim forces), and
 re-simulates it with that same model; the checks (``constraint_report``) evaluate eq. 3-5, the
 alpha/mu rate bounds, the held vector angles and the pitch-trim condition on the dense output
-table, independent of how the solution was found.
+table, independent of how the solution was found. ``path_constraints.dense_check`` checks every
+path constraint on the table as written (the sidecar's ``dense_check``); beyond its tolerance the
+mesh is refined, or the sidecar's ``warning`` says that it could not be.
 """
 
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -19,6 +21,7 @@ import pandas as pd
 from aircraft.units import RAD_PER_DEG
 from trajectory import collocation as col
 from trajectory import herbst_problems as hp
+from trajectory import path_constraints as pc
 from trajectory.feasibility import LateralModel, annotation
 from trajectory.herbst_model import CONTROLS, IX, STATES, PointMassModel
 from trajectory.reference import COLUMNS
@@ -155,33 +158,64 @@ def stage_end_states(x_ends: list[np.ndarray], u_ends: list[np.ndarray],
     return [{k: round(float(v), 4) for k, v in s.items()} for s in out]
 
 
-def solve_collocation(cfg: hp.HerbstConfig, af: Airframe,
-                      dt_s: float = 0.05) -> tuple[pd.DataFrame, dict, col.Solution]:
-    """Solve ``cfg`` by collocation. Returns (table, meta, solution); raises SolverFailure."""
-    start = time.perf_counter()
-    model = cfg.model(af)
-    limits = af.limit_sets[cfg.limit_set]
+def _solve_once(cfg: hp.HerbstConfig, af: Airframe, model: PointMassModel, limits: Limits,
+                dt_s: float):
+    """One collocation solve on ``cfg.n_intervals``: (solution, its phases, table, margins,
+    sidecar moment-margin entry, dense check); raises SolverFailure."""
     lateral = (LateralModel(af, cfg.limit_set, nozzles_free=not cfg.vector_force)
                if cfg.moment_feasibility else None)
     problem = hp.build(cfg, model, limits, lateral)
     sol = col.solve(problem)
     if not sol.success:
         raise SolverFailure(sol.status, f"after {sol.iterations} iterations")
+    traj = clip_to_bounds(sample_collocation(sol, dt_s), problem.phases[0])
+    table = make_table(model, traj)
+    margins, margin_entry = annotation(table, cfg.__dict__, af)   # the CLI writes the per-row table
+    check = pc.dense_check(table, cfg, af, margins)
+    return sol, traj, table, margin_entry, check
+
+
+def solve_collocation(cfg: hp.HerbstConfig, af: Airframe,
+                      dt_s: float = 0.05) -> tuple[pd.DataFrame, dict, col.Solution]:
+    """Solve ``cfg`` by collocation. Returns (table, meta, solution); raises SolverFailure.
+
+    While the table leaves a path constraint by more than its tolerance
+    (``path_constraints.dense_check``), solve again afresh on twice the intervals, at most
+    ``cfg.mesh_refinements`` times; if the last table still does, the sidecar's ``dense_check``
+    says so in its ``warning``."""
+    start = time.perf_counter()
+    model = cfg.model(af)
+    limits = af.limit_sets[cfg.limit_set]
+    n, tried, warning = cfg.n_intervals, [], None
+    sol, traj, table, margin_entry, check = _solve_once(cfg, af, model, limits, dt_s)
+    tried.append(n)
+    while not check["within_tolerance"]:
+        if len(tried) > cfg.mesh_refinements or 2 * n > 400:
+            warning = (f"the table leaves its path constraints beyond tolerance after "
+                       f"{len(tried) - 1} mesh refinement(s) ({' -> '.join(map(str, tried))} "
+                       f"intervals per stage): {pc.describe(check)}")
+            break
+        n *= 2
+        try:
+            result = _solve_once(replace(cfg, n_intervals=n), af, model, limits, dt_s)
+        except SolverFailure as err:
+            warning = (f"refining the mesh to {n} intervals per stage failed ({err.status}); kept "
+                       f"the {tried[-1]}-interval solution: {pc.describe(check)}")
+            break
+        sol, traj, table, margin_entry, check = result
+        tried.append(n)
     resim = []
     for phase in sol.phases:
         _, x_sim = col.resimulate(phase)
         resim.append(np.max(np.abs(x_sim - phase.x), axis=0))
-    traj = clip_to_bounds(sample_collocation(sol, dt_s), problem.phases[0])
     wall = time.perf_counter() - start
-    table = make_table(model, traj)
-    _, margin_entry = annotation(table, cfg.__dict__, af)     # the CLI writes the per-row table
     ends_x = [p.x[-1] for p in sol.phases]
     ends_u = [p.u[-1] for p in sol.phases]
     meta = {
         "problem": cfg.problem, "method": "collocation",
         "solver": {"name": "ipopt", "status": sol.status, "iterations": sol.iterations,
                    "transcription": "Hermite-Simpson (separated)",
-                   "intervals_per_stage": cfg.n_intervals,
+                   "intervals_per_stage": n,
                    "nlp_max_constraint_violation": sol.max_constraint_violation},
         "cost": {"objective": sol.cost, "final_time_s": sol.duration_s,
                  "eq6_terminal_cost": hp.terminal_cost(cfg, ends_x)},
@@ -189,6 +223,7 @@ def solve_collocation(cfg: hp.HerbstConfig, af: Airframe,
         "stage_end_states": stage_end_states(ends_x, ends_u, model),
         "paper_stage_end_states": hp.PAPER_STAGE_ENDS if cfg.problem == "paper" else None,
         "constraint_violations": constraint_report(cfg, model, limits, traj),
+        "dense_check": {**check, "mesh_intervals_per_stage": tried, "warning": warning},
         "resimulation_max_abs_error": dict(zip(STATES, np.max(resim, axis=0).tolist())),
         "wall_time_s": {"total": wall, "ipopt": sol.wall_time_s},
         "config": {k: v for k, v in cfg.__dict__.items()},

@@ -32,6 +32,7 @@ from scipy.integrate import solve_ivp
 
 from aircraft.units import RAD_PER_DEG
 from trajectory import herbst_problems as hp
+from trajectory import path_constraints as pc
 from trajectory.herbst_model import IX, STATES, PointMassModel
 from trajectory.herbst_solve import (SolverFailure, Trajectory, constraint_report, make_table,
                                      stage_end_states)
@@ -290,6 +291,11 @@ def solve_steepest_descent(cfg: hp.HerbstConfig, af: Airframe, dt_s: float = 0.0
                             settings.max_iterations else "Maximum_Iterations_Exceeded",
                             f"stage costs {', '.join(f'{c:.3g}' for c in costs)}")
     traj = to_trajectory(results, dt_s)
+    table = make_table(model, traj)
+    check = pc.dense_check(table, cfg, af)
+    warning = None if check["within_tolerance"] else (
+        f"the table leaves its path constraints beyond tolerance (steepest descent does not "
+        f"refine its mesh; its n_z bound is a penalty): {pc.describe(check)}")
     ends_x = [np.concatenate([r.x[-1], r.u[-1]]) for r in results]
     slopes = [(r.u[-1] - r.u[-2]) / (r.t_f_s / (r.x.shape[0] - 1)) for r in results]
     meta = {
@@ -305,9 +311,10 @@ def solve_steepest_descent(cfg: hp.HerbstConfig, af: Airframe, dt_s: float = 0.0
         "stage_end_states": stage_end_states(ends_x, slopes, model),
         "paper_stage_end_states": hp.PAPER_STAGE_ENDS,
         "constraint_violations": constraint_report(cfg, model, limits, traj),
+        "dense_check": {**check, "mesh_intervals_per_stage": None, "warning": warning},
         "resimulation_max_abs_error": resimulation_error(model, results),
         "wall_time_s": {"total": wall},
         "config": dict(cfg.__dict__), "model_fit_error": model.fit_error,
         "model_files": model.files, "dt_s": dt_s,
     }
-    return make_table(model, traj), meta, results
+    return table, meta, results
