@@ -31,13 +31,14 @@ if TYPE_CHECKING:
 #   CSV's 9 significant digits remain;
 # - n_z: 0.01 g, the cubic state interpolation between constrained points (0.0002 g seen on the
 #   paper problem at 2.5 g on 32 intervals per stage);
-# - rates: 2 % of the bound: a quadratic control interpolant between nodes where the bound is
-#   active overshoots it (up to 25 % in theory; the shipped min-time reference's mu rate 1.4 %);
+# - rates: 10 % of the bound: the quadratic control interpolant between nodes where the bound
+#   is active overshoots it (up to 25 % in theory), and a finer mesh narrows the overshoot in
+#   time more than in size (the min-time mu rate: 8.6, 7.8, 1.4 % on 12, 24, 40 intervals);
 # - pitch trim: 0.005 of the stabilator range (0.17 deg for -24..10), feasibility.TOLERANCE's;
 # - roll-yaw needed/available: 0.02, the table's finite differences against the solver's
 #   interpolant derivatives (tests/test_trajectory_feasibility.py).
 STATE_TOLERANCE = 1e-6
-TOLERANCE = {"nz_g": 0.01, "rate_share": 0.02, "pitch_trim_share": 0.005, "lateral_ratio": 0.02}
+TOLERANCE = {"nz_g": 0.01, "rate_share": 0.1, "pitch_trim_share": 0.005, "lateral_ratio": 0.02}
 
 
 @dataclass(frozen=True)
