@@ -1,32 +1,20 @@
 """Every path constraint of the Herbst optimiser on a small problem where it binds, with the
 violation recomputed from the CSV the optimiser writes and from a solve_ivp re-simulation of the
-point mass under the table's controls, not read from the solver's report.
-
-Independent of the optimiser's own functions: n_z from the on-board model (``controllers.onboard``:
-the XML tables interpolated linearly, as JSBSim does; exact ISA; the engine table), not the
-optimiser's B-splines; the angle rates by central differences of the table's columns; the
-re-simulation integrates the point-mass dynamics from the table's first row, driven by cubic
-splines through the table's alpha, mu and vector angles (the paper's controls, section 3.2).
+point mass under the table's controls (``pointmass_checks``), not read from the solver's report;
+the angle rates by central differences of the table's columns.
 """
 
 from __future__ import annotations
 
 import json
-import math
 
-import casadi as ca
 import numpy as np
 import pandas as pd
 import pytest
-from scipy.integrate import solve_ivp
-from scipy.interpolate import CubicSpline
+from pointmass_checks import onboard_nz, resimulated
 
 from aircraft.model import load_airframe, with_property_overrides
-from aircraft.units import G0_MPS2
-from controllers.onboard import OnboardModel, evaluate
-from controllers.types import FlightState
 from harness.cli import main
-from trajectory import atmosphere
 from trajectory import feasibility as fz
 from trajectory import herbst_problems as hp
 from trajectory.herbst_solve import solve_collocation
@@ -104,60 +92,6 @@ def trimmed(tmp_path_factory, airframe):
     return _written(tmp_path_factory, "trimmed", cfg, airframe)
 
 
-# --- the independent recomputation ----------------------------------------------------------
-def _onboard_nz(table: pd.DataFrame, cfg, af) -> np.ndarray:
-    """n_z = (L cos a + D sin a - T_z) / (m g) per row from the on-board model, the symmetric
-    stabilator at its pitch trim (from the table's moment margins) when the formulation has trim
-    forces, else at 0 (the paper's CL and CD0)."""
-    onboard = OnboardModel.from_airframe(af)
-    n_eng = af.engine.n_engines
-    stab = np.radians(fz.moment_margins(table, af, cfg.limit_set)["stab_trim_deg"].to_numpy())
-    out = np.empty(len(table))
-    for i, row in enumerate(table.itertuples(index=False)):
-        h, v, alpha = float(row.h_m), float(row.v_mps), math.radians(row.alpha_deg)
-        rho = float(atmosphere.density_kgm3(h))
-        mach = v / float(atmosphere.speed_of_sound_mps(h))
-        thrust = float(af.engine.max_thrust_n(h, mach)) / n_eng
-        state = FlightState(t_s=0.0, v_mps=v, alpha_rad=alpha, beta_rad=0.0, mu_rad=0.0,
-                            gamma_rad=0.0, chi_rad=0.0, p_rps=0.0, q_rps=0.0, r_rps=0.0, x_m=0.0,
-                            y_m=0.0, h_m=h, phi_rad=0.0, theta_rad=0.0, psi_rad=0.0,
-                            qbar_pa=0.5 * rho * v * v, mach=mach, mass_kg=af.mass_kg,
-                            thrust_n=(thrust,) * n_eng)
-        s = stab[i] if cfg.stabilator_trim_forces else 0.0
-        tvp, tvy = math.radians(row.tv_pitch_deg), math.radians(row.tv_yaw_deg)
-        pt = evaluate(onboard, state, (s, s, 0.0, 0.0, tvp, tvp, tvy))
-        drag, lift = -pt.force_wind_n[0], -pt.force_wind_n[2]
-        out[i] = (lift * math.cos(alpha) + drag * math.sin(alpha) - pt.thrust_body_n[2]) \
-            / (af.mass_kg * G0_MPS2)
-    return out
-
-
-def _resimulated(table: pd.DataFrame, cfg, af) -> pd.DataFrame:
-    """The table with v, gamma, chi, x, y, h replaced by solve_ivp (DOP853) of the point mass from
-    the first row, driven by cubic splines through the table's alpha, mu and vector angles."""
-    model = cfg.model(af)
-    xs = ca.MX.sym("x", 10)
-    f = ca.Function("f", [xs], [model.dynamics(xs, ca.DM.zeros(4))[:6]])
-    t = table["time_s"].to_numpy()
-    mu = np.unwrap(np.radians(table["mu_deg"].to_numpy()))
-    controls = CubicSpline(t, np.column_stack([np.radians(table["alpha_deg"]), mu,
-                                               np.radians(table["tv_pitch_deg"]),
-                                               np.radians(table["tv_yaw_deg"])]))
-    cols = ("v_mps", "gamma_deg", "chi_deg", "x_m", "y_m", "h_m")
-    x0 = [table[c].iloc[0] * (math.pi / 180.0 if c.endswith("_deg") else 1.0) for c in cols]
-
-    def rhs(time_s, y):
-        a, m, p, w = controls(time_s)
-        return np.asarray(f(np.r_[y, a, m, p, w])).ravel()
-
-    sol = solve_ivp(rhs, (t[0], t[-1]), x0, method="DOP853", rtol=1e-8, atol=1e-8, t_eval=t)
-    assert sol.success, sol.message
-    out = table.copy()
-    for c, y in zip(cols, sol.y):
-        out[c] = np.degrees(y) if c.endswith("_deg") else y
-    return out
-
-
 def _excess(values, lower=-np.inf, upper=np.inf) -> float:
     return float(np.max(np.maximum(np.maximum(lower - values, values - upper), 0.0)))
 
@@ -177,11 +111,11 @@ def _recorded(meta, name):
 def test_nz_upper_bound_binds_and_holds_on_the_table_and_the_resimulation(nz_upper):
     cfg, af, table, meta = nz_upper
     hi = cfg.nz_bounds_g[1]
-    from_table = _onboard_nz(table, cfg, af)
+    from_table = onboard_nz(table, cfg, af)
     assert np.max(np.abs(from_table - table["nz_g"])) < NZ_MODELS_G      # the two models agree
     assert from_table.max() > hi - NZ_MODELS_G                            # the bound binds
     assert _excess(from_table, upper=hi) < NZ_MODELS_G
-    resim = _onboard_nz(_resimulated(table, cfg, af), cfg, af)
+    resim = onboard_nz(resimulated(table, cfg, af), cfg, af)
     assert np.max(np.abs(resim - from_table)) < NZ_RESIM_G
     assert _excess(resim, upper=hi) < NZ_MODELS_G
     # the sidecar's dense check is the table's own n_z column against the bound
@@ -204,10 +138,10 @@ def test_a_coarse_mesh_that_leaves_the_nz_bound_is_refined(nz_upper):
 def test_nz_lower_bound_binds_and_holds_on_the_table_and_the_resimulation(nz_lower):
     cfg, af, table, meta = nz_lower
     lo = cfg.nz_bounds_g[0]
-    from_table = _onboard_nz(table, cfg, af)
+    from_table = onboard_nz(table, cfg, af)
     assert from_table.min() < lo + NZ_MODELS_G
     assert _excess(from_table, lower=lo) < NZ_MODELS_G
-    resim = _onboard_nz(_resimulated(table, cfg, af), cfg, af)
+    resim = onboard_nz(resimulated(table, cfg, af), cfg, af)
     assert _excess(resim, lower=lo) < NZ_MODELS_G
     assert _excess(table["nz_g"], lower=lo) <= 0.01
     assert meta["dense_check"]["within_tolerance"]
@@ -229,7 +163,7 @@ def test_could_not_refine_is_a_warning_line_and_a_sidecar_field(tmp_path, capsys
     assert meta["solver"]["status"] == "Solve_Succeeded"     # what the solver alone would say
     cfg = hp.HerbstConfig.for_problem("paper", nz_bounds_g=(-2.0, 2.5))
     table = pd.read_csv(out)
-    recomputed = _excess(_onboard_nz(table, cfg, airframe), upper=2.5)
+    recomputed = _excess(onboard_nz(table, cfg, airframe), upper=2.5)
     assert recomputed > 0.3
     assert check["constraints"]["nz_g"]["excess"] == pytest.approx(recomputed, abs=NZ_MODELS_G)
 
@@ -290,7 +224,7 @@ def test_altitude_floor_binds_and_holds_on_the_table_and_the_resimulation(min_ti
     assert table["h_m"].min() >= cfg.h0_m - 1e-6
     late = table["time_s"] > 0.5 * table["time_s"].iloc[-1]
     assert table.loc[late, "h_m"].min() < cfg.h0_m + 0.5         # binds at the end, not only at the start
-    resim = _resimulated(table, cfg, af)
+    resim = resimulated(table, cfg, af)
     assert resim["h_m"].min() > cfg.h0_m - 1.0                    # the transcription's metre
 
 
@@ -317,5 +251,5 @@ def test_pitch_trim_binds_at_both_stabilator_limits_and_holds_within_what_the_si
     assert not recorded["within_tolerance"] and "pitch_trim_share" in meta["dense_check"]["warning"]
     assert recorded["excess"] < 0.025
     assert _excess(share, lower=0.0) == pytest.approx(recorded["excess"], abs=0.012)
-    resim = fz.moment_margins(_resimulated(table, cfg, af), af, cfg.limit_set, nozzles_free=False)
+    resim = fz.moment_margins(resimulated(table, cfg, af), af, cfg.limit_set, nozzles_free=False)
     assert _excess(resim["pitch_margin_frac"].to_numpy(), lower=0.0) < 0.04

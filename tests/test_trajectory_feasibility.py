@@ -9,6 +9,7 @@ import casadi as ca
 import numpy as np
 import pandas as pd
 import pytest
+from pointmass_checks import resimulated
 
 from aircraft.errors import InputError
 from aircraft.model import load_airframe
@@ -27,9 +28,10 @@ def airframe():
 
 
 def _solve(airframe, **overrides):
-    # min-time, moment-feasible, coarse mesh (12 intervals: 5-15 s each)
+    # min-time, moment-feasible, coarse mesh (12 intervals: 5-15 s each; not refined, 24 and 48
+    # intervals take minutes: the sidecar's dense_check says where 12 leave a constraint)
     cfg = hp.HerbstConfig.for_problem("min-time", moment_feasibility=True, n_intervals=12,
-                                      **overrides)
+                                      mesh_refinements=0, **overrides)
     table, meta, sol = solve_collocation(cfg, airframe)
     margins = fz.moment_margins(table, airframe, cfg.limit_set, nozzles_free=True)
     return cfg, table, meta, sol, margins
@@ -99,6 +101,39 @@ def test_lateral_constraint_binds_and_the_table_sits_on_it(lateral_bound):
     _, _, meta, _, margins = lateral_bound
     assert margins["lateral_ratio"].max() == pytest.approx(0.25, abs=0.02)
     assert meta["constraint_violations"]["mu_rate_rps"] <= 1e-6
+
+
+def _resimulated_margins(cfg, table, airframe):
+    """The margins of the table re-simulated by solve_ivp under its own controls
+    (tests/pointmass_checks.py)."""
+    return fz.moment_margins(resimulated(table, cfg, airframe), airframe, cfg.limit_set,
+                             nozzles_free=True)
+
+
+def test_pitch_margin_holds_on_the_resimulation_and_the_sidecar_says_by_how_much(pitch_bound,
+                                                                                 airframe):
+    # the re-simulated flight (the states from the table's alpha and mu) keeps the 0.35 margin
+    # within the table's 0.01 plus the transcription error of 12 intervals; the sidecar's dense
+    # check (the optimiser's splines on the table) agrees with the recomputation (linear tables)
+    # to their fit, 0.012 of the range
+    cfg, table, meta, _, margins = pitch_bound
+    resim = _resimulated_margins(cfg, table, airframe)
+    assert resim["pitch_margin_frac"].min() > 0.35 - 0.02
+    recorded = meta["dense_check"]["constraints"]["pitch_trim_share"]
+    assert recorded["bounds"][0] == 0.35
+    assert recorded["excess"] == pytest.approx(max(0.35 - margins["pitch_margin_frac"].min(), 0.0),
+                                               abs=0.012)
+
+
+def test_lateral_ratio_holds_on_the_resimulation_and_the_sidecar_says_by_how_much(lateral_bound,
+                                                                                  airframe):
+    cfg, table, meta, _, margins = lateral_bound
+    resim = _resimulated_margins(cfg, table, airframe)
+    assert resim["lateral_ratio"].max() < 0.25 + 0.03
+    recorded = meta["dense_check"]["constraints"]["lateral_ratio"]
+    assert recorded["bounds"][1] == pytest.approx(0.25)
+    assert recorded["excess"] == pytest.approx(max(margins["lateral_ratio"].max() - 0.25, 0.0),
+                                               abs=1e-9)
 
 
 def test_feasible_solve_reports_no_infeasibility(pitch_bound, lateral_bound):
