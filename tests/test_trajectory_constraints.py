@@ -7,6 +7,7 @@ the angle rates by central differences of the table's columns.
 from __future__ import annotations
 
 import json
+from pathlib import Path
 
 import numpy as np
 import pandas as pd
@@ -17,6 +18,7 @@ from aircraft.model import load_airframe, with_property_overrides
 from harness.cli import main
 from trajectory import feasibility as fz
 from trajectory import herbst_problems as hp
+from trajectory import path_constraints as pc
 from trajectory.herbst_solve import solve_collocation
 from trajectory.reference import write_reference
 
@@ -253,3 +255,24 @@ def test_pitch_trim_binds_at_both_stabilator_limits_and_holds_within_what_the_si
     assert _excess(share, lower=0.0) == pytest.approx(recorded["excess"], abs=0.012)
     resim = fz.moment_margins(resimulated(table, cfg, af), af, cfg.limit_set, nozzles_free=False)
     assert _excess(resim["pitch_margin_frac"].to_numpy(), lower=0.0) < 0.04
+
+
+# --- the shipped references --------------------------------------------------------------------
+SHIPPED = Path(__file__).resolve().parents[1] / "runs" / "optimise"
+
+
+@pytest.mark.parametrize("name", sorted(p.stem for p in SHIPPED.glob("*.csv")
+                                        if not p.name.endswith(".margins.csv")))
+def test_shipped_sidecar_reports_the_check_of_its_own_table(name, airframe):
+    meta = json.loads((SHIPPED / f"{name}.json").read_text())
+    cfg = pc.recorded_config(meta)
+    margins = pd.read_csv(SHIPPED / f"{name}.margins.csv")
+    check = pc.dense_check(pd.read_csv(SHIPPED / f"{name}.csv"), cfg, airframe, margins)
+    recorded = meta["dense_check"]
+    assert recorded["exceeding"] == check["exceeding"]
+    for key, entry in check["constraints"].items():
+        assert recorded["constraints"][key]["excess"] == pytest.approx(entry["excess"], abs=1e-9), key
+    # the references the study flies are within tolerance on their own meshes (so the study's
+    # recomputation is not refined and gives the same tables)
+    if name in ("paper-collocation", "min-time-collocation"):
+        assert check["within_tolerance"] and recorded["mesh_intervals_per_stage"] == [cfg.n_intervals]

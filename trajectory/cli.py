@@ -8,9 +8,10 @@ Ctrl-C exits 130 and writes nothing.
 (``HerbstConfig.vector_force``, ``stabilator_trim_forces``; defaults per problem);
 ``--moment-feasibility`` the moment-feasible one (``trajectory.feasibility``). Every table gets
 its moment margins: FILE.margins.csv per row, the summary in FILE.json (``moment_margins``);
-``annotate FILE.csv ...`` adds them to tables written before. Every path constraint is checked on
-the table as written (FILE.json's ``dense_check``); one beyond its tolerance after the mesh
-refinements is a warning line on stderr (exit status 0: the table is written, and says so).
+``annotate FILE.csv ...`` adds them, and the path-constraint check, to tables written before.
+Every path constraint is checked on the table as written (FILE.json's ``dense_check``); one
+beyond its tolerance after the mesh refinements is a warning line on stderr (exit status 0: the
+table is written, and says so).
 """
 
 from __future__ import annotations
@@ -28,6 +29,7 @@ from aircraft.interrupts import INTERRUPTED
 from aircraft.model import load_airframe
 from trajectory import bryson
 from trajectory import collocation as col
+from trajectory import path_constraints as pc
 from trajectory.feasibility import annotate_reference
 from trajectory.herbst_problems import PROBLEMS, HerbstConfig
 from trajectory.herbst_solve import SolverFailure, solve_collocation
@@ -190,12 +192,15 @@ def _margin_line(entry: dict) -> str:
 
 
 def _annotate(args: argparse.Namespace) -> int:
+    airframe = load_airframe()
     for name in args.tables:
         path = Path(name)
         if path.suffix != ".csv":
             raise InputError(f"{path}: expected a reference table FILE.csv")
         entry = annotate_reference(path)
         print(f"{path}: " + _margin_line(entry))
+        check = pc.annotate_reference(path, airframe)
+        print(f"{path}: path constraints on the table: {pc.describe(check)}")
     return 0
 
 

@@ -8,16 +8,23 @@ them on every row of the table (the rates by central differences of its angles, 
 feed-forward sees them; n_z and the pitch trim from the table's states with the optimiser's point
 mass; the roll-yaw ratio from the table's moment margins, ``trajectory.feasibility``) and says by how
 much each leaves its bounds. ``herbst_solve.solve_collocation`` refines the mesh while a constraint
-leaves its bounds by more than its tolerance (``TOLERANCE``).
+leaves its bounds by more than its tolerance (``TOLERANCE``); ``annotate_reference`` writes the
+check of a table written before into its sidecar (``harv optimise annotate``).
 """
 
 from __future__ import annotations
 
+import json
+import os
 from dataclasses import dataclass
+from pathlib import Path
 from typing import TYPE_CHECKING
 
 import numpy as np
 import pandas as pd
+
+from aircraft.errors import InputError
+from aircraft.files import atomic_write
 
 from trajectory.herbst_model import CONTROLS, IX, STATES
 from trajectory.herbst_problems import (HerbstConfig, lateral_margin, pitch_margin, rate_limits,
@@ -161,3 +168,35 @@ def describe(check: dict) -> str:
         parts.append(f"{name} by {c['excess']:.4g} {c['unit']} at {c['at_s']} s "
                      f"(tolerance {c['tolerance']:.3g})".replace("  ", " "))
     return "; ".join(parts) if parts else "every path constraint within tolerance"
+
+
+def recorded_config(meta: dict) -> HerbstConfig:
+    """The ``HerbstConfig`` a reference sidecar records (lists back to tuples; keys a sidecar
+    written before a setting existed take its default)."""
+    config = {k: tuple(v) if isinstance(v, list) else v for k, v in meta["config"].items()}
+    return HerbstConfig.for_problem(config.pop("problem"), **config)
+
+
+def annotate_reference(csv_path: str | os.PathLike, airframe: Airframe) -> dict:
+    """The dense check of a written reference (its CSV, its sidecar's config and, when the roll-yaw
+    is constrained, its FILE.margins.csv), written into the sidecar's ``dense_check`` (the meshes it
+    was solved on kept, else the sidecar's ``intervals_per_stage``). Returns the entry."""
+    path = Path(csv_path)
+    side = path.with_suffix(".json")
+    try:
+        meta = json.loads(side.read_text())
+        cfg = recorded_config(meta)
+    except (OSError, ValueError, KeyError, TypeError, AttributeError) as err:
+        raise InputError(f"{side}: not a reference sidecar harv wrote ({type(err).__name__}: {err})") \
+            from None
+    margins_file = path.with_name(path.stem + ".margins.csv")
+    margins = pd.read_csv(margins_file) if cfg.moment_feasibility else None
+    check = dense_check(pd.read_csv(path), cfg, airframe, margins)
+    before = meta.get("dense_check") or {}
+    meshes = before.get("mesh_intervals_per_stage", (
+        [meta["solver"]["intervals_per_stage"]] if meta.get("method") == "collocation" else None))
+    warning = None if check["within_tolerance"] else (
+        f"the table leaves its path constraints beyond tolerance: {describe(check)}")
+    meta["dense_check"] = {**check, "mesh_intervals_per_stage": meshes, "warning": warning}
+    atomic_write(side, lambda fh: fh.write(json.dumps(meta, indent=2) + "\n"))
+    return meta["dense_check"]
