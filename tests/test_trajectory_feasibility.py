@@ -189,9 +189,10 @@ def test_moment_feasibility_needs_the_flyable_formulation():
 
 
 def test_cli_annotate_writes_margins_next_to_the_table(tmp_path):
-    for suffix in (".csv", ".json"):
-        (tmp_path / f"min-time{suffix}").write_bytes(
-            (SHIPPED / f"min-time-collocation{suffix}").read_bytes())
+    (tmp_path / "min-time.csv").write_bytes((SHIPPED / "min-time-collocation.csv").read_bytes())
+    shipped = json.loads((SHIPPED / "min-time-collocation.json").read_text())
+    del shipped["dense_check"]                    # as a sidecar written before the check existed
+    (tmp_path / "min-time.json").write_text(json.dumps(shipped))
     assert main(["optimise", "annotate", str(tmp_path / "min-time.csv")]) == 0
     margins = pd.read_csv(tmp_path / "min-time.margins.csv")
     meta = json.loads((tmp_path / "min-time.json").read_text())
@@ -200,3 +201,6 @@ def test_cli_annotate_writes_margins_next_to_the_table(tmp_path):
     assert meta["moment_margins"]["nozzles_free_for_moment"] is True
     assert meta["solver"]["status"] == "Solve_Succeeded"          # the rest kept
     assert meta["moment_margins"]["summary"]["pitch_stab"]["infeasible_fraction"] == 0.0
+    check = meta["dense_check"]                   # the path constraints on the table
+    assert check["within_tolerance"] and check["mesh_intervals_per_stage"] == [40]
+    assert check["constraints"]["mu_rate_dps"]["range"][1] > 30.0      # the mu rate binds
