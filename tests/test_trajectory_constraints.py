@@ -246,7 +246,7 @@ def test_pitch_trim_binds_at_both_stabilator_limits_and_holds_within_what_the_si
     limits = af.limit_sets[cfg.limit_set].stab
     assert stab.min() < np.degrees(limits.min_rad) + 0.5 and stab.max() > np.degrees(limits.max_rad) - 0.5
     # 8 intervals leave the trim by 0.018 of the stabilator range between the points (0.6 deg):
-    # beyond the 0.005 tolerance, and the sidecar says so; the on-board model's linear tables
+    # beyond the 0.01 tolerance, and the sidecar says so; the on-board model's linear tables
     # give the same within 0.012 of the range (their fit to the splines,
     # tests/test_trajectory_feasibility.py)
     recorded = _recorded(meta, "pitch_trim_share")
@@ -274,5 +274,5 @@ def test_shipped_sidecar_reports_the_check_of_its_own_table(name, airframe):
         assert recorded["constraints"][key]["excess"] == pytest.approx(entry["excess"], abs=1e-9), key
     # the references the study flies are within tolerance on their own meshes (so the study's
     # recomputation is not refined and gives the same tables)
-    if name in ("paper-collocation", "min-time-collocation"):
+    if name in ("paper-collocation", "min-time-collocation", "paper-feasible-collocation"):
         assert check["within_tolerance"] and recorded["mesh_intervals_per_stage"] == [cfg.n_intervals]

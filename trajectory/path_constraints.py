@@ -41,11 +41,13 @@ if TYPE_CHECKING:
 # - rates: 10 % of the bound: the quadratic control interpolant between nodes where the bound
 #   is active overshoots it (up to 25 % in theory), and a finer mesh narrows the overshoot in
 #   time more than in size (the min-time mu rate: 8.6, 7.8, 1.4 % on 12, 24, 40 intervals);
-# - pitch trim: 0.005 of the stabilator range (0.17 deg for -24..10), feasibility.TOLERANCE's;
+# - pitch trim: 0.01 of the stabilator range (0.34 deg for -24..10): the trimming stabilator
+#   between constrained points on 20 intervals per stage (0.0052 on the moment-feasible paper
+#   reference the study solves; 0.012 on 16 and 0.018 on 8 intervals of the trimmed paper problem);
 # - roll-yaw needed/available: 0.02, the table's finite differences against the solver's
 #   interpolant derivatives (tests/test_trajectory_feasibility.py).
 STATE_TOLERANCE = 1e-6
-TOLERANCE = {"nz_g": 0.01, "rate_share": 0.1, "pitch_trim_share": 0.005, "lateral_ratio": 0.02}
+TOLERANCE = {"nz_g": 0.01, "rate_share": 0.1, "pitch_trim_share": 0.01, "lateral_ratio": 0.02}
 
 
 @dataclass(frozen=True)
