@@ -9,6 +9,7 @@ import casadi as ca
 import numpy as np
 import pandas as pd
 import pytest
+from pointmass_checks import resimulated
 
 from aircraft.errors import InputError
 from aircraft.model import load_airframe
@@ -27,9 +28,11 @@ def airframe():
 
 
 def _solve(airframe, **overrides):
-    # min-time, moment-feasible, coarse mesh (12 intervals: 5-15 s each), IPOPT's exact Hessian
+    # min-time, moment-feasible, coarse mesh (12 intervals: 5-15 s each), IPOPT's exact Hessian;
+    # not refined (24 and 48 intervals take minutes: the sidecar's dense_check says where 12
+    # leave a constraint)
     cfg = hp.HerbstConfig.for_problem("min-time", moment_feasibility=True, n_intervals=12,
-                                      **{"hessian": "exact", **overrides})
+                                      **{"hessian": "exact", "mesh_refinements": 0, **overrides})
     table, meta, sol = solve_collocation(cfg, airframe)
     margins = fz.moment_margins(table, airframe, cfg.limit_set, nozzles_free=True)
     return cfg, table, meta, sol, margins
@@ -101,6 +104,39 @@ def test_lateral_constraint_binds_and_the_table_sits_on_it(lateral_bound):
     assert meta["constraint_violations"]["mu_rate_rps"] <= 1e-6
 
 
+def _resimulated_margins(cfg, table, airframe):
+    """The margins of the table re-simulated by solve_ivp under its own controls
+    (tests/pointmass_checks.py)."""
+    return fz.moment_margins(resimulated(table, cfg, airframe), airframe, cfg.limit_set,
+                             nozzles_free=True)
+
+
+def test_pitch_margin_holds_on_the_resimulation_and_the_sidecar_says_by_how_much(pitch_bound,
+                                                                                 airframe):
+    # the re-simulated flight (the states from the table's alpha and mu) keeps the 0.35 margin
+    # within the table's 0.01 plus the transcription error of 12 intervals; the sidecar's dense
+    # check (the optimiser's splines on the table) agrees with the recomputation (linear tables)
+    # to their fit, 0.012 of the range
+    cfg, table, meta, _, margins = pitch_bound
+    resim = _resimulated_margins(cfg, table, airframe)
+    assert resim["pitch_margin_frac"].min() > 0.35 - 0.02
+    recorded = meta["dense_check"]["constraints"]["pitch_trim_share"]
+    assert recorded["bounds"][0] == 0.35
+    assert recorded["excess"] == pytest.approx(max(0.35 - margins["pitch_margin_frac"].min(), 0.0),
+                                               abs=0.012)
+
+
+def test_lateral_ratio_holds_on_the_resimulation_and_the_sidecar_says_by_how_much(lateral_bound,
+                                                                                  airframe):
+    cfg, table, meta, _, margins = lateral_bound
+    resim = _resimulated_margins(cfg, table, airframe)
+    assert resim["lateral_ratio"].max() < 0.25 + 0.03
+    recorded = meta["dense_check"]["constraints"]["lateral_ratio"]
+    assert recorded["bounds"][1] == pytest.approx(0.25)
+    assert recorded["excess"] == pytest.approx(max(margins["lateral_ratio"].max() - 0.25, 0.0),
+                                               abs=1e-9)
+
+
 def test_feasible_solve_reports_no_infeasibility(pitch_bound, lateral_bound):
     for _, table, meta, _, margins in (pitch_bound, lateral_bound):
         s = fz.summary(margins, nozzles_free=True)
@@ -154,9 +190,10 @@ def test_moment_feasibility_needs_the_flyable_formulation():
 
 
 def test_cli_annotate_writes_margins_next_to_the_table(tmp_path):
-    for suffix in (".csv", ".json"):
-        (tmp_path / f"min-time{suffix}").write_bytes(
-            (SHIPPED / f"min-time-collocation{suffix}").read_bytes())
+    (tmp_path / "min-time.csv").write_bytes((SHIPPED / "min-time-collocation.csv").read_bytes())
+    shipped = json.loads((SHIPPED / "min-time-collocation.json").read_text())
+    del shipped["dense_check"]                    # as a sidecar written before the check existed
+    (tmp_path / "min-time.json").write_text(json.dumps(shipped))
     assert main(["optimise", "annotate", str(tmp_path / "min-time.csv")]) == 0
     margins = pd.read_csv(tmp_path / "min-time.margins.csv")
     meta = json.loads((tmp_path / "min-time.json").read_text())
@@ -165,6 +202,9 @@ def test_cli_annotate_writes_margins_next_to_the_table(tmp_path):
     assert meta["moment_margins"]["nozzles_free_for_moment"] is True
     assert meta["solver"]["status"] == "Solve_Succeeded"          # the rest kept
     assert meta["moment_margins"]["summary"]["pitch_stab"]["infeasible_fraction"] == 0.0
+    check = meta["dense_check"]                   # the path constraints on the table
+    assert check["within_tolerance"] and check["mesh_intervals_per_stage"] == [40]
+    assert check["constraints"]["mu_rate_dps"]["range"][1] > 30.0      # the mu rate binds
 
 
 def test_the_moment_feasible_problem_solves_with_lbfgs_to_the_exact_hessians_optimum(pitch_bound, airframe):
