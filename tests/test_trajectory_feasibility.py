@@ -169,6 +169,9 @@ def test_paper_feasible_reference_reports_no_infeasibility(airframe):
     ends = meta["stage_end_states"]
     assert ends[0]["v_mps"] == pytest.approx(30.0) and ends[1]["v_mps"] == pytest.approx(32.0)
     assert np.degrees(ends[0]["gamma_rad"]) == pytest.approx(60.0, abs=0.01)
+    # alpha kept 10 deg inside the tables: the bound binds (the paper's formulation pushes to -10 deg)
+    assert meta["config"]["alpha_bounds_deg"][0] == hp.FEASIBLE_ALPHA_MIN_DEG
+    assert table["alpha_deg"].min() == pytest.approx(hp.FEASIBLE_ALPHA_MIN_DEG, abs=0.01)
 
 
 def test_gauge_is_the_scaling_to_the_zonotope_boundary():
@@ -187,6 +190,9 @@ def test_moment_feasibility_needs_the_flyable_formulation():
     with pytest.raises(InputError, match="moment_margin"):
         hp.HerbstConfig.for_problem("paper", moment_feasibility=True, moment_margin=0.6).validate()
     assert hp.HerbstConfig.for_problem("paper").moment_feasibility is False
+    assert hp.HerbstConfig.for_problem("paper", moment_feasibility=True).alpha_bounds_deg == (
+        hp.FEASIBLE_ALPHA_MIN_DEG, 90.0)
+    assert hp.HerbstConfig.for_problem("min-time", moment_feasibility=True).alpha_bounds_deg == (-14.0, 70.0)
 
 
 def test_cli_annotate_writes_margins_next_to_the_table(tmp_path):

@@ -57,6 +57,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                         help="paper stage-3 target speed, m/s (default 60)")
     herbst.add_argument("--min-end-speed-mps", type=float, default=None,
                         help="min-time end speed floor, m/s (default 50)")
+    herbst.add_argument("--alpha-min-deg", type=float, default=None,
+                        help="smallest alpha, deg (-14, the tables' edge; paper with --moment-feasibility -4)")
     herbst.add_argument("--alpha-max-deg", type=float, default=None,
                         help="largest alpha, deg (paper 90, min-time 70)")
     herbst.add_argument("--nz-max-g", type=float, default=None,
@@ -122,6 +124,8 @@ def _config(args: argparse.Namespace) -> HerbstConfig:
     if args.trim_constraint is not None:
         overrides["trim_constraint"] = args.trim_constraint == "on"
     cfg = HerbstConfig.for_problem(args.problem, **overrides)
+    if args.alpha_min_deg is not None:
+        cfg = replace(cfg, alpha_bounds_deg=(args.alpha_min_deg, cfg.alpha_bounds_deg[1]))
     if args.alpha_max_deg is not None:
         cfg = replace(cfg, alpha_bounds_deg=(cfg.alpha_bounds_deg[0], args.alpha_max_deg))
     if args.nz_max_g is not None:

@@ -68,6 +68,11 @@ if TYPE_CHECKING:
 
 PROBLEMS = ("paper", "min-time")
 HESSIANS = ("exact", "limited-memory")
+# The lowest alpha of the paper problem's moment-feasible formulation (the minimum-time turn stays
+# above 7 deg and keeps the tables' -14 deg): 10 deg inside the aero tables' -14 deg, twice the
+# largest alpha tracking error of the harv controller under the Monte Carlo's model errors (about
+# 5 deg where the paper reference pushes to alpha -10 deg at 30 m/s: 8 of 100 seeds left the tables)
+FEASIBLE_ALPHA_MIN_DEG = -4.0
 NZ_BOUNDS_G = (-2.0, 4.3)          # eq. 5: the load-factor bounds (g), lower and upper
 
 
@@ -108,7 +113,8 @@ class HerbstConfig:
         base = cls(problem=problem)
         if overrides.get("moment_feasibility"):
             base = replace(base, vector_force=False, stabilator_trim_forces=True,
-                           trim_constraint=True, hessian="limited-memory")
+                           trim_constraint=True, hessian="limited-memory",
+                           alpha_bounds_deg=(FEASIBLE_ALPHA_MIN_DEG, base.alpha_bounds_deg[1]))
         if problem == "min-time":
             base = replace(base, alpha_bounds_deg=(-14.0, 70.0), n_intervals=40, rate_weight=0.01,
                            vector_force=False, stabilator_trim_forces=True)
