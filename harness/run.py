@@ -26,10 +26,12 @@ from controllers.types import Controller
 from harness import progress, runlog
 from harness.adapter import (ICMismatchError, InitialCondition, JSBSimAdapter, TrimError, UnknownPropertyError,
                              check_properties)
+from harness.faults import check_engines, fault_events
 from harness.metrics import summarise
+from harness.plant import actuator_properties, draw_plant, scattered_root
 from harness.scenario import Scenario
 from harness.simulation import DepartureLimits, Simulation, SimulationConfig
-from harness.uncertainty import NOISE_KEYS, NoisyMeasurements, draw_model_factors
+from harness.uncertainty import BIAS_KEYS, DELAY_KEY, NOISE_KEYS, NoisyMeasurements, draw_model_factors
 
 # Departure bounds on alpha for an aircraft whose aero tables the on-board model cannot read
 ALPHA_RANGE_UNKNOWN_DEG = (-90.0, 90.0)
@@ -77,9 +79,11 @@ def unknown_property_message(sc: Scenario, err: UnknownPropertyError, where: str
 
 
 def check_scenario_properties(sc: Scenario, where: str) -> None:
-    """InputError unless the scenario's aircraft has every ``[properties]`` and event key (loads it once)."""
+    """InputError unless the scenario's aircraft has every ``[properties]``, event and fault key (loads it once)."""
     checks = [("[properties]", sc.properties)] + [(f"[[events]] #{n}", e.properties)
                                                    for n, e in enumerate(sc.events, start=1)]
+    checks += [(f"[[faults]] #{n}", e.properties)
+               for n, e in enumerate(fault_events(sc.faults, sc.aircraft.table), start=1)]
     if any(props for _, props in checks):
         root = _root(sc)
         for section, props in checks:
@@ -122,20 +126,27 @@ def _departure_limits(sc: Scenario, plant: Plant, airframe) -> DepartureLimits:
     return DepartureLimits(math.radians(a_lo), math.radians(a_hi), math.radians(sim.beta_max_deg), sim.v_min_mps)
 
 
-def build_simulation(sc: Scenario, root: Path, jsb_root: Path, plant: Plant) -> tuple[Simulation, dict]:
+def build_simulation(sc: Scenario, root: Path, jsb_root: Path, plant: Plant,
+                     plant_properties: dict[str, float] | None = None) -> tuple[Simulation, dict]:
     """The scenario's Simulation (not yet reset) on the aircraft under ``jsb_root``, and the drawn
-    on-board model factors."""
+    on-board model factors. ``plant_properties``: the plant's scattered actuator properties, set
+    on JSBSim only (the controller knows the scenario's)."""
     sim = sc.simulation
     try:
         adapter = JSBSimAdapter(jsb_root, sc.aircraft.name, sim.rate_hz, plant.effectors, limit_set(sc, plant),
-                                sim.ground_h_m, sc.properties)
+                                sim.ground_h_m, {**sc.properties, **sc.atmosphere.properties(sim.seed),
+                                                 **(plant_properties or {})})
     except UnknownPropertyError as err:
         raise InputError(unknown_property_message(sc, err, str(sc.source))) from None
-    for n, event in enumerate(sc.events, start=1):
-        try:
-            check_properties(jsb_root, sc.aircraft.name, event.properties, adapter.fdm)
-        except UnknownPropertyError as err:
-            raise InputError(unknown_property_message(sc, err, str(sc.source), f"[[events]] #{n} properties")) from None
+    check_engines(sc.faults, plant.n_engines, sc.source)
+    faults = fault_events(sc.faults, plant.effectors)
+    for section, events in (("[[events]]", sc.events), ("[[faults]]", faults)):
+        for n, event in enumerate(events, start=1):
+            try:
+                check_properties(jsb_root, sc.aircraft.name, event.properties, adapter.fdm)
+            except UnknownPropertyError as err:
+                where = f"{section} #{n} properties"
+                raise InputError(unknown_property_message(sc, err, str(sc.source), where)) from None
     _initialise(sc, adapter)             # once here: the commands at the start build the controller
     airframe = functools.cache(lambda: with_property_overrides(
         load_airframe(root=root, name=sc.aircraft.name, aero_file=sc.aircraft.aero), sc.properties))
@@ -143,9 +154,14 @@ def build_simulation(sc: Scenario, root: Path, jsb_root: Path, plant: Plant) -> 
     context = registry.ControllerContext(sc.aircraft.name, plant.effectors, airframe, adapter.commands(),
                                          sim.controller_every / sim.rate_hz, model_factors)
     controller = make_controller(sc, context)
+    known = next((n for n, f in enumerate(sc.faults, start=1) if f.known and f.effector is not None), None)
+    if known is not None and not hasattr(controller, "effector_fault"):
+        raise InputError(f"{sc.source}: [[faults]] #{known} known: the {sc.controller.type} controller cannot "
+                         f"be told of a fault; set known = false")
     config = SimulationConfig(sim.duration_s, sim.controller_every, _departure_limits(sc, plant, airframe))
     simulation = Simulation(adapter, controller, sc.reference.table, config,
-                            functools.partial(_initialise, sc), sc.events, initialised=True)
+                            functools.partial(_initialise, sc), (*sc.events, *sc.atmosphere.events(), *faults),
+                            initialised=True)
     return simulation, model_factors
 
 
@@ -209,10 +225,15 @@ def _fly(sc: Scenario, out_dir: Path, plots: bool | None, wall0: float,
     plant = _load_plant(sc, root)
     sim = sc.simulation
     with tempfile.TemporaryDirectory(prefix="harv-aero-") as work:
-        jsb_root = root
-        if sc.aircraft.aero is not None:
+        jsb_root, plant_draw, plant_properties = root, {}, {}
+        if sc.plant.active:         # a scattered copy of the aircraft: the shipped files are only read
+            plant_draw = draw_plant(sc.plant, sim.seed)
+            jsb_root = scattered_root(plant_draw, sc.aircraft.name, root, sc.aircraft.aero, Path(work))
+            plant_properties = actuator_properties(plant_draw, jsb_root / "aircraft" / sc.aircraft.name,
+                                                   plant.effectors, sc.properties)
+        elif sc.aircraft.aero is not None:
             jsb_root = aero_override_root(sc.aircraft.aero, Path(work), name=sc.aircraft.name, root=root)
-        simulation, model_factors = build_simulation(sc, root, jsb_root, plant)
+        simulation, model_factors = build_simulation(sc, root, jsb_root, plant, plant_properties)
         initial = simulation.reset(sim.seed).state
         initial_throttle = simulation.adapter.throttle
         warnings = alpha_range_warnings(sc, simulation)
@@ -241,7 +262,11 @@ def _fly(sc: Scenario, out_dir: Path, plots: bool | None, wall0: float,
         "git": runlog.git_commit(),
         "seed": sim.seed,
         "uncertainty": {"model_factors": model_factors,
-                        "noise_sd": {k: getattr(sc.uncertainty, k) for k in NOISE_KEYS}},
+                        "noise_sd": {k: getattr(sc.uncertainty, k) for k in NOISE_KEYS},
+                        "bias_sd": {k: getattr(sc.uncertainty, k) for k in BIAS_KEYS},
+                        "bias_rad": list(getattr(simulation.controller, "bias_rad", ())),
+                        DELAY_KEY: sc.uncertainty.delay_steps},
+        "plant": {"drawn": plant_draw, "actuator_properties": plant_properties},
         "rate_hz": sim.rate_hz,
         "controller_every": sim.controller_every,
         "controller_rate_hz": sim.rate_hz / sim.controller_every,
@@ -250,7 +275,8 @@ def _fly(sc: Scenario, out_dir: Path, plots: bool | None, wall0: float,
                        for name in ("alpha", "beta", "mu", "gamma", "chi")},
                     "throttle": initial_throttle},
         "warnings": warnings,
-        "events": log.events,
+        "events": [e for e in log.events if "fault" not in e],
+        "faults": [e for e in log.events if "fault" in e],
         "jsbsim_steps": log.jsbsim_steps,
         "log_rows": log.n_rows,
         "flight_wall_s": fly_s,

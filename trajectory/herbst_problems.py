@@ -44,6 +44,9 @@ flight starts in level equilibrium (gamma' = 0, mu = 0, vectors neutral), h >= h
 for the default h0 = 0, sea level). The quasi-static pitch-trim condition (``PointMassModel.
 trim_margins``) is a hard path constraint when ``trim_constraint`` is set (default: min-time only,
 so that the paper problem stays the paper's formulation and can be checked against it).
+``trajectory.path_constraints`` lists these path constraints and checks them on the output table;
+while the table leaves one by more than its tolerance, the solve is repeated on twice the
+intervals, at most ``mesh_refinements`` times.
 """
 
 from __future__ import annotations
@@ -65,6 +68,11 @@ if TYPE_CHECKING:
 
 PROBLEMS = ("paper", "min-time")
 HESSIANS = ("exact", "limited-memory")
+# The lowest alpha of the paper problem's moment-feasible formulation (the minimum-time turn stays
+# above 7 deg and keeps the tables' -14 deg): 10 deg inside the aero tables' -14 deg, twice the
+# largest alpha tracking error of the harv controller under the Monte Carlo's model errors (about
+# 5 deg where the paper reference pushes to alpha -10 deg at 30 m/s: 8 of 100 seeds left the tables)
+FEASIBLE_ALPHA_MIN_DEG = -4.0
 NZ_BOUNDS_G = (-2.0, 4.3)          # eq. 5: the load-factor bounds (g), lower and upper
 
 
@@ -96,6 +104,7 @@ class HerbstConfig:
     # IPOPT's Hessian of the Lagrangian: "exact" (casadi's) or "limited-memory" (L-BFGS); the
     # moment-feasible problem's exact Hessian costs 0.5 s an iteration, its L-BFGS 5 times less
     hessian: str = "exact"
+    mesh_refinements: int = 2       # doublings of n_intervals while the table leaves a constraint
 
     @classmethod
     def for_problem(cls, problem: str, **overrides: Any) -> HerbstConfig:
@@ -104,7 +113,8 @@ class HerbstConfig:
         base = cls(problem=problem)
         if overrides.get("moment_feasibility"):
             base = replace(base, vector_force=False, stabilator_trim_forces=True,
-                           trim_constraint=True, hessian="limited-memory")
+                           trim_constraint=True, hessian="limited-memory",
+                           alpha_bounds_deg=(FEASIBLE_ALPHA_MIN_DEG, base.alpha_bounds_deg[1]))
         if problem == "min-time":
             base = replace(base, alpha_bounds_deg=(-14.0, 70.0), n_intervals=40, rate_weight=0.01,
                            vector_force=False, stabilator_trim_forces=True)
@@ -142,6 +152,8 @@ class HerbstConfig:
             bad("max_iterations", f"= {self.max_iterations}: must be at least 1")
         if not 2 <= self.n_intervals <= 400:
             bad("n_intervals", f"= {self.n_intervals}: expected 2..400")
+        if not 0 <= self.mesh_refinements <= 4:
+            bad("mesh_refinements", f"= {self.mesh_refinements}: expected 0..4")
         for key in ("stage1_target", "stage2_target"):
             if not getattr(self, key)[0] > 0.0:
                 bad(key, f"= {getattr(self, key)}: speed must be positive")

@@ -1,0 +1,273 @@
+"""``harv replay``: the HARV flight records replayed through the model with fitted trim offsets
+(tests/data/flight/, copies of shared/data/flight/), the estimator on a record of known offsets,
+the matched start (atmosphere, mass, actuators), and the command's files and bad input."""
+
+from __future__ import annotations
+
+import json
+import math
+import tempfile
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+
+import harness.replay
+from aircraft.units import PSF_PA
+from harness.cli import main
+from harness.flightrecord import CHANNELS, read_record
+from harness.replay import OFFSETS, Replay, replay_root
+from harness.replay_report import KINDS, replay
+
+FLIGHT = Path(__file__).parent / "data" / "flight"
+F250 = FLIGHT / "harv_flight250_longitudinal_alpha20.csv"
+F342 = FLIGHT / "harv_flight342_lateral_alpha40.csv"
+SPAN_S = 3.0
+
+# RMS bounds over 3 s (record units). Where the issue's goal is met (alpha, beta <= 0.5 deg,
+# p <= 1.5 deg/s, q <= 1 deg/s, phi, theta <= 0.5 deg) the goal is the bound; where it is not, the
+# bound is about 15 % above what the model gives now, so that a change that makes it worse fails,
+# and the comment says why the goal is missed. The record's own noise (sample-to-sample scatter:
+# alpha 0.17 / 0.34 deg, beta 0.10 / 0.21 deg, p 0.46 / 0.83 deg/s in flights 250 / 342) is part of
+# every RMS error.
+BOUNDS = {
+    F250: {"alpha_deg": 0.5, "q_dps": 1.0, "phi_deg": 0.5, "theta_deg": 0.5, "r_dps": 0.30, "vt_fps": 2.6,
+           # goal missed. beta: the record's own kinematics (beta integrated from its p, r, phi and a_y)
+           # fall 0.3-0.8 deg below its recorded beta over 1-3 s, and so does the model's; p: the
+           # model misses the record's roll at 2.3-3 s (no differential stabilator is recorded)
+           "beta_deg": 0.76, "p_dps": 2.2},
+    F342: {"q_dps": 1.0, "p_dps": 1.5, "phi_deg": 0.5, "theta_deg": 0.5, "r_dps": 0.71, "vt_fps": 2.1,
+           # goal missed: beta, as in flight 250 (the kinematic drift is 0.1-0.6 deg here); alpha by
+           # 0.03 deg, the record's alpha noise being 0.34 deg RMS
+           "beta_deg": 0.87, "alpha_deg": 0.62},
+}
+# channels where the record's first value, held, is closer than the model: the record barely
+# moves there, within the noise, and the model's drift exceeds it (named in the closing note)
+HOLD_BEATS_MODEL = {F250: {"beta_deg"}, F342: {"alpha_deg", "q_dps"}}
+
+
+@pytest.fixture(scope="module")
+def replays():
+    return {path: replay(read_record(path), SPAN_S)[1] for path in BOUNDS}
+
+
+@pytest.mark.parametrize("path", sorted(BOUNDS), ids=lambda p: p.stem)
+def test_a_recorded_flight_is_matched_over_three_seconds_with_offsets(replays, path):
+    result = replays[path]
+    rms = dict(zip(CHANNELS, result.rms("with offsets")))
+    print(path.name, {c: round(v, 3) for c, v in rms.items()}, result.fit.offsets_deg)
+    for channel, bound in BOUNDS[path].items():
+        assert rms[channel] <= bound, (channel, rms[channel])
+
+
+@pytest.mark.parametrize("path", sorted(BOUNDS), ids=lambda p: p.stem)
+def test_the_offsets_beat_the_model_without_them_and_holding_the_first_value(replays, path):
+    result = replays[path]
+    with_, without, held = (dict(zip(CHANNELS, result.rms(k))) for k in KINDS)
+    # the pitch axis is where the model's trim differs most: without the stabilator offset it
+    # diverges by degrees within the span
+    for channel in ("alpha_deg", "q_dps", "theta_deg"):
+        assert with_[channel] < 0.2 * without[channel], channel
+    for channel in set(CHANNELS) - HOLD_BEATS_MODEL[path]:
+        assert with_[channel] < held[channel], channel
+
+
+def _kinematic_beta_deg(record) -> np.ndarray:
+    """beta integrated from the record's own p, r, alpha, theta, phi, V and a_y (deg): the sideslip
+    its rates and lateral acceleration imply, from its first recorded beta (small-beta form)."""
+    d, g = record.data, 32.174
+    alpha, theta, phi = (np.radians(d[c]) for c in ("alpha_deg", "theta_deg", "phi_deg"))
+    ay_g = pd.read_csv(record.path).ay_g.to_numpy()
+    rate = (d["p_dps"] * np.sin(alpha) - d["r_dps"] * np.cos(alpha)
+            + np.degrees(g / d["vt_fps"] * (np.cos(theta) * np.sin(phi) + ay_g)))
+    steps = 0.5 * (rate[1:] + rate[:-1]) * np.diff(record.time_s)
+    return d["beta_deg"][0] + np.concatenate([[0.0], np.cumsum(steps)])
+
+
+@pytest.mark.parametrize("path, least_deg", [(F250, 0.25), (F342, 0.10)], ids=["250", "342"])
+def test_the_records_beta_disagrees_with_its_own_rates(path, least_deg):
+    """Why the beta bounds miss the goal: over 1-3 s the recorded beta stays above the beta the
+    record's own kinematics give, by more than its noise averaged over 0.2 s (0.03-0.07 deg)."""
+    record = read_record(path)
+    kinematic = _kinematic_beta_deg(record)
+    for t in (1.0, 1.5, 2.0, 2.5, 3.0):
+        window = np.abs(record.time_s - t) <= 0.1
+        gap = np.mean(record.data["beta_deg"][window] - kinematic[window])
+        assert gap > least_deg, (t, gap)
+
+
+def test_the_estimator_recovers_the_offsets_of_a_record_the_model_flew(tmp_path):
+    """A record made by the model itself with known offsets (its response written over the recorded
+    one): the fit finds them, to far less than a hundredth of a degree (only JSBSim's output
+    rounding to 9 digits and the solver's tolerance stand between)."""
+    record = read_record(F250)
+    known = np.array([1.5, -0.8, 0.6])
+    with tempfile.TemporaryDirectory() as work:
+        flown = Replay(record, 2.0, replay_root(record, work)).fly(known)
+    frame = pd.read_csv(F250)
+    frame = frame[frame.time_s <= 2.0 + 1e-9].copy()
+    for j, channel in enumerate(CHANNELS):
+        frame[channel] = flown[:, j]
+    path = tmp_path / "synthetic.csv"
+    frame.to_csv(path, index=False, float_format="%.9g")
+    synthetic = read_record(path)
+    with tempfile.TemporaryDirectory() as work:
+        fit = Replay(synthetic, 2.0, replay_root(synthetic, work)).fit()
+    assert np.allclose(fit.offsets_deg, known, atol=0.005), fit.offsets_deg
+
+
+def test_the_replay_starts_at_the_records_air_data_mass_and_surfaces():
+    record = read_record(F342)
+    with tempfile.TemporaryDirectory() as work:
+        flight = Replay(record, 1.0, replay_root(record, work))
+    flight.start(np.array([-3.0, 1.0, 2.0]))
+    adapter = flight.adapter
+    state = adapter.read().state
+    assert state.mach == pytest.approx(record.first("mach"), rel=1e-6)
+    assert state.qbar_pa / PSF_PA == pytest.approx(record.first("qbar_psf"), rel=1e-6)
+    mass = record.mass()
+    fdm = adapter.fdm
+    assert fdm["inertia/weight-lbs"] == pytest.approx(mass.weight_lbf, rel=1e-9)
+    assert [fdm[f"inertia/cg-{a}-in"] for a in "xyz"] == pytest.approx(list(mass.cg_in), rel=1e-9)
+    assert fdm["inertia/iyy-slugs_ft2"] == pytest.approx(mass.iyy, rel=1e-9)
+    # the surfaces start where the record (plus the offsets) puts them, not at zero
+    stab = math.radians(record.first("stab_deg") - 3.0)
+    assert state.effectors_rad[0] == pytest.approx(stab, abs=1e-12)
+
+
+def test_the_lateral_record_signs_fit_better_than_the_opposite(monkeypatch):
+    record = read_record(F342)
+
+    def fitted_rms():
+        with tempfile.TemporaryDirectory() as work:
+            flight = Replay(record, SPAN_S, replay_root(record, work))
+        fit = flight.fit()
+        return dict(zip(CHANNELS, np.sqrt(np.mean(flight.residuals(fit.offsets_deg) ** 2, axis=0))))
+
+    chosen = fitted_rms()
+    flipped = {k: tuple((ch, -s if k in ("aileron_deg", "tv_yaw_deg", "tv_roll_deg") else s) for ch, s in v)
+               for k, v in harness.replay.RECORD_INPUTS.items()}
+    monkeypatch.setattr(harness.replay, "RECORD_INPUTS", flipped)
+    opposite = fitted_rms()
+    assert chosen["phi_deg"] < opposite["phi_deg"]
+    assert chosen["p_dps"] < opposite["p_dps"]
+
+
+def _segment(path: Path, start_s: float, folder: Path) -> Path:
+    """The record from ``start_s`` on, its time counted from there: another record of the format."""
+    frame = pd.read_csv(path)
+    frame = frame[frame.time_s >= start_s - 1e-9].copy()
+    frame["time_s"] -= frame.time_s.iloc[0]
+    out = folder / f"{path.stem}_from_{start_s:g}s.csv"
+    frame.to_csv(out, index=False, float_format="%.9g")
+    return out
+
+
+def test_the_pitch_vector_sign_keeps_the_stabilator_offset_constant_through_a_flight(tmp_path, monkeypatch):
+    """A trim offset of the model does not depend on how the nozzles are pitched. Over flight 342
+    the recorded pitch vector moves from about -1 deg (0-3 s) to +1 deg (18-21 s); with the records'
+    sign taken as the model's opposite, the stabilator offsets fitted on 3-s segments there stay
+    within 4 deg of each other, the other way they spread over 9 deg."""
+    segments = [read_record(_segment(F342, t, tmp_path)) for t in (0.0, 9.0, 18.0)]
+
+    def stabilator_offsets():
+        offsets = []
+        for record in segments:
+            with tempfile.TemporaryDirectory() as work:
+                offsets.append(Replay(record, SPAN_S, replay_root(record, work)).fit().offsets_deg[0])
+        return np.ptp(offsets)
+
+    chosen = stabilator_offsets()
+    sign = dict(harness.replay.RECORD_INPUTS["tv_pitch_deg"])["tv_pitch"]
+    monkeypatch.setattr(harness.replay, "RECORD_INPUTS",
+                        harness.replay.RECORD_INPUTS | {"tv_pitch_deg": (("tv_pitch", -sign),)})
+    opposite = stabilator_offsets()
+    assert chosen < 4.0 < opposite, (chosen, opposite)
+
+
+# --- the command -----------------------------------------------------------------------------------
+
+def test_harv_replay_writes_the_report_samples_and_figures_and_keeps_the_out_rule(tmp_path, capsys):
+    out = tmp_path / "r250"
+    assert main(["replay", str(F250), "--out", str(out), "--span-s", "1.5"]) == 0
+    names = {p.name for p in out.iterdir()}
+    assert {"report.md", "replay.csv", "meta.json", *(f"{c}.png" for c in CHANNELS)} == names
+    samples = pd.read_csv(out / "replay.csv")
+    assert list(samples.columns) == ["time_s"] + [f"{c}_{e}" for c in CHANNELS for e in ("record", "model")]
+    assert samples.time_s.iloc[-1] == pytest.approx(1.5)
+    report = (out / "report.md").read_text()
+    for channel in CHANNELS:        # the report's RMS with offsets is the CSV's, recomputed
+        rms = np.sqrt(np.mean((samples[f"{channel}_model"] - samples[f"{channel}_record"]) ** 2))
+        row = next(line for line in report.splitlines() if line.startswith(f"| {channel} |"))
+        assert float(row.split("|")[2]) == pytest.approx(rms, abs=6e-4), channel
+    for name in OFFSETS:
+        assert f"| {name} |" in report
+    capsys.readouterr()
+    before = (out / "replay.csv").read_bytes()
+    assert main(["replay", str(F250), "--out", str(out), "--span-s", "1.0"]) == 2
+    assert "already holds files" in capsys.readouterr().err
+    assert (out / "replay.csv").read_bytes() == before
+    assert main(["replay", str(F250), "--out", str(out), "--span-s", "1.0", "--force"]) == 0
+    assert pd.read_csv(out / "replay.csv").time_s.iloc[-1] == pytest.approx(1.0)
+    # the same record and span, the same bytes
+    assert main(["replay", str(F250), "--out", str(tmp_path / "again"), "--span-s", "1.0"]) == 0
+    assert (tmp_path / "again" / "replay.csv").read_bytes() == (out / "replay.csv").read_bytes()
+
+
+def _broken(tmp_path: Path, how: str) -> Path:
+    lines = F250.read_text().splitlines(keepends=True)[:60]
+    path = tmp_path / "broken.csv"
+    if how == "binary":
+        path.write_bytes(bytes(range(256)) * 8)
+        return path
+    if how == "missing":
+        frame = pd.read_csv(F250).drop(columns=["qbar_psf"])
+        frame.to_csv(path, index=False)
+        return path
+    row = lines[10].split(",")
+    if how == "nan":
+        row[3] = "nan"                  # alpha_deg
+    elif how == "text":
+        row[13] = "x"                   # stab_deg
+    elif how == "time":
+        row[0] = "0.01"                 # before the row above it (0.16 s)
+    lines[10] = ",".join(row)
+    path.write_text("".join(lines))
+    return path
+
+
+@pytest.mark.parametrize("how, needle", [
+    ("binary", "broken.csv: a binary file"),
+    ("missing", "broken.csv: missing columns qbar_psf"),
+    ("nan", "broken.csv: line 11, column alpha_deg: not a finite number"),
+    ("text", "broken.csv: line 11, column stab_deg: not a finite number"),
+    ("time", "broken.csv: line 11, column time_s: time must increase"),
+])
+def test_a_malformed_record_is_one_line_naming_it_and_nothing_is_written(tmp_path, capsys, how, needle):
+    path = _broken(tmp_path, how)
+    assert main(["replay", str(path), "--out", str(tmp_path / "out")]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and needle in err, err
+    assert not (tmp_path / "out").exists()
+    assert [p.name for p in tmp_path.iterdir()] == ["broken.csv"]
+
+
+def test_a_span_outside_the_record_is_one_line_and_nothing_is_written(tmp_path, capsys):
+    assert main(["replay", str(F250), "--out", str(tmp_path / "out"), "--span-s", "20"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "--span-s" in err, err
+    assert not (tmp_path / "out").exists()
+
+
+def test_replay_flies_another_aero_file_and_records_its_hash(tmp_path):
+    """The researcher's case: other tables against the same record. The polynomial fit of the tables
+    trims elsewhere, so its stabilator offset differs; meta.json names the file and its SHA-256."""
+    poly = Path(__file__).parents[1] / "aircraft" / "f18harv" / "aero" / "harv_polynomial.xml"
+    runs = {}
+    for name, extra in (("tables", []), ("poly", ["--aero", str(poly)])):
+        assert main(["replay", str(F250), "--out", str(tmp_path / name), "--span-s", "1.0", *extra]) == 0
+        runs[name] = json.loads((tmp_path / name / "meta.json").read_text())
+    assert abs(runs["poly"]["offsets_deg"]["stab_deg"] - runs["tables"]["offsets_deg"]["stab_deg"]) > 0.1
+    assert len(runs["poly"]["input_files_sha256"][str(poly)]) == 64
+    assert runs["tables"]["aero_file"] is None
