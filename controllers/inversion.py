@@ -335,7 +335,7 @@ class OuterLoop:
         self.feedforward = params.feedforward
         self._gains, self._clips, self._ki = (np.array(x, dtype=float) for x in (self.gains, self.clips,
                                                                                  self.integral_gains))
-        self._lower, self._upper = (np.array(x, dtype=float) for x in (limits.position.lower, limits.position.upper))
+        self._box = None        # the position box the arrays below hold (a known fault replaces the box)
         self._rate_limits = np.array(limits.rates, dtype=float)
         self.reset()
 
@@ -345,6 +345,9 @@ class OuterLoop:
         at the effector positions ``u_now`` (``point``). The arithmetic is ``_outer_rates``
         (compiled); this keeps the fed-forward rates and the integrated errors between steps."""
         command = (reference["alpha_rad"], reference.get("beta_rad", 0.0), reference["mu_rad"])
+        if self.limits.position is not self._box:
+            self._box = box = self.limits.position
+            self._lower, self._upper = np.array(box.lower, dtype=float), np.array(box.upper, dtype=float)
         t = state.t_s
         fed_t, fed = self._fed if self._fed is not None else (t, (0.0, 0.0, 0.0))
         integral_t, integral = self._integral if self._integral is not None else (t, (0.0, 0.0, 0.0))

@@ -9,9 +9,13 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from aircraft.model import load_airframe
 from controllers.authority import Authority, attainable, stopping_rate, wind_rate_bounds
-from controllers.inversion import follow_rates
+from controllers.inversion import OuterLoop, follow_rates
+from controllers.ndi import NDIController, NDIParams
+from controllers.onboard import evaluate, positions
 from harness.cli import main
+from test_controllers_support import make_state
 
 REPO = Path(__file__).resolve().parent.parent
 MIN_TIME = REPO / "runs" / "herbst" / "scenarios" / "min-time.toml"
@@ -119,3 +123,23 @@ def test_the_fed_forward_rates_change_no_faster_than_the_effectors_can_follow():
         fed = follow_rates(np.array(wanted), fed, dt_s, 0.5, accel)
         previous = t_s
         assert fed.tolist() == pytest.approx(expected)
+
+
+def test_a_pinned_effector_leaves_the_outer_loop_s_authority_when_the_fault_is_told():
+    """A known fault closes the effector's box; the actuator bound of the outer loop must see the
+    closed box from the next step on (as a loop built on that box does), not the healthy one."""
+    airframe = load_airframe()
+    params = NDIParams(aileron="constrained", allocator="wls", roll_vectoring=True, command_limit="actuators",
+                       command_margin=0.25)
+    state = make_state(alpha_deg=30.0, beta_deg=0.0)
+    reference = {"alpha_rad": state.alpha_rad + math.radians(3.0), "mu_rad": state.mu_rad + math.radians(20.0)}
+    controller = NDIController(params, airframe)
+    point = evaluate(controller.model, state, positions(state))
+    controller.reset(state)
+    healthy = controller.outer.rates(controller.model, state, point, positions(state), reference)[1]
+    for name in ("stab_left", "stab_right", "aileron", "tv_pitch_left", "tv_pitch_right"):
+        controller.effector_fault(name, pinned_rad=0.0)
+    told = controller.outer.rates(controller.model, state, point, positions(state), reference)[1]
+    fresh = OuterLoop(params, controller.allocation_limits)       # built on the closed box
+    assert told == fresh.rates(controller.model, state, point, positions(state), reference)[1]
+    assert np.max(np.abs(np.subtract(told, healthy))) > 1e-3       # the closed box bounds the rates more
