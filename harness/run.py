@@ -61,12 +61,17 @@ def limit_set(sc: Scenario, plant: Plant) -> str | None:
 
 def make_controller(sc: Scenario, context: registry.ControllerContext) -> Controller:
     """The ``[controller]`` of the scenario, ready for ``reset``, its alpha and mu commands through
-    the guidance loop when ``[guidance]`` enables it, seeing the state through the scenario's
-    measurement noise."""
+    the guidance loop when ``[guidance]`` enables it (with the controller's own on-board model:
+    what it believes, ``model_aero`` and drawn errors included, not the plant), seeing the state
+    through the scenario's measurement noise."""
     controller = registry.get(sc.controller.type, f"{sc.source}: [controller] type").build(sc.controller.params,
                                                                                             context)
     if sc.guidance.enabled:
-        controller = GuidedController(controller, sc.guidance, OnboardModel.from_airframe(context.airframe()))
+        model = getattr(controller, "model", None)
+        if not isinstance(model, OnboardModel):
+            raise InputError(f"{sc.source}: [guidance] enabled: the {sc.controller.type} controller has no "
+                             f"on-board model for the guidance loop")
+        controller = GuidedController(controller, sc.guidance, model)
     if sc.uncertainty.noisy:
         return NoisyMeasurements(controller, sc.uncertainty, sc.simulation.seed)
     return controller

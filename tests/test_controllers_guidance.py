@@ -21,14 +21,14 @@ from aircraft import aerobuild
 from aircraft.errors import InputError
 from aircraft.model import load_airframe
 from controllers import outer
-from controllers.guidance import GuidanceParams, guided_attitude, normal_force_n
+from controllers.guidance import GuidanceParams, GuidedController, guided_attitude, normal_force_n
 from controllers.inversion import INTEGRAL_MAX_RPS, AllocationLimits, OuterLoop
 from controllers.ndi import NDIParams
 from controllers.onboard import OnboardModel, evaluate, positions
 from harness.batch import expand_spec
 from harness.cli import main
 from harness.metrics import end_state_errors
-from harness.run import run_scenario
+from harness.run import _load_plant, _root, build_simulation, run_scenario
 from harness.scenario import load_scenario
 from test_controllers_support import make_state
 from trajectory.reference import read_reference
@@ -184,7 +184,7 @@ def test_the_integral_takes_out_the_alpha_error_the_models_lift_and_pitching_mom
 
 def test_the_guidance_loop_brings_the_heading_closer_to_the_references(flights):
     """The plant lifts 10 % more than the model: it turns faster and overshoots the reference's
-    heading (measured -16 deg); closing on chi and gamma halves that (measured -9.5 deg), at the
+    heading (measured -16 deg); closing on chi and gamma halves that (measured -9.1 deg), at the
     price of a larger gamma and v error at the end (the normal force is matched, the drag is not)."""
     table = read_reference(REPO / "runs/optimise/min-time-collocation.csv").data
     errors = {k: end_state_errors({c: flights[k][1][c].to_numpy() for c in flights[k][1]}, table)
@@ -211,3 +211,24 @@ def test_guidance_needs_a_controller_that_tracks_alpha_and_mu(tmp_path, capsys):
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "[guidance] enabled" in err[0] and "s.toml" in err[0], err
     assert not (tmp_path / "out").exists()
+
+
+def test_the_guidance_loop_believes_the_controllers_model_not_the_plant(plant_aero):
+    """The plant flies ``plant_aero``; the loop must use the on-board model the controller was
+    given (``model_aero``: the shipped tables), the same object, not the plant's aerodynamics."""
+    run = next(r for r in expand_spec(STUDY) if "min-time" in r["id"])
+    sc = load_scenario(run["scenario"], {**run["overrides"], "aircraft.aero": str(plant_aero),
+                                         "controller.model_aero": str(TABLES_XML), "guidance.enabled": True})
+    root = _root(sc)
+    simulation, _ = build_simulation(sc, root, root, _load_plant(sc, root))
+    guided = simulation.controller.controller          # inside the measurement noise
+    assert isinstance(guided, GuidedController)
+    assert guided.model is guided.controller.model
+    state = _state(alpha_deg=20.0)
+    u = positions(state)
+    believed = normal_force_n(guided.model, state, state.alpha_rad, u)
+    plant = normal_force_n(OnboardModel.from_airframe(load_airframe(aero_file=str(plant_aero))), state,
+                           state.alpha_rad, u)
+    assert believed == pytest.approx(normal_force_n(OnboardModel.from_airframe(load_airframe()), state,
+                                                    state.alpha_rad, u), rel=1e-12)
+    assert abs(plant / believed - 1.0) > 0.05         # the plant lifts 10 % more
