@@ -88,8 +88,9 @@ def commanded_rates(state: FlightState, point: ModelPoint, command_rad: Sequence
     ``feedforward_rps`` (the reference's own alpha_dot, beta_dot, mu_dot) is added after the clip:
     the desired dynamics become y_dot_d = y_dot_ref + k (y_c - y), which follows a moving
     reference without the lag k^-1 y_dot_ref of the proportional law. ``integral_rps`` (k_i times
-    the integrated error, not in the paper) is added before the clip: it takes out the steady error
-    that a model whose forces or moments differ from the plant's leaves.
+    the integrated error, clamped; not in the paper) is added after the clip, beside the
+    feed-forward: it estimates the rate error that a model whose forces or moments differ from the
+    plant's leaves, which the actuator-derived clip would otherwise cap.
     """
     none = np.zeros(3)
     rates, ok = inverted_rates(
