@@ -32,6 +32,8 @@ REQUIRED = ("time_s", *CHANNELS, *INPUTS, *THRUST, *AIR)
 # weight (lbf), CG (fuselage station, butt line, water line; in) and inertia (slug ft^2): used when
 # the record has all of them
 MASS = ("weight_lbf", "cg_x_in", "cg_y_in", "cg_z_in", "ixx_slugft2", "iyy_slugft2", "izz_slugft2", "ixz_slugft2")
+# columns that must be above zero on every line (the atmosphere match divides by them)
+POSITIVE = ("vt_fps", "mach", "qbar_psf", "weight_lbf")
 
 
 @dataclass(frozen=True)
@@ -81,6 +83,10 @@ def read_record(path: str | os.PathLike) -> FlightRecord:
         raise InputError(f"{path}: missing columns {', '.join(missing)}")
     if len(frame) < 2:
         raise InputError(f"{path}: needs at least two samples, has {len(frame)}")
+    given = [c for c in MASS if c in frame.columns]
+    if given and len(given) < len(MASS):
+        raise InputError(f"{path}: mass columns are all or none: has {', '.join(given)} but not "
+                         f"{', '.join(c for c in MASS if c not in frame.columns)}")
     data = {}
     for name in (*REQUIRED, *(c for c in MASS if c in frame.columns)):
         values = pd.to_numeric(frame[name].str.strip(), errors="coerce").to_numpy(dtype=float)
@@ -88,6 +94,9 @@ def read_record(path: str | os.PathLike) -> FlightRecord:
         if bad.size:
             raise InputError(f"{path}: line {bad[0] + 2}, column {name}: not a finite number "
                              f"({frame[name].iloc[bad[0]]!r})")
+        if name in POSITIVE and np.any(values <= 0.0):
+            line = int(np.flatnonzero(values <= 0.0)[0]) + 2
+            raise InputError(f"{path}: line {line}, column {name}: must be above zero, got {values[line - 2]:g}")
         data[name] = values
     step = np.diff(data["time_s"])
     if np.any(step <= 0.0):

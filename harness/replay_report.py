@@ -31,6 +31,7 @@ from harness.plots import save_png  # noqa: E402
 from harness.replay import OFFSETS, Fit, Replay, replay_root  # noqa: E402
 
 DEFAULT_SPAN_S = 3.0
+MIN_SPAN_SAMPLES = 10     # the three offsets and their standard errors need a span of several samples
 REPORT = "report.md"
 SAMPLES = "replay.csv"
 KINDS = ("with offsets", "without", "first value held")
@@ -57,6 +58,10 @@ def replay(record: FlightRecord, span_s: float, aero_file: str | Path | None = N
     if not 0.0 < span_s <= record.duration_s:
         raise InputError(f"--span-s: expected a span within the record (0 < S <= {record.duration_s:g} s), "
                          f"got {span_s:g}")
+    samples = int(np.count_nonzero(record.time_s <= span_s + 1e-9))
+    if samples < MIN_SPAN_SAMPLES:
+        raise InputError(f"--span-s {span_s:g}: holds {samples} samples of {record.path}; the fit needs at least "
+                         f"{MIN_SPAN_SAMPLES}")
     with tempfile.TemporaryDirectory(prefix="harv-replay-") as work:
         flight = Replay(record, span_s, replay_root(record, work, aero_file))
     fit = flight.fit()

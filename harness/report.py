@@ -78,10 +78,21 @@ def load_runs(batch_dir: Path) -> list[dict]:
     for run in runs:
         path = batch_dir / run["id"] / "meta.json"
         if path.is_file():
-            out.append({**run, "meta": json.loads(path.read_text())})
+            try:
+                meta = json.loads(path.read_text())
+            except (json.JSONDecodeError, UnicodeDecodeError) as err:
+                raise InputError(f"{path}: not a run's meta.json ({err})") from None
+            if not isinstance(meta, dict):
+                raise InputError(f"{path}: not a run's meta.json (a JSON {type(meta).__name__}, not an object)")
+            out.append({**run, "meta": meta})
     if not out:
         raise InputError(f"{batch_dir}: no finished runs to report on")
     return out
+
+
+def missing_runs(batch_dir: Path, runs: list[dict]) -> int:
+    """How many of the batch's planned runs have no meta.json yet (an interrupted batch)."""
+    return len(json.loads((batch_dir / BATCH_FILE).read_text())["runs"]) - len(runs)
 
 
 def _varying(runs: list[dict]) -> list[str]:
@@ -105,7 +116,7 @@ def write_report(batch_dir: str | Path) -> Path:
         run["condition"] = _condition(run, varying)
         m = run["meta"].get("metrics", {})
         run["heading"] = abs(m["heading_error_deg"]) if m.get("heading_error_deg") is not None else math.nan
-        run["beta"] = m.get("max_abs_beta_deg", math.nan)
+        run["beta"] = m["max_abs_beta_deg"] if m.get("max_abs_beta_deg") is not None else math.nan
     conditions: dict[str, list[dict]] = {}
     for run in runs:
         conditions.setdefault(run["condition"], []).append(run)
@@ -113,7 +124,9 @@ def write_report(batch_dir: str | Path) -> Path:
 
     def write(fh: io.TextIOBase) -> None:
         fh.write(f"# Robustness report: {batch_dir.name}\n\n")
-        fh.write(f"{len(runs)} runs. Success: completed, |heading error| <= {HEADING_BOUND_DEG:g} deg and "
+        missing = missing_runs(batch_dir, runs)
+        unfinished = f" ({missing} planned runs not finished: `harv batch --resume` flies them)" if missing else ""
+        fh.write(f"{len(runs)} runs{unfinished}. Success: completed, |heading error| <= {HEADING_BOUND_DEG:g} deg and "
                  f"max |beta| <= {BETA_BOUND_DEG:g} deg.\n\n## Success rate per condition\n\n")
         fh.write("| condition | runs | success | worst abs heading error (deg) | worst max abs beta (deg) | "
                  "why not (first) |\n|---|---|---|---|---|---|\n")
@@ -159,8 +172,10 @@ def _figures(batch_dir: Path, runs: list[dict], varying: list[str]) -> list[Path
     written = []
     if not axes:        # a Monte Carlo over seeds: the distributions
         fig, (ax_h, ax_b) = plt.subplots(1, 2, figsize=(10, 4))
-        ax_h.hist([r["heading"] for r in runs], bins=30)
-        ax_b.hist([r["beta"] for r in runs], bins=30)
+        for ax, key in ((ax_h, "heading"), (ax_b, "beta")):
+            values = [r[key] for r in runs if math.isfinite(r[key])]
+            if values:          # a batch without references (or all failed) has no heading to draw
+                ax.hist(values, bins=30)
         ax_h.axvline(HEADING_BOUND_DEG, color="k", ls="--", lw=0.8)
         ax_b.axvline(BETA_BOUND_DEG, color="k", ls="--", lw=0.8)
         ax_h.set(xlabel="|heading error| (deg)", ylabel="runs")

@@ -221,8 +221,8 @@ def _broken(tmp_path: Path, how: str) -> Path:
     if how == "binary":
         path.write_bytes(bytes(range(256)) * 8)
         return path
-    if how == "missing":
-        frame = pd.read_csv(F250).drop(columns=["qbar_psf"])
+    if how in ("missing", "mass"):
+        frame = pd.read_csv(F250).drop(columns=["qbar_psf" if how == "missing" else "weight_lbf"])
         frame.to_csv(path, index=False)
         return path
     row = lines[10].split(",")
@@ -232,6 +232,9 @@ def _broken(tmp_path: Path, how: str) -> Path:
         row[13] = "x"                   # stab_deg
     elif how == "time":
         row[0] = "0.01"                 # before the row above it (0.16 s)
+    elif how in ("mach", "vt"):
+        header = lines[0].strip().split(",")
+        row[header.index("mach" if how == "mach" else "vt_fps")] = "0"
     lines[10] = ",".join(row)
     path.write_text("".join(lines))
     return path
@@ -243,6 +246,9 @@ def _broken(tmp_path: Path, how: str) -> Path:
     ("nan", "broken.csv: line 11, column alpha_deg: not a finite number"),
     ("text", "broken.csv: line 11, column stab_deg: not a finite number"),
     ("time", "broken.csv: line 11, column time_s: time must increase"),
+    ("mach", "broken.csv: line 11, column mach: must be above zero"),
+    ("vt", "broken.csv: line 11, column vt_fps: must be above zero"),
+    ("mass", "broken.csv: mass columns are all or none"),
 ])
 def test_a_malformed_record_is_one_line_naming_it_and_nothing_is_written(tmp_path, capsys, how, needle):
     path = _broken(tmp_path, how)
@@ -253,8 +259,9 @@ def test_a_malformed_record_is_one_line_naming_it_and_nothing_is_written(tmp_pat
     assert [p.name for p in tmp_path.iterdir()] == ["broken.csv"]
 
 
-def test_a_span_outside_the_record_is_one_line_and_nothing_is_written(tmp_path, capsys):
-    assert main(["replay", str(F250), "--out", str(tmp_path / "out"), "--span-s", "20"]) == 2
+@pytest.mark.parametrize("span", ["20", "0.02"])      # past the record's end; two samples, too few to fit
+def test_a_span_outside_the_record_is_one_line_and_nothing_is_written(tmp_path, capsys, span):
+    assert main(["replay", str(F250), "--out", str(tmp_path / "out"), "--span-s", span]) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "--span-s" in err, err
     assert not (tmp_path / "out").exists()

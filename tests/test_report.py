@@ -45,3 +45,27 @@ def test_report_of_a_folder_that_is_no_batch_is_one_line(tmp_path, capsys):
     assert main(["report", str(tmp_path)]) == 2
     err = capsys.readouterr().err.strip()
     assert len(err.splitlines()) == 1 and "not a batch folder" in err
+
+
+def test_report_of_a_batch_without_references_or_with_a_broken_or_missing_run(tmp_path, capsys):
+    """Open-loop runs have no heading error to draw; a corrupt meta.json is one line; a run not
+    yet flown is said in the report."""
+    spec = tmp_path / "b.toml"
+    spec.write_text(f'scenarios = ["{(REPO / "runs" / "demo-level.toml").as_posix()}"]\n'
+                    '[sweep]\nsimulation.duration_s = [0.5, 1.0]\n')
+    out = tmp_path / "out"
+    assert main(["batch", str(spec), "--out", str(out)]) == 0
+    assert main(["report", str(out)]) == 0
+    assert "2 runs." in (out / "report.md").read_text()
+    meta = out / "0002-demo-level" / "meta.json"
+    good = meta.read_text()
+    capsys.readouterr()
+    for broken in ("{", "[]"):
+        meta.write_text(broken)
+        assert main(["report", str(out)]) == 2
+        err = capsys.readouterr().err.strip()
+        assert len(err.splitlines()) == 1 and "0002-demo-level/meta.json: not a run's meta.json" in err, err
+    meta.write_text(good)
+    meta.unlink()
+    assert main(["report", str(out)]) == 0
+    assert "1 runs (1 planned runs not finished" in (out / "report.md").read_text()
