@@ -71,15 +71,17 @@ def _targets(table: EffectorTable) -> dict[str, tuple[Effector, Part | None]]:
     return out
 
 
-def read_faults(path: Path, entries: Any, duration_s: float, table: EffectorTable) -> tuple[Fault, ...]:
+def read_faults(path: Path, entries: Any, duration_s: float, table: EffectorTable,
+                via: str = "") -> tuple[Fault, ...]:
     """The ``[[faults]]`` entries, checked against the flight and the effector table: one
-    InputError line naming the file, the entry and the key."""
+    InputError line naming the file, where the entries came from when not the file (``via``:
+    '--set ' or a batch run's name) and the entry and the key."""
     if not isinstance(entries, list):
-        raise InputError(f"{path}: faults: expected [[faults]] entries, got {entries!r}")
+        raise InputError(f"{path}: {via}faults: expected [[faults]] entries, got {entries!r}")
     targets = _targets(table)
     faults = []
     for n, entry in enumerate(entries, start=1):
-        where = f"{path}: [[faults]] #{n}"
+        where = f"{path}: {via}[[faults]] #{n}"
         if not isinstance(entry, dict):
             raise InputError(f"{where}: expected a table with at_s, effector or engine, kind, known")
         reject_unknown_keys(entry, FAULT_KEYS, where, ", ".join(FAULT_KEYS))

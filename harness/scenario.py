@@ -368,6 +368,7 @@ def load_scenario(path: str | Path, overrides: Mapping[str, Any] | None = None,
         section, _, key = dotted.partition(".")
         if dotted == "faults":          # the whole [[faults]] list (a batch's override set)
             raw["faults"] = value
+            origin[("faults", "")] = (origins or {}).get(dotted, override_origin)
             continue
         if section == "faults" and isinstance(raw.get(section, []), list):
             entries = raw.setdefault(section, [])
@@ -376,6 +377,7 @@ def load_scenario(path: str | Path, overrides: Mapping[str, Any] | None = None,
             for entry in entries:
                 if isinstance(entry, dict):
                     entry[key] = value
+            origin[("faults", "")] = (origins or {}).get(dotted, override_origin)
             continue
         table = raw.setdefault(section, {})
         if not isinstance(table, dict):
@@ -462,7 +464,7 @@ def load_scenario(path: str | Path, overrides: Mapping[str, Any] | None = None,
     air = resolved["aircraft"]
     table = _effector_table(path, air)
     events, resolved["events"] = _events(path, raw.get("events", []), sim["duration_s"])
-    faults = read_faults(path, raw.get("faults", []), sim["duration_s"], table)
+    faults = read_faults(path, raw.get("faults", []), sim["duration_s"], table, via("faults", ""))
     atm = resolved["atmosphere"]
     if atm["gust_at_s"] is not None:
         if atm["gust_at_s"] > sim["duration_s"]:

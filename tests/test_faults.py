@@ -204,6 +204,16 @@ def test_bad_faults_are_one_line_naming_the_file_and_key(tmp_path, capsys, fault
     assert not out.exists() or not any(out.iterdir())
 
 
+def test_a_bad_fault_from_a_batch_override_names_the_spec_and_the_run(tmp_path, capsys):
+    spec = tmp_path / "spec.toml"
+    spec.write_text(f'scenarios = ["{LEVEL.as_posix()}"]\n[[overrides]]\n'
+                    'faults = [{ at_s = 0.5, effector = "flap", kind = "stuck", known = false }]\n')
+    assert main(["batch", str(spec), "--out", str(tmp_path / "out")]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and "spec.toml run 0001-demo-level [[faults]] #1 effector" in err, err
+    assert not (tmp_path / "out").exists()
+
+
 def test_a_fault_on_an_effector_the_aircraft_cannot_fail_is_refused(tmp_path, capsys):
     """The F-16's effector table declares no actuators: a stuck fault has nothing to act on."""
     text = (REPO / "runs" / "f16-open-loop.toml").read_text().replace(
