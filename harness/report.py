@@ -66,8 +66,9 @@ def _condition(run: dict, varying: list[str]) -> str:
     return ", ".join(label)
 
 
-def load_runs(batch_dir: Path) -> list[dict]:
-    """The batch's runs with their meta.json (failed runs too); InputError for a folder that is not a batch."""
+def load_runs(batch_dir: Path) -> tuple[list[dict], int]:
+    """The batch's finished runs with their meta.json (failed runs too) and how many it plans;
+    InputError for a folder that is not a batch."""
     try:
         runs = json.loads((batch_dir / BATCH_FILE).read_text())["runs"]
     except FileNotFoundError:
@@ -87,12 +88,7 @@ def load_runs(batch_dir: Path) -> list[dict]:
             out.append({**run, "meta": meta})
     if not out:
         raise InputError(f"{batch_dir}: no finished runs to report on")
-    return out
-
-
-def missing_runs(batch_dir: Path, runs: list[dict]) -> int:
-    """How many of the batch's planned runs have no meta.json yet (an interrupted batch)."""
-    return len(json.loads((batch_dir / BATCH_FILE).read_text())["runs"]) - len(runs)
+    return out, len(runs)
 
 
 def _varying(runs: list[dict]) -> list[str]:
@@ -109,7 +105,8 @@ def _onset(run: dict) -> float | None:
 def write_report(batch_dir: str | Path) -> Path:
     """Write ``report.md`` and ``report-*.png`` into the batch folder; returns the report's path."""
     batch_dir = Path(batch_dir)
-    runs = load_runs(batch_dir)
+    runs, planned = load_runs(batch_dir)
+    missing = planned - len(runs)         # an interrupted batch: runs without a meta.json yet
     varying = _varying(runs)
     for run in runs:
         run["ok"], run["why"] = success(run["meta"])
@@ -124,7 +121,6 @@ def write_report(batch_dir: str | Path) -> Path:
 
     def write(fh: io.TextIOBase) -> None:
         fh.write(f"# Robustness report: {batch_dir.name}\n\n")
-        missing = missing_runs(batch_dir, runs)
         unfinished = f" ({missing} planned runs not finished: `harv batch --resume` flies them)" if missing else ""
         fh.write(f"{len(runs)} runs{unfinished}. Success: completed, |heading error| <= {HEADING_BOUND_DEG:g} deg and "
                  f"max |beta| <= {BETA_BOUND_DEG:g} deg.\n\n## Success rate per condition\n\n")
