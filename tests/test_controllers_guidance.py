@@ -153,11 +153,16 @@ def plant_aero(tmp_path_factory):
     return folder / "plant.xml"
 
 
-def _fly(plant_aero, out: Path, **extra):
+def _min_time(plant_aero, **extra):
+    """The study's minimum-time case with the harv overrides, the plant on ``plant_aero`` and the
+    on-board model on the shipped tables, plus ``extra`` overrides."""
     run = next(r for r in expand_spec(STUDY) if "min-time" in r["id"])
-    overrides = {**run["overrides"], "aircraft.aero": str(plant_aero), "controller.model_aero": str(TABLES_XML),
-                 **extra}
-    meta = run_scenario(load_scenario(run["scenario"], overrides), out)
+    return load_scenario(run["scenario"], {**run["overrides"], "aircraft.aero": str(plant_aero),
+                                           "controller.model_aero": str(TABLES_XML), **extra})
+
+
+def _fly(plant_aero, out: Path, **extra):
+    meta = run_scenario(_min_time(plant_aero, **extra), out)
     assert meta["status"] == "completed", meta["reason"]
     log = pd.read_csv(out / "log.csv")
     return meta, log
@@ -216,9 +221,7 @@ def test_guidance_needs_a_controller_that_tracks_alpha_and_mu(tmp_path, capsys):
 def test_the_guidance_loop_believes_the_controllers_model_not_the_plant(plant_aero):
     """The plant flies ``plant_aero``; the loop must use the on-board model the controller was
     given (``model_aero``: the shipped tables), the same object, not the plant's aerodynamics."""
-    run = next(r for r in expand_spec(STUDY) if "min-time" in r["id"])
-    sc = load_scenario(run["scenario"], {**run["overrides"], "aircraft.aero": str(plant_aero),
-                                         "controller.model_aero": str(TABLES_XML), "guidance.enabled": True})
+    sc = _min_time(plant_aero, **{"guidance.enabled": True})
     root = _root(sc)
     simulation, _ = build_simulation(sc, root, root, _load_plant(sc, root))
     guided = simulation.controller.controller          # inside the measurement noise
