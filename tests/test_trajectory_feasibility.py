@@ -16,6 +16,7 @@ from aircraft.model import load_airframe
 from harness.cli import main
 from trajectory import feasibility as fz
 from trajectory import herbst_problems as hp
+from trajectory import path_constraints as pc
 from trajectory.herbst_solve import solve_collocation
 
 SHIPPED = Path(__file__).resolve().parents[1] / "runs" / "optimise"
@@ -229,6 +230,19 @@ def test_moment_feasibility_needs_the_flyable_formulation():
     assert hp.HerbstConfig.for_problem("paper", moment_feasibility=True).alpha_bounds_deg == (
         hp.FEASIBLE_ALPHA_MIN_DEG, 90.0)
     assert hp.HerbstConfig.for_problem("min-time", moment_feasibility=True).alpha_bounds_deg == (-14.0, 70.0)
+
+
+@pytest.mark.parametrize("problem", hp.PROBLEMS)
+def test_moment_feasible_reference_keeps_a_load_factor_margin_inside_eq5(problem):
+    # the tracking's share of eq. 5: the reference's own bounds are inside the flown criterion's
+    lo, hi = hp.NZ_BOUNDS_G
+    assert hp.HerbstConfig.for_problem(problem).nz_bounds_g == (lo, hi)
+    feasible = hp.HerbstConfig.for_problem(problem, moment_feasibility=True)
+    assert feasible.nz_bounds_g == (lo + hp.FEASIBLE_NZ_MARGIN_G, hi - hp.FEASIBLE_NZ_MARGIN_G)
+    assert 0.0 < hp.FEASIBLE_NZ_MARGIN_G < hi - 1.0
+    # the collocation's path constraint and the table's check take the reference's bounds
+    bounds = {c.name: (c.lower, c.upper) for c in pc.constraints(feasible, load_airframe().limit_sets["paper"])}
+    assert bounds["nz_g"] == feasible.nz_bounds_g
 
 
 def test_cli_annotate_writes_margins_next_to_the_table(tmp_path):

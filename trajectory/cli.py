@@ -65,7 +65,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     herbst.add_argument("--alpha-max-deg", type=float, default=None,
                         help="largest alpha, deg (paper 90, min-time 70)")
     herbst.add_argument("--nz-max-g", type=float, default=None,
-                        help="largest load factor n_z, g (eq. 5; default 4.3)")
+                        help="largest load factor n_z, g (eq. 5; default 4.3, with --moment-feasibility 3.8: "
+                             "the tracking's margin; the smallest is then -1.5)")
     herbst.add_argument("--intervals", type=int, default=None,
                         help="collocation intervals per stage (paper 20, min-time 40)")
     herbst.add_argument("--mesh-refinements", type=int, default=None,

@@ -41,7 +41,8 @@ reference asks for alpha' = 22 deg/s at t = 0, which the flown aircraft took 1 s
 its RMS alpha error); see ``trajectory.feasibility``. The paper's stage targets stay: the
 solution meets the stage-1 target (30 m/s at gamma 60 deg) pushing alpha to its lower bound
 (``FEASIBLE_ALPHA_MIN_DEG``) after overshooting to gamma 75 deg, since at 30 m/s the stabilator
-trims alpha >= 0 only with less than 7 % of its range left.
+trims alpha >= 0 only with less than 7 % of its range left. The load factor stays
+``FEASIBLE_NZ_MARGIN_G`` inside eq. 5 (-1.5 <= n_z <= 3.8), the tracking's share of the bound.
 
 Both: vector angle limits (eq. 3) and rates (eq. 4) from the aircraft's limit set, -2 <= n_z <= 4.3
 (eq. 5), |alpha'| and |mu'| bounded (defaults 30 deg/s: the DI outer loop must follow them), the
@@ -79,6 +80,10 @@ HESSIANS = ("exact", "limited-memory")
 # 5 deg where the paper reference pushes to alpha -10 deg at 30 m/s: 8 of 100 seeds left the tables)
 FEASIBLE_ALPHA_MIN_DEG = -4.0
 NZ_BOUNDS_G = (-2.0, 4.3)          # eq. 5: the load-factor bounds (g), lower and upper
+# The moment-feasible reference keeps its load factor this far inside eq. 5's bounds, for the
+# tracking error: flown from 130 m/s with its pull-up on the 4.3 g bound, the harv controller's
+# alpha overshoot (1.3 deg at 10 kPa) took n_z to 4.84 g
+FEASIBLE_NZ_MARGIN_G = 0.5
 
 
 @dataclass(frozen=True)
@@ -122,7 +127,8 @@ class HerbstConfig:
         if overrides.get("moment_feasibility"):
             base = replace(base, vector_force=False, stabilator_trim_forces=True,
                            trim_constraint=True, hessian="limited-memory",
-                           alpha_bounds_deg=(FEASIBLE_ALPHA_MIN_DEG, base.alpha_bounds_deg[1]))
+                           alpha_bounds_deg=(FEASIBLE_ALPHA_MIN_DEG, base.alpha_bounds_deg[1]),
+                           nz_bounds_g=(NZ_BOUNDS_G[0] + FEASIBLE_NZ_MARGIN_G, NZ_BOUNDS_G[1] - FEASIBLE_NZ_MARGIN_G))
         if problem == "min-time":
             base = replace(base, alpha_bounds_deg=(-14.0, 70.0), n_intervals=40, rate_weight=0.01,
                            vector_force=False, stabilator_trim_forces=True)
