@@ -12,7 +12,6 @@ Aerodynamic coefficients keep the units of the tables (per degree; see ``aircraf
 
 from __future__ import annotations
 
-import bisect
 import hashlib
 import math
 import os
@@ -94,6 +93,8 @@ class AeroModel:
     ``coefficients(alpha_deg)`` evaluates the 33 of them in one vectorised step: linear
     interpolation between breakpoints held at the ends (``kind == "table"``, as JSBSim's tables),
     or polynomials in alpha (rad) with alpha held within the fitted range (``"polynomial"``).
+    The control loops look tables up one alpha at a time, compiled, in the on-board model
+    (``controllers.onboard.table_coefficients``).
     """
 
     kind: str
@@ -104,19 +105,8 @@ class AeroModel:
     powers: np.ndarray | None = None            # polynomial kind: (degree+1, 33), row k multiplies alpha_rad**k
     index: dict[str, int] = field(default_factory=dict)
 
-    def __post_init__(self) -> None:
-        # for the scalar look-up of a control loop: breakpoints as a list, slopes per interval
-        if self.kind == "table":
-            object.__setattr__(self, "_breakpoints", self.breakpoints_deg.tolist())
-            object.__setattr__(self, "_steps", np.diff(self.values, axis=0) / np.diff(self.breakpoints_deg)[:, None])
-
     def coefficients(self, alpha_deg: float | np.ndarray) -> np.ndarray:
         """Coefficients at ``alpha_deg``: shape (33,) for a scalar, (n, 33) for an array."""
-        if self.kind == "table" and isinstance(alpha_deg, float):
-            lo, hi = self.alpha_range_deg
-            a = lo if alpha_deg < lo else hi if alpha_deg > hi else alpha_deg
-            i = min(max(bisect.bisect_right(self._breakpoints, a) - 1, 0), len(self._breakpoints) - 2)
-            return self.values[i] + (a - self._breakpoints[i]) * self._steps[i]
         a = np.clip(np.asarray(alpha_deg, dtype=float), *self.alpha_range_deg)
         if self.kind == "table":
             bp = self.breakpoints_deg

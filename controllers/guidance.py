@@ -36,7 +36,9 @@ import numpy as np
 from aircraft.errors import InputError, reject_unknown_keys
 from aircraft.units import G0_MPS2, wrap_rad
 from controllers.compiled import jit
-from controllers.onboard import OnboardModel, _loads, positions
+from controllers.inversion import (BETA, CHI, COMMAND, GAMMA, MASS, P_RPS, PATH, POSITIONS, Q_RPS, QBAR,
+                                   R_RPS, THRUST, V_MPS, StepInput, _wrap_rad)
+from controllers.onboard import EFFECTORS, OnboardModel, _loads, coefficients_at
 from controllers.types import Controller, EffectorCommands, ExtrasRow, FlightState
 
 CHANNELS = ("gamma_rad", "chi_rad")     # what the loop needs of the reference, besides alpha and mu
@@ -61,6 +63,12 @@ class GuidanceParams:
     max_mu_correction_deg: float = 30.0
 
     KEYS = ("enabled", "k_gamma", "k_chi", "max_alpha_correction_deg", "max_mu_correction_deg")
+
+    @property
+    def array(self) -> np.ndarray:
+        """The gains and bounds (rad) as ``guided_commands`` takes them (K_GAMMA...)."""
+        return np.array([self.k_gamma, self.k_chi, math.radians(self.max_alpha_correction_deg),
+                         math.radians(self.max_mu_correction_deg)])
 
     @classmethod
     def from_mapping(cls, mapping: Mapping[str, object], source: str, via: Mapping[str, str] | None = None
@@ -98,10 +106,10 @@ def path_forces_n(model: OnboardModel, state: FlightState, alpha_rad: float, u) 
     """The on-board model's (axial, normal) force (N) at ``alpha_rad``, the rest of ``state`` and
     effectors ``u``: along the velocity (thrust less drag) and along the lift direction (wind -z:
     lift plus the thrust's component). The arithmetic is ``_path_forces`` (compiled)."""
-    table = model.aero.coefficients(math.degrees(alpha_rad))
-    return _path_forces(table, model.cells, model.span_m, model.chord_m, model.wing_area_m2, model.aero_ref_from_cg_m,
-                        model.nozzles_from_cg_m, state.v_mps, alpha_rad, state.beta_rad, state.p_rps, state.q_rps,
-                        state.r_rps, state.qbar_pa, state.thrust_n[0], state.thrust_n[1], np.asarray(u, dtype=float))
+    return _path_forces(model.coefficients(math.degrees(alpha_rad)), model.cells, model.span_m, model.chord_m,
+                        model.wing_area_m2, model.aero_ref_from_cg_m, model.nozzles_from_cg_m, state.v_mps, alpha_rad,
+                        state.beta_rad, state.p_rps, state.q_rps, state.r_rps, state.qbar_pa, state.thrust_n[0],
+                        state.thrust_n[1], np.asarray(u, dtype=float))
 
 
 @jit("(f8[:], i8[:], f8, f8, f8, f8[:], f8[:, :], f8, f8, f8, f8, f8, f8, f8, f8, f8, f8[:])")
@@ -120,6 +128,7 @@ def _path_forces(table, cells, span_m: float, chord_m: float, wing_area_m2: floa
     return force_wind[0] + thrust_wind_x, -force_wind[2] - thrust_wind_z
 
 
+@jit
 def alpha_share(axial_cost: float) -> float:
     """How much of the wanted alpha change is made (0..1) when a newton of normal force costs
     ``axial_cost`` newtons of axial force (-dX/dF along alpha): all of it up to
@@ -127,30 +136,71 @@ def alpha_share(axial_cost: float) -> float:
     return min(1.0, max(0.0, (_NO_SHARE_COST - axial_cost) / (_NO_SHARE_COST - _FULL_SHARE_COST)))
 
 
-def guided_attitude(model: OnboardModel, state: FlightState, reference: Mapping[str, float],
-                    params: GuidanceParams) -> tuple[float, float]:
-    """(alpha_c, mu_c) (rad): the reference's alpha and mu corrected so that the normal force
-    turns the flight path towards the reference's gamma and chi (module docstring)."""
-    alpha_ref, mu_ref = reference["alpha_rad"], reference["mu_rad"]
-    u = positions(state)
-    m, v, gamma = state.mass_kg, state.v_mps, state.gamma_rad
-    axial_ref, force_ref = path_forces_n(model, state, alpha_ref, u)
-    d_vertical = m * v * params.k_gamma * (reference["gamma_rad"] - gamma)
-    d_lateral = m * v * math.cos(gamma) * params.k_chi * wrap_rad(reference["chi_rad"] - state.chi_rad)
+# the guidance loop's parameters as the compiled law takes them (``GuidanceParams.array``)
+K_GAMMA, K_CHI, MAX_ALPHA_RAD, MAX_MU_RAD = range(4)
+
+
+@jit("(f8[:], f8[:], f8[:, :], f8[:, :], f8[:, :], i8[:], f8, f8, f8, f8[:], f8[:, :], f8[:])")
+def guided_commands(x, breakpoints_deg, values, slopes, given, cells, span_m: float, chord_m: float,
+                    wing_area_m2: float, ref_arm, nozzle_arms, guidance) -> tuple[float, float]:
+    """(alpha_c, mu_c) (rad): the reference's alpha and mu of the input vector ``x``
+    (``controllers.inversion.StepInput``) corrected so that the normal force turns the flight
+    path towards its gamma and chi (module docstring), with the gains and bounds ``guidance``
+    (K_GAMMA...). The forces are the on-board model's (``_path_forces``) at the reference's alpha
+    and 0.5 deg above it, its coefficients looked up in the tables (``table_coefficients``) or,
+    where there are none (a polynomial model), the rows of ``given`` at those two alphas."""
+    alpha_ref, mu_ref = x[COMMAND], x[COMMAND + 2]
+    u = x[POSITIONS:POSITIONS + len(EFFECTORS)].copy()
+    m, v, gamma = x[MASS], x[V_MPS], x[GAMMA]
+    axial_ref, force_ref = _path_forces(
+        coefficients_at(breakpoints_deg, values, slopes, given, 0, math.degrees(alpha_ref)), cells, span_m, chord_m,
+        wing_area_m2, ref_arm, nozzle_arms, v, alpha_ref, x[BETA], x[P_RPS], x[Q_RPS], x[R_RPS], x[QBAR], x[THRUST],
+        x[THRUST + 1], u)
+    d_vertical = m * v * guidance[K_GAMMA] * (x[PATH] - gamma)
+    d_lateral = m * v * math.cos(gamma) * guidance[K_CHI] * _wrap_rad(x[PATH + 1] - x[CHI])
     # the wanted force change along the reference's normal force (its size: alpha) and across it
     # (its direction: mu), the vector turned by at least one weight's worth of normal force
     along = d_vertical * math.cos(mu_ref) + d_lateral * math.sin(mu_ref)
     across = -d_vertical * math.sin(mu_ref) + d_lateral * math.cos(mu_ref)
-    max_mu = math.radians(params.max_mu_correction_deg)
+    max_mu = guidance[MAX_MU_RAD]
     mu_c = mu_ref + max(-max_mu, min(max_mu, math.atan2(across, max(force_ref + along, m * G0_MPS2))))
-    axial, force = path_forces_n(model, state, alpha_ref + _DALPHA_RAD, u)
+    alpha_up = alpha_ref + _DALPHA_RAD
+    axial, force = _path_forces(
+        coefficients_at(breakpoints_deg, values, slopes, given, 1, math.degrees(alpha_up)), cells, span_m, chord_m,
+        wing_area_m2, ref_arm, nozzle_arms, v, alpha_up, x[BETA], x[P_RPS], x[Q_RPS], x[R_RPS], x[QBAR], x[THRUST],
+        x[THRUST + 1], u)
     slope = (force - force_ref) / _DALPHA_RAD
     d_alpha = 0.0
     if slope > _MIN_SLOPE_N_PER_RAD:
-        max_alpha = math.radians(params.max_alpha_correction_deg)
+        max_alpha = guidance[MAX_ALPHA_RAD]
         share = alpha_share((axial_ref - axial) / (force - force_ref))
         d_alpha = max(-max_alpha, min(max_alpha, share * along / slope))
-    return alpha_ref + d_alpha, wrap_rad(mu_c)
+    return alpha_ref + d_alpha, _wrap_rad(mu_c)
+
+
+def guidance_arguments(model: OnboardModel, reference: Mapping[str, float]) -> tuple:
+    """What ``guided_commands`` takes of the on-board model after ``x``: its tables, the given
+    coefficients (``given_rows``) and its geometry."""
+    return (*model.table, given_rows(model, reference["alpha_rad"]), model.cells, model.span_m, model.chord_m,
+            model.wing_area_m2, model.aero_ref_from_cg_m, model.nozzles_from_cg_m)
+
+
+NO_ROWS = np.zeros((0, 0))      # given_rows on tables: none
+
+
+def given_rows(model: OnboardModel, alpha_ref_rad: float) -> np.ndarray:
+    """The coefficients the compiled loop cannot look up itself (a polynomial model's: rows at the
+    reference's alpha and 0.5 deg above it); none on tables."""
+    if model.table[0].shape[0]:
+        return NO_ROWS
+    return np.array([model.coefficients(math.degrees(a)) for a in (alpha_ref_rad, alpha_ref_rad + _DALPHA_RAD)])
+
+
+def guided_attitude(model: OnboardModel, state: FlightState, reference: Mapping[str, float],
+                    params: GuidanceParams) -> tuple[float, float]:
+    """(alpha_c, mu_c) (rad): the reference's alpha and mu corrected so that the normal force
+    turns the flight path towards the reference's gamma and chi (``guided_commands``, compiled)."""
+    return guided_commands(StepInput().fill(state, reference), *guidance_arguments(model, reference), params.array)
 
 
 class GuidedController:
@@ -159,7 +209,12 @@ class GuidedController:
     Logged extras: the guided commands and the flight-path errors it closes on (deg)."""
 
     def __init__(self, controller: Controller, params: GuidanceParams, model: OnboardModel):
+        """A controller that can run the loop inside its own compiled step (``fold_guidance``: the
+        DI) is given it there, when ``model`` is its own; any other is wrapped."""
         self.controller, self.params, self.model = controller, params, model
+        fold = getattr(controller, "fold_guidance", None)
+        self.folded = fold is not None and getattr(controller, "model", None) is model and fold(params)
+        self._input, self._array = StepInput(), params.array
 
     def reset(self, initial_state: FlightState) -> None:
         self.controller.reset(initial_state)
@@ -169,7 +224,10 @@ class GuidedController:
         self.controller.effector_fault(name, pinned_rad, effectiveness)
 
     def step(self, t_s: float, state: FlightState, reference: Mapping[str, float]) -> EffectorCommands:
-        alpha_c, mu_c = guided_attitude(self.model, state, reference, self.params)
+        if self.folded:
+            return self.controller.step(t_s, state, reference)
+        alpha_c, mu_c = guided_commands(self._input.fill(state, reference),
+                                        *guidance_arguments(self.model, reference), self._array)
         cmd = self.controller.step(t_s, state, {**reference, "alpha_rad": alpha_c, "mu_rad": mu_c})
         d = math.degrees
         own = (d(alpha_c), d(mu_c), d(reference["gamma_rad"] - state.gamma_rad),

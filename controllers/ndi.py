@@ -21,10 +21,13 @@ from aircraft.model import Airframe
 from controllers import inner
 from controllers.allocation import MAX_WLS_ITERATIONS
 from controllers.compiled import jit
-from controllers.inversion import (AILERON_LIMITS, AILERON_MODES, ALPHA, BETA, COMMAND, P_RPS, POSITIONS, Q_RPS,
-                                   QBAR, R_RPS, THRUST, V_MPS, InversionController, InversionParams, StepInput,
-                                   allocation_step, outer_step, record_commands, reference_channels)
-from controllers.onboard import EFFECTORS, _loads
+from controllers.guidance import EXTRAS as GUIDANCE_EXTRAS
+from controllers.guidance import NO_ROWS, GuidanceParams, given_rows, guided_commands
+from controllers.inversion import (AILERON_LIMITS, AILERON_MODES, ALPHA, BETA, CHI, COMMAND, GAMMA, P_RPS, PATH,
+                                   POSITIONS, Q_RPS, QBAR, R_RPS, THRUST, V_MPS, InversionController, InversionParams,
+                                   StepInput, _wrap_rad, allocation_step, outer_step, record_commands,
+                                   reference_channels)
+from controllers.onboard import EFFECTORS, _loads, coefficients_at
 from controllers.registry import ControllerContext, ControllerType
 from controllers.types import EffectorCommands, ExtrasRow, FlightState
 
@@ -73,7 +76,8 @@ class NDIController(InversionController):
     ``controllers.allocation.rolls``) and saturation flags, 1.0 when an effector is
     commanded to a position limit (``sat_aileron``: the surface or, when it is limited, the total
     equivalent aileron; ``sat_tv_pitch``: either nozzle; ``sat_tv_roll``: either nozzle with roll
-    vectoring on). A step is one compiled call, ``ndi_step``, after the table look-up.
+    vectoring on). A step is one compiled call, ``ndi_step``, the table look-up included and, when
+    folded in (``fold_guidance``), the guidance loop.
     """
 
     def __init__(self, params: NDIParams, airframe: Airframe, aero_scale: Mapping[str, float] | None = None):
@@ -84,20 +88,41 @@ class NDIController(InversionController):
         self._input = StepInput()
         self._n_channels = len(self.effectors.channels)
         model, outer = self.model, self.outer
-        self._model = (model.cells, model.span_m, model.chord_m, model.wing_area_m2, model.aero_ref_from_cg_m,
-                       model.nozzles_from_cg_m, model.inertia_kgm2, model.inverse_inertia)
+        self._looks_up = model.table[0].shape[0] > 0
+        self._model = (*model.table, model.cells, model.span_m, model.chord_m, model.wing_area_m2,
+                       model.aero_ref_from_cg_m, model.nozzles_from_cg_m, model.inertia_kgm2, model.inverse_inertia)
         self._outer = (*outer.arrays, np.array(self._inner_gains, dtype=float), outer.by_actuators, outer.margin,
                        outer.feedforward, outer.integrates)
+        self._guidance: tuple = (False, np.zeros(4))
         self._step_for: tuple | None = None
+
+    def fold_guidance(self, params: GuidanceParams) -> bool:
+        """Run the guidance loop ``params`` inside the compiled step (``guided_commands`` on the
+        reference before the outer loop; its extras, ``controllers.guidance.EXTRAS``, after the
+        DI's): a guided step is one compiled call. True: folded."""
+        self._guidance = (True, params.array)
+        self.extra_keys = (*self.extra_keys, *GUIDANCE_EXTRAS)
+        self._step_for = None
+        return True
+
+    def _given(self, state: FlightState, reference: Mapping[str, float]) -> np.ndarray:
+        """The coefficients the compiled step cannot look up itself (``ndi_step``'s ``given``)."""
+        if self._looks_up:
+            return NO_ROWS
+        here = self.model.coefficients(math.degrees(state.alpha_rad))
+        if not self._guidance[0]:
+            return here[None, :]
+        return np.vstack((here, given_rows(self.model, reference["alpha_rad"])))
 
     def step(self, t_s: float, state: FlightState, reference: Mapping[str, float]) -> EffectorCommands:
         out = np.empty(self._n_channels + len(self.extra_keys))
         allocation = self.allocation_arguments()
         if allocation is not self._step_for:          # the first step, or a fault or a reset since the last
             self._step_for = allocation
-            self._step_arguments = (*self._model, *self._outer, *allocation, *self.allocation_limits.mix)
-        status = ndi_step(t_s, self._input.fill(state, reference),
-                          self.model.aero.coefficients(math.degrees(state.alpha_rad)), *self._step_arguments, out)
+            self._step_arguments = (*self._model, *self._outer, *allocation, *self.allocation_limits.mix,
+                                    *self._guidance)
+        status = ndi_step(t_s, self._input.fill(state, reference), self._given(state, reference),
+                          *self._step_arguments, out)
         if status == _SINGULAR:
             raise np.linalg.LinAlgError("commanded_rates: c(x) of eq. 28 is singular")
         if status == _NOT_CONVERGED:
@@ -110,20 +135,29 @@ class NDIController(InversionController):
 _SINGULAR, _NOT_CONVERGED = 1, 2      # what ndi_step returns when it fails (0: a command)
 
 
-@jit("(f8, f8[:], f8[:], i8[:], f8, f8, f8, f8[:], f8[:, :], f8[:, :], f8[:, :], f8[:], f8[:], f8[:], f8[:], b1, "
-     "f8, b1, b1, f8[:], f8[:], f8[:], f8[:], f8, f8, b1, i8, b1, b1, f8[:], f8[:], f8, f8[:], i8[:], f8[:, :], "
-     "i8[:], f8[:])")
-def ndi_step(t_s: float, x, table, cells, span_m: float, chord_m: float, wing_area_m2: float, ref_arm, nozzle_arms,
-             inertia, inverse_inertia, gains, clips, integral_gains, inner_gains, by_actuators: bool, margin: float,
-             feedforward: bool, integrates: bool, lower, upper, rate_limits, column_scale, aileron_min_rad: float,
-             aileron_max_rad: float, limit_equivalent_aileron: bool, code: int, rate_limited: bool,
-             roll_vectoring: bool, w_v, w_u, gamma: float, memory, active, mix_weights, mix_direct, out) -> int:
-    """One step of ``NDIController`` on the input vector ``x`` (``StepInput``) with the aero
-    coefficients ``table`` at its alpha: the on-board model at the measured positions
-    (``_loads``), the outer loop (``outer_step``), the inner loop (``inner.required_moments``),
-    the allocation (``allocation_step``) and the logged commands (``record_commands``). Writes
-    the channel commands and then the extras (``NDIController.extra_keys``) into ``out``; returns
-    0, or _SINGULAR or _NOT_CONVERGED (then ``out`` is not written)."""
+@jit("(f8, f8[:], f8[:, :], f8[:], f8[:, :], f8[:, :], i8[:], f8, f8, f8, f8[:], f8[:, :], f8[:, :], f8[:, :], f8[:], "
+     "f8[:], f8[:], f8[:], b1, f8, b1, b1, f8[:], f8[:], f8[:], f8[:], f8, f8, b1, i8, b1, b1, f8[:], f8[:], f8, "
+     "f8[:], i8[:], f8[:, :], i8[:], b1, f8[:], f8[:])")
+def ndi_step(t_s: float, x, given, breakpoints_deg, values, slopes, cells, span_m: float, chord_m: float,
+             wing_area_m2: float, ref_arm, nozzle_arms, inertia, inverse_inertia, gains, clips, integral_gains,
+             inner_gains, by_actuators: bool, margin: float, feedforward: bool, integrates: bool, lower, upper,
+             rate_limits, column_scale, aileron_min_rad: float, aileron_max_rad: float,
+             limit_equivalent_aileron: bool, code: int, rate_limited: bool, roll_vectoring: bool, w_v, w_u,
+             gamma: float, memory, active, mix_weights, mix_direct, guided: bool, guidance, out) -> int:
+    """One step of ``NDIController`` on the input vector ``x`` (``StepInput``): the aero
+    coefficients at its alpha (``coefficients_at``: the tables, or row 0 of ``given``), with
+    ``guided`` the guidance loop's commands in place of the reference's alpha and mu
+    (``guidance.guided_commands``, gains and bounds ``guidance``, rows 1 and 2 of ``given``), the
+    on-board model at the measured positions (``_loads``), the outer loop (``outer_step``), the
+    inner loop (``inner.required_moments``), the allocation (``allocation_step``) and the logged
+    commands (``record_commands``). Writes the channel commands and then the extras
+    (``NDIController.extra_keys``; the guidance loop's last) into ``out``; returns 0, or _SINGULAR
+    or _NOT_CONVERGED (then ``out`` is not written)."""
+    table = coefficients_at(breakpoints_deg, values, slopes, given, 0, math.degrees(x[ALPHA]))
+    if guided:
+        alpha_c, mu_c = guided_commands(x, breakpoints_deg, values, slopes, given[1:], cells, span_m, chord_m,
+                                        wing_area_m2, ref_arm, nozzle_arms, guidance)
+        x[COMMAND], x[COMMAND + 2] = alpha_c, mu_c
     u_now = x[POSITIONS:POSITIONS + len(EFFECTORS)].copy()
     (_, force_wind_n, force_wind_rate, body_from_wind, thrust_body_n, moment_nm, effectiveness,
      surface_derivatives) = _loads(table, cells, span_m, chord_m, wing_area_m2, ref_arm, nozzle_arms, x[V_MPS],
@@ -154,6 +188,10 @@ def ndi_step(t_s: float, x, table, cells, span_m: float, chord_m: float, wing_ar
         extras[9 + i] = math.degrees(x[COMMAND + i])
     record_commands(u, lower, upper, rolls, row, limit_equivalent_aileron, row_lower, row_upper, roll_vectoring,
                     mix_weights, mix_direct, out[:n_channels], extras[len(_EXTRA_KEYS):])
+    if guided:
+        own = out[out.shape[0] - len(GUIDANCE_EXTRAS):]
+        own[0], own[1] = math.degrees(x[COMMAND]), math.degrees(x[COMMAND + 2])
+        own[2], own[3] = math.degrees(x[PATH] - x[GAMMA]), math.degrees(_wrap_rad(x[PATH + 1] - x[CHI]))
     return 0
 
 

@@ -75,6 +75,7 @@ class OnboardModel:
     cells: np.ndarray               # (33,) int: each coefficient's cell of the (axis, variable) grid, see _cells
     inertia_rows: tuple             # inertia_kgm2 as rows of floats
     inverse_inertia: np.ndarray     # 3x3, 1/(kg m^2)
+    table: tuple                    # the aero tables for ``table_coefficients``, see ``look_up_table``
 
     @classmethod
     def from_airframe(cls, airframe: Airframe, aero: AeroModel | None = None) -> OnboardModel:
@@ -97,7 +98,43 @@ class OnboardModel:
             cells=_cells(tuple(aero.names)),
             inertia_rows=tuple(map(tuple, inertia.tolist())),
             inverse_inertia=np.linalg.inv(inertia),
+            table=look_up_table(aero),
         )
+
+    def coefficients(self, alpha_deg: float) -> np.ndarray:
+        """The 33 coefficients (``aero.names``) at ``alpha_deg``: ``table_coefficients`` (compiled)
+        on tables, the aero model's own evaluation on polynomials."""
+        if self.table[0].shape[0]:
+            return table_coefficients(*self.table, alpha_deg)
+        return self.aero.coefficients(alpha_deg)
+
+
+def look_up_table(aero: AeroModel) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(breakpoints (deg), values (breakpoint x coefficient), slopes per degree of each interval)
+    of a table aero model, for ``table_coefficients``; empty arrays for a polynomial one (its
+    coefficients come from ``AeroModel.coefficients``)."""
+    if aero.kind != "table":
+        return np.zeros(0), np.zeros((0, len(aero.names))), np.zeros((0, len(aero.names)))
+    breakpoints = np.asarray(aero.breakpoints_deg, dtype=float)
+    return breakpoints, aero.values, np.diff(aero.values, axis=0) / np.diff(breakpoints)[:, None]
+
+
+@jit("(f8[:], f8[:, :], f8[:, :], f8)")
+def table_coefficients(breakpoints_deg, values, slopes, alpha_deg: float) -> np.ndarray:
+    """The coefficients at ``alpha_deg`` of a table aero model (``look_up_table``): linear between
+    breakpoints, alpha held at the ends (as JSBSim's tables): values[i] + (alpha - bp[i]) slopes[i]
+    in the interval bp[i] <= alpha < bp[i + 1] (the last one closed)."""
+    n = breakpoints_deg.shape[0]
+    lo, hi = breakpoints_deg[0], breakpoints_deg[n - 1]
+    a = lo if alpha_deg < lo else hi if alpha_deg > hi else alpha_deg
+    i = 0
+    while i < n - 2 and breakpoints_deg[i + 1] <= a:
+        i += 1
+    out = np.empty(values.shape[1])
+    offset = a - breakpoints_deg[i]
+    for k in range(values.shape[1]):
+        out[k] = values[i, k] + offset * slopes[i, k]
+    return out
 
 
 class ModelPoint(NamedTuple):
@@ -144,16 +181,25 @@ def _nozzle(thrust_n: float, pitch_rad: float, cos_yaw: float, sin_yaw: float, a
     return force, cross(arm_m, force), cross(arm_m, d_pitch), cross(arm_m, d_yaw)
 
 
+@jit
+def coefficients_at(breakpoints_deg, values, slopes, given, row: int, alpha_deg: float) -> np.ndarray:
+    """The coefficients at ``alpha_deg``: ``table_coefficients`` on the tables of ``look_up_table``;
+    without them (a polynomial model) row ``row`` of ``given``, evaluated in Python at that alpha."""
+    if breakpoints_deg.shape[0]:
+        return table_coefficients(breakpoints_deg, values, slopes, alpha_deg)
+    return given[row].copy()
+
+
 def evaluate(model: OnboardModel, state: FlightState, u: Vec) -> ModelPoint:
     """Forces, moments and effectiveness at ``state`` with effectors at ``u`` (EFFECTORS order).
 
     Aerodynamics as in eq. 25 generalised to every tabulated term: all 33 coefficients at alpha
-    in one table look-up (``AeroModel.coefficients``), derivatives per degree of beta, of the
+    in one table look-up (``OnboardModel.coefficients``), derivatives per degree of beta, of the
     non-dimensional rates (p b/2V, q c/2V, r b/2V) and of each surface. Moments are transferred
     from the reference point to the CG by M_cg = M_ref + r x F_body. The arithmetic is
     ``_loads`` (compiled).
     """
-    table = model.aero.coefficients(math.degrees(state.alpha_rad))
+    table = model.coefficients(math.degrees(state.alpha_rad))
     return ModelPoint._make(_loads(
         table, model.cells, model.span_m, model.chord_m, model.wing_area_m2, model.aero_ref_from_cg_m,
         model.nozzles_from_cg_m, state.v_mps, state.alpha_rad, state.beta_rad, state.p_rps, state.q_rps, state.r_rps,
