@@ -51,9 +51,9 @@ from aircraft.model import load_airframe, load_plant
 from controllers import compiled
 from controllers.inversion import allocation_step, outer_step
 from controllers.guidance import CHANNELS as GUIDANCE_CHANNELS
-from controllers.guidance import GuidanceParams, GuidedController
+from controllers.guidance import GuidanceParams, GuidedController, guidance_arguments, guided_commands
 from controllers.ndi import NDIController, NDIParams, ndi_step
-from controllers.onboard import _loads, evaluate, positions
+from controllers.onboard import _loads, evaluate, positions, table_coefficients
 from harness.adapter import JSBSimAdapter
 from harness.simulation import DepartureLimits, Simulation, SimulationConfig
 from trajectory.reference import COLUMNS, ReferenceTable, read_reference, write_reference
@@ -148,13 +148,14 @@ class Replay:
 
 
 def parts(reference: ReferenceTable, seconds: float, airframe: Airframe) -> None:
-    """Where a step of the recommended closed loop goes: JSBSim, the harness side (the loop with
-    ``Replay``), and the controller's pieces, each timed on its own at one state (us, CPU)."""
+    """Where a step of the recommended closed loop (with its guidance loop, folded into the DI's
+    compiled step) goes: JSBSim, the harness side (the loop with ``Replay``), and the controller's
+    pieces, each timed on its own at one state (us, CPU)."""
     params = NDIParams(aileron="constrained", **recommended())
     adapter = _trimmed(params.resolved_limit_set)
     lo, hi = airframe.aero.alpha_range_deg
     limits = DepartureLimits(math.radians(lo), math.radians(hi), math.radians(30.0), 15.0)
-    replay = Replay(NDIController(params, airframe))
+    replay = Replay(_guided(params, airframe))
     simulation = Simulation(adapter, replay, reference, SimulationConfig(seconds, 1, limits), lambda a: None,
                             initialised=True)
     t0 = time.process_time()
@@ -163,30 +164,34 @@ def parts(reference: ReferenceTable, seconds: float, airframe: Airframe) -> None
     bare_us = 1e6 / bare(log.jsbsim_steps)
     print(f"a step of the recommended closed loop: JSBSim {bare_us:.1f} us, the harness side "
           f"{loop_us - bare_us:.1f} us (the loop with the commands replayed: {loop_us:.1f} us)")
-    controller = NDIController(params, airframe)
+    guided = _guided(params, airframe)
+    controller = guided.controller
     state = _trimmed(params.resolved_limit_set).read().state
     ref = dict(zip(reference.channels, reference.at(3.0)))
-    controller.reset(state)
-    controller.step(0.0, state, ref)
+    guided.reset(state)
+    guided.step(0.0, state, ref)
     state = state._replace(t_s=1.0 / RATE_HZ)
     memory, active = controller.memory.copy(), controller.active.copy()
 
     def step():           # from the same memory every call: the rate box and the warm start of the loop
         controller.memory[:], controller.active[:] = memory, active
-        return controller.step(state.t_s, state, ref)
+        return guided.step(state.t_s, state, ref)
 
-    x = controller._input.fill(state, ref)
-    table = controller.model.aero.coefficients(math.degrees(state.alpha_rad))
+    x = controller._input.fill(state, ref).copy()
+    given = controller._given(state, ref)
+    model = controller.model
+    table = model.coefficients(math.degrees(state.alpha_rad))
     u = positions(state)
-    point = evaluate(controller.model, state, u)
+    point = evaluate(model, state, u)
     out = np.empty(controller._n_channels + len(controller.extra_keys))
+    x_step = x.copy()
 
     def compiled_step():
         controller.memory[:], controller.active[:] = memory, active
-        return ndi_step(state.t_s, x, table, *controller._model, *controller._outer,
-                        *controller.allocation_arguments(), *controller.allocation_limits.mix, out)
+        x_step[:] = x
+        return ndi_step(state.t_s, x_step, given, *controller._step_arguments, out)
 
-    outer_args = (x, point.effectiveness, controller.model.inverse_inertia, u, *controller.allocation_limits.arrays(),
+    outer_args = (x, point.effectiveness, model.inverse_inertia, u, *controller.allocation_limits.arrays(),
                   controller.allocation_limits.rate_array, point.force_wind_n, point.body_from_wind,
                   point.thrust_body_n, point.force_wind_rate, *controller.outer.arrays, controller.outer.by_actuators,
                   controller.outer.margin, controller.outer.feedforward, controller.outer.integrates, memory.copy())
@@ -198,12 +203,15 @@ def parts(reference: ReferenceTable, seconds: float, airframe: Airframe) -> None
         return allocation_step(state.t_s, point.effectiveness, point.surface_derivatives, point.moment_nm, moment, u,
                                *controller.allocation_arguments())
 
-    model = controller.model
-    costs = (("the whole step (NDIController.step)", step),
-             ("  the aero table look-up (AeroModel.coefficients)", lambda: model.aero.coefficients(30.0)),
+    guidance = recommended_guidance().array
+    costs = (("the whole step (GuidedController.step)", step),
              ("  the input vector (StepInput.fill)", lambda: controller._input.fill(state, ref)),
              ("  the compiled step (ndi_step)", compiled_step),
-             ("    of it the on-board model (_loads)", lambda: _loads(
+             ("    of it the aero table look-up (table_coefficients)",
+              lambda: table_coefficients(*model.table, 30.0)),
+             ("    the guidance loop (guided_commands)", lambda: guided_commands(
+                 x, *guidance_arguments(model, ref), guidance)),
+             ("    the on-board model (_loads)", lambda: _loads(
                  table, model.cells, model.span_m, model.chord_m, model.wing_area_m2, model.aero_ref_from_cg_m,
                  model.nozzles_from_cg_m, state.v_mps, state.alpha_rad, state.beta_rad, state.p_rps, state.q_rps,
                  state.r_rps, state.qbar_pa, state.thrust_n[0], state.thrust_n[1], u)),
@@ -212,7 +220,13 @@ def parts(reference: ReferenceTable, seconds: float, airframe: Airframe) -> None
              ("  restoring the memory (in each of the above)", lambda: controller.memory.__setitem__(slice(None),
                                                                                                   memory)))
     for label, call in costs:
-        print(f"  controller: {label:50s} {_per_call_us(call, 3000):6.1f} us")
+        print(f"  controller: {label:55s} {_per_call_us(call, 3000):6.1f} us")
+
+
+def _guided(params: NDIParams, airframe: Airframe) -> GuidedController:
+    """The recommended controller in its guidance loop, as ``harv`` flies it."""
+    inner = NDIController(params, airframe)
+    return GuidedController(inner, recommended_guidance(), inner.model)
 
 
 def _study_overrides() -> dict:
