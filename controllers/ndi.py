@@ -87,22 +87,27 @@ class NDIController(InversionController):
         self.extra_keys = (*_EXTRA_KEYS, *self.allocation_limits.extra_keys)
         self._input = StepInput()
         self._n_channels = len(self.effectors.channels)
-        model, outer = self.model, self.outer
+        model, outer, limits = self.model, self.outer, self.allocation_limits
         self._looks_up = model.table[0].shape[0] > 0
-        self._model = (*model.table, model.cells, model.span_m, model.chord_m, model.wing_area_m2,
-                       model.aero_ref_from_cg_m, model.nozzles_from_cg_m, model.inertia_kgm2, model.inverse_inertia)
-        self._outer = (*outer.arrays, np.array(self._inner_gains, dtype=float), outer.by_actuators, outer.margin,
-                       outer.feedforward, outer.integrates)
-        self._guidance: tuple = (False, np.zeros(4))
+        self._model = (*model.table, model.cells, model.aero_ref_from_cg_m, model.nozzles_from_cg_m,
+                       model.inertia_kgm2, model.inverse_inertia)
+        w_v, w_u, wls_gamma = self._wls
+        self._scalars = np.array([model.span_m, model.chord_m, model.wing_area_m2, outer.margin,
+                                  self.limits.aileron.min_rad, self.limits.aileron.max_rad, wls_gamma])
+        self._gains = np.concatenate((*outer.arrays, self._inner_gains, np.zeros(4)))
+        self._flags = np.array([outer.by_actuators, outer.feedforward, outer.integrates,
+                                limits.limit_equivalent_aileron, limits.allocator.code, limits.allocator.rate_box,
+                                params.roll_vectoring, False], dtype=np.int64)
+        self._fixed = (limits.rate_array, self._column_scale, w_v, w_u, self.memory, self.active, *limits.mix)
         self._step_for: tuple | None = None
 
     def fold_guidance(self, params: GuidanceParams) -> bool:
         """Run the guidance loop ``params`` inside the compiled step (``guided_commands`` on the
         reference before the outer loop; its extras, ``controllers.guidance.EXTRAS``, after the
         DI's): a guided step is one compiled call. True: folded."""
-        self._guidance = (True, params.array)
+        self._gains[GUIDANCE:] = params.array
+        self._flags[GUIDED] = True
         self.extra_keys = (*self.extra_keys, *GUIDANCE_EXTRAS)
-        self._step_for = None
         return True
 
     def _given(self, state: FlightState, reference: Mapping[str, float]) -> np.ndarray:
@@ -110,17 +115,16 @@ class NDIController(InversionController):
         if self._looks_up:
             return NO_ROWS
         here = self.model.coefficients(math.degrees(state.alpha_rad))
-        if not self._guidance[0]:
+        if not self._flags[GUIDED]:
             return here[None, :]
         return np.vstack((here, given_rows(self.model, reference["alpha_rad"])))
 
     def step(self, t_s: float, state: FlightState, reference: Mapping[str, float]) -> EffectorCommands:
         out = np.empty(self._n_channels + len(self.extra_keys))
-        allocation = self.allocation_arguments()
-        if allocation is not self._step_for:          # the first step, or a fault or a reset since the last
-            self._step_for = allocation
-            self._step_arguments = (*self._model, *self._outer, *allocation, *self.allocation_limits.mix,
-                                    *self._guidance)
+        box = self.allocation_limits.arrays()
+        if box is not self._step_for:          # the first step, or a fault or a reset since the last
+            self._step_for = box
+            self._step_arguments = (*self._model, *box, *self._fixed, self._scalars, self._gains, self._flags)
         status = ndi_step(t_s, self._input.fill(state, reference), self._given(state, reference),
                           *self._step_arguments, out)
         if status == _SINGULAR:
@@ -134,29 +138,38 @@ class NDIController(InversionController):
 
 _SINGULAR, _NOT_CONVERGED = 1, 2      # what ndi_step returns when it fails (0: a command)
 
+# ndi_step's fixed parameters, packed into three arrays set once (a compiled call's cost from
+# Python grows with its number of arguments): ``scalars`` (floats), ``gains`` (the outer loop's
+# gains, clips and integral gains, the inner loop's gains, three each, and the guidance loop's
+# ``GuidanceParams.array``) and ``flags`` (integers: booleans and the allocator's code).
+SPAN, CHORD, AREA, MARGIN, AILERON_MIN, AILERON_MAX, WLS_GAMMA = range(7)
+OUTER_GAINS, CLIPS, INTEGRAL_GAINS, INNER_GAINS, GUIDANCE = 0, 3, 6, 9, 12
+BY_ACTUATORS, FEEDFORWARD, INTEGRATES, LIMIT_EQUIVALENT_AILERON, ALLOCATOR, RATE_LIMITED, ROLL_VECTORING, GUIDED = (
+    range(8))
 
-@jit("(f8, f8[:], f8[:, :], f8[:], f8[:, :], f8[:, :], i8[:], f8, f8, f8, f8[:], f8[:, :], f8[:, :], f8[:, :], f8[:], "
-     "f8[:], f8[:], f8[:], b1, f8, b1, b1, f8[:], f8[:], f8[:], f8[:], f8, f8, b1, i8, b1, b1, f8[:], f8[:], f8, "
-     "f8[:], i8[:], f8[:, :], i8[:], b1, f8[:], f8[:])")
-def ndi_step(t_s: float, x, given, breakpoints_deg, values, slopes, cells, span_m: float, chord_m: float,
-             wing_area_m2: float, ref_arm, nozzle_arms, inertia, inverse_inertia, gains, clips, integral_gains,
-             inner_gains, by_actuators: bool, margin: float, feedforward: bool, integrates: bool, lower, upper,
-             rate_limits, column_scale, aileron_min_rad: float, aileron_max_rad: float,
-             limit_equivalent_aileron: bool, code: int, rate_limited: bool, roll_vectoring: bool, w_v, w_u,
-             gamma: float, memory, active, mix_weights, mix_direct, guided: bool, guidance, out) -> int:
+
+@jit("(f8, f8[:], f8[:, :], f8[:], f8[:, :], f8[:, :], i8[:], f8[:], f8[:, :], f8[:, :], f8[:, :], f8[:], f8[:], "
+     "f8[:], f8[:], f8[:], f8[:], f8[:], i8[:], f8[:, :], i8[:], f8[:], f8[:], i8[:], f8[:])")
+def ndi_step(t_s: float, x, given, breakpoints_deg, values, slopes, cells, ref_arm, nozzle_arms, inertia,
+             inverse_inertia, lower, upper, rate_limits, column_scale, w_v, w_u, memory, active, mix_weights,
+             mix_direct, scalars, gains, flags, out) -> int:
     """One step of ``NDIController`` on the input vector ``x`` (``StepInput``): the aero
-    coefficients at its alpha (``coefficients_at``: the tables, or row 0 of ``given``), with
-    ``guided`` the guidance loop's commands in place of the reference's alpha and mu
-    (``guidance.guided_commands``, gains and bounds ``guidance``, rows 1 and 2 of ``given``), the
-    on-board model at the measured positions (``_loads``), the outer loop (``outer_step``), the
-    inner loop (``inner.required_moments``), the allocation (``allocation_step``) and the logged
-    commands (``record_commands``). Writes the channel commands and then the extras
-    (``NDIController.extra_keys``; the guidance loop's last) into ``out``; returns 0, or _SINGULAR
-    or _NOT_CONVERGED (then ``out`` is not written)."""
+    coefficients at its alpha (``coefficients_at``: the tables, or row 0 of ``given``), with the
+    flag GUIDED the guidance loop's commands in place of the reference's alpha and mu
+    (``guidance.guided_commands``, rows 1 and 2 of ``given``), the on-board model at the measured
+    positions (``_loads``), the outer loop (``outer_step``), the inner loop
+    (``inner.required_moments``), the allocation (``allocation_step``) and the logged commands
+    (``record_commands``); the fixed parameters in ``scalars``, ``gains`` and ``flags`` (SPAN...).
+    Writes the channel commands and then the extras (``NDIController.extra_keys``; the guidance
+    loop's last) into ``out``; returns 0, or _SINGULAR or _NOT_CONVERGED (then ``out`` is not
+    written)."""
+    span_m, chord_m, wing_area_m2 = scalars[SPAN], scalars[CHORD], scalars[AREA]
+    guided, limit_equivalent_aileron, roll_vectoring = flags[GUIDED] != 0, flags[LIMIT_EQUIVALENT_AILERON] != 0, (
+        flags[ROLL_VECTORING] != 0)
     table = coefficients_at(breakpoints_deg, values, slopes, given, 0, math.degrees(x[ALPHA]))
     if guided:
         alpha_c, mu_c = guided_commands(x, breakpoints_deg, values, slopes, given[1:], cells, span_m, chord_m,
-                                        wing_area_m2, ref_arm, nozzle_arms, guidance)
+                                        wing_area_m2, ref_arm, nozzle_arms, gains[GUIDANCE:])
         x[COMMAND], x[COMMAND + 2] = alpha_c, mu_c
     u_now = x[POSITIONS:POSITIONS + len(EFFECTORS)].copy()
     (_, force_wind_n, force_wind_rate, body_from_wind, thrust_body_n, moment_nm, effectiveness,
@@ -164,19 +177,21 @@ def ndi_step(t_s: float, x, given, breakpoints_deg, values, slopes, cells, span_
                                    x[ALPHA], x[BETA], x[P_RPS], x[Q_RPS], x[R_RPS], x[QBAR], x[THRUST],
                                    x[THRUST + 1], u_now)
     command, rates, ok = outer_step(x, effectiveness, inverse_inertia, u_now, lower, upper, rate_limits,
-                                    force_wind_n, body_from_wind, thrust_body_n, force_wind_rate, gains, clips,
-                                    integral_gains, by_actuators, margin, feedforward, integrates, memory)
+                                    force_wind_n, body_from_wind, thrust_body_n, force_wind_rate,
+                                    gains[OUTER_GAINS:CLIPS], gains[CLIPS:INTEGRAL_GAINS],
+                                    gains[INTEGRAL_GAINS:INNER_GAINS], flags[BY_ACTUATORS] != 0, scalars[MARGIN],
+                                    flags[FEEDFORWARD] != 0, flags[INTEGRATES] != 0, memory)
     if not ok:
         return _SINGULAR
     inertia_rows = ((inertia[0, 0], inertia[0, 1], inertia[0, 2]), (inertia[1, 0], inertia[1, 1], inertia[1, 2]),
                     (inertia[2, 0], inertia[2, 1], inertia[2, 2]))
     moment_req = inner.required_moments(inertia_rows, (x[P_RPS], x[Q_RPS], x[R_RPS]), (rates[0], rates[1], rates[2]),
-                                        (inner_gains[0], inner_gains[1], inner_gains[2]))
+                                        (gains[INNER_GAINS], gains[INNER_GAINS + 1], gains[INNER_GAINS + 2]))
     required = np.array([moment_req[0], moment_req[1], moment_req[2]])
     u, achieved, rolls, row, row_lower, row_upper, converged = allocation_step(
         t_s, effectiveness, surface_derivatives, moment_nm, required, u_now, lower, upper, rate_limits, column_scale,
-        aileron_min_rad, aileron_max_rad, limit_equivalent_aileron, code, rate_limited, roll_vectoring, w_v, w_u,
-        gamma, memory, active)
+        scalars[AILERON_MIN], scalars[AILERON_MAX], limit_equivalent_aileron, flags[ALLOCATOR],
+        flags[RATE_LIMITED] != 0, roll_vectoring, w_v, w_u, scalars[WLS_GAMMA], memory, active)
     if not converged:
         return _NOT_CONVERGED
     n_channels = mix_direct.shape[0]
