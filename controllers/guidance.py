@@ -38,7 +38,8 @@ from aircraft.units import G0_MPS2, wrap_rad
 from controllers.compiled import jit
 from controllers.inversion import (BETA, CHI, COMMAND, GAMMA, MASS, P_RPS, PATH, POSITIONS, Q_RPS, QBAR,
                                    R_RPS, THRUST, V_MPS, StepInput, _wrap_rad)
-from controllers.onboard import EFFECTORS, OnboardModel, _loads, coefficients_at
+from controllers.onboard import (EFFECTORS, OnboardModel, body_from_wind, coefficient_grid, coefficients_at,
+                                 loads_product, nozzles, to_loads)
 from controllers.types import Controller, EffectorCommands, ExtrasRow, FlightState
 
 CHANNELS = ("gamma_rad", "chi_rad")     # what the loop needs of the reference, besides alpha and mu
@@ -116,16 +117,19 @@ def path_forces_n(model: OnboardModel, state: FlightState, alpha_rad: float, u) 
 def _path_forces(table, cells, span_m: float, chord_m: float, wing_area_m2: float, ref_arm, nozzle_arms,
                  v_mps: float, alpha_rad: float, beta_rad: float, p_rps: float, q_rps: float, r_rps: float,
                  qbar_pa: float, thrust_left_n: float, thrust_right_n: float, u) -> tuple[float, float]:
-    """``path_forces_n`` on the model's arithmetic (``onboard._loads``): the wind-axis aerodynamic
-    force and the thrust turned into wind axes."""
-    point = _loads(table, cells, span_m, chord_m, wing_area_m2, ref_arm, nozzle_arms, v_mps, alpha_rad, beta_rad,
-                   p_rps, q_rps, r_rps, qbar_pa, thrust_left_n, thrust_right_n, u)
-    force_wind, body_from_wind, thrust = point[1], point[3], point[4]
+    """``path_forces_n`` on the model's arithmetic (the pieces of ``onboard._loads`` that give the
+    forces: the coefficients' values, their wind-axis forces and the nozzles' thrust): the
+    wind-axis aerodynamic force and the thrust turned into wind axes."""
+    grid = coefficient_grid(table, cells, span_m, chord_m, v_mps, beta_rad, p_rps, q_rps, r_rps, u, 1)
+    c_bw = body_from_wind(alpha_rad, beta_rad)
+    force_wind = loads_product(to_loads(qbar_pa, wing_area_m2, span_m, chord_m, ref_arm, c_bw), grid, 3)
+    left, right = nozzles(thrust_left_n, thrust_right_n, u, nozzle_arms)
     thrust_wind_x, thrust_wind_z = 0.0, 0.0
     for i in range(3):
-        thrust_wind_x += body_from_wind[i, 0] * thrust[i]
-        thrust_wind_z += body_from_wind[i, 2] * thrust[i]
-    return force_wind[0] + thrust_wind_x, -force_wind[2] - thrust_wind_z
+        thrust_i = left[0][i] + right[0][i]
+        thrust_wind_x += c_bw[i, 0] * thrust_i
+        thrust_wind_z += c_bw[i, 2] * thrust_i
+    return force_wind[0, 0] + thrust_wind_x, -force_wind[2, 0] - thrust_wind_z
 
 
 @jit

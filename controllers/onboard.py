@@ -190,6 +190,14 @@ def coefficients_at(breakpoints_deg, values, slopes, given, row: int, alpha_deg:
     return given[row].copy()
 
 
+@jit
+def nozzles(thrust_left_n: float, thrust_right_n: float, u, nozzle_arms):
+    """``_nozzle`` of the left and the right nozzle at the effector positions ``u`` (EFFECTORS)."""
+    cos_yaw, sin_yaw = math.cos(u[6]), math.sin(u[6])
+    return (_nozzle(thrust_left_n, u[4], cos_yaw, sin_yaw, nozzle_arms[0]),
+            _nozzle(thrust_right_n, u[5], cos_yaw, sin_yaw, nozzle_arms[1]))
+
+
 def evaluate(model: OnboardModel, state: FlightState, u: Vec) -> ModelPoint:
     """Forces, moments and effectiveness at ``state`` with effectors at ``u`` (EFFECTORS order).
 
@@ -206,18 +214,12 @@ def evaluate(model: OnboardModel, state: FlightState, u: Vec) -> ModelPoint:
         state.qbar_pa, state.thrust_n[0], state.thrust_n[1], np.asarray(u, dtype=float)))
 
 
-@jit("(f8[:], i8[:], f8, f8, f8, f8[:], f8[:, :], f8, f8, f8, f8, f8, f8, f8, f8, f8, f8[:])")
-def _loads(table, cells, span_m: float, chord_m: float, wing_area_m2: float, ref_arm, nozzle_arms, v_mps: float,
-           alpha_rad: float, beta_rad: float, p_rps: float, q_rps: float, r_rps: float, qbar_pa: float,
-           thrust_left_n: float, thrust_right_n: float, u):
-    """``evaluate``'s arithmetic: the ModelPoint fields as a tuple of arrays, from the coefficient
-    ``table`` at alpha.
-
-    Two matrix products do the aerodynamics: the (axis x variable) table times the variables and
-    their derivative scales gives every coefficient with its surface and rate derivatives (6 x 8,
-    columns value, d/d surfaces (rad), d/d p, q, r (rad/s)), and one linear map (6 x 6) turns those
-    into wind-axis forces and CG moments. The nozzles are scalar arithmetic.
-    """
+@jit
+def coefficient_grid(table, cells, span_m: float, chord_m: float, v_mps: float, beta_rad: float, p_rps: float,
+                     q_rps: float, r_rps: float, u, n_columns: int) -> np.ndarray:
+    """The first ``n_columns`` columns of the coefficients' grid (``_loads``): rows AXES, columns
+    the value, d/d surfaces (rad), d/d p, q, r (rad/s), from the (axis x variable) table times the
+    variables and their derivative scales."""
     n_var = _N_VARIABLES
     per_variable = np.zeros((_N_AXES, n_var))
     for j in range(table.shape[0]):
@@ -230,35 +232,64 @@ def _loads(table, cells, span_m: float, chord_m: float, wing_area_m2: float, ref
     for k in range(4):                  # the surfaces: value and d/d surface (per rad)
         scales[5 + k, 0], scales[5 + k, 1 + k] = u[k] * _DEG, _DEG
     scales[2, 5], scales[3, 6], scales[4, 7] = _DEG * half_span_s, _DEG * half_chord_s, _DEG * half_span_s
-    grid = np.zeros((_N_AXES, 8))     # rows AXES; columns value, d/d surfaces (rad), d/d p, q, r
+    grid = np.zeros((_N_AXES, n_columns))
     for a in range(_N_AXES):
-        for c in range(8):
+        for c in range(n_columns):
             total = 0.0
             for k in range(n_var):
                 total += per_variable[a, k] * scales[k, c]
             grid[a, c] = total
+    return grid
 
+
+@jit
+def to_loads(qbar_pa: float, wing_area_m2: float, span_m: float, chord_m: float, ref_arm, c_bw) -> np.ndarray:
+    """The linear map (6 x 6) from (CL, CD, CY, Cl, Cm, Cn) to ((-D, Y, -L) wind axes, (l, m, n)
+    about the CG), the moments moved from the reference point ``ref_arm`` by M_cg = M_ref + r x F."""
     qs = qbar_pa * wing_area_m2
-    c_bw = body_from_wind(alpha_rad, beta_rad)
     r_x, r_y, r_z = cross(ref_arm, c_bw[:, 0]), cross(ref_arm, c_bw[:, 1]), cross(ref_arm, c_bw[:, 2])
     qsb, qsc = qs * span_m, qs * chord_m
-    # (CL, CD, CY, Cl, Cm, Cn) -> ((-D, Y, -L) wind axes, (l, m, n) about the CG)
-    to_loads = np.zeros((6, 6))
-    to_loads[0, 1], to_loads[1, 2], to_loads[2, 0] = -qs, qs, -qs
+    out = np.zeros((6, 6))
+    out[0, 1], out[1, 2], out[2, 0] = -qs, qs, -qs
     for i in range(3):
-        to_loads[3 + i, 0], to_loads[3 + i, 1], to_loads[3 + i, 2] = -qs * r_z[i], -qs * r_x[i], qs * r_y[i]
-    to_loads[3, 3], to_loads[4, 4], to_loads[5, 5] = qsb, qsc, qsb
-    loads = np.zeros((6, 8))
-    for a in range(6):
-        for c in range(8):
+        out[3 + i, 0], out[3 + i, 1], out[3 + i, 2] = -qs * r_z[i], -qs * r_x[i], qs * r_y[i]
+    out[3, 3], out[4, 4], out[5, 5] = qsb, qsc, qsb
+    return out
+
+
+@jit
+def loads_product(linear_map, grid, n_rows: int) -> np.ndarray:
+    """The first ``n_rows`` rows of ``linear_map`` (``to_loads``) times ``grid``
+    (``coefficient_grid``): the forces (rows 0-2) and moments (3-5) and their derivatives."""
+    out = np.zeros((n_rows, grid.shape[1]))
+    for a in range(n_rows):
+        for c in range(grid.shape[1]):
             total = 0.0
             for k in range(6):
-                total += to_loads[a, k] * grid[k, c]
-            loads[a, c] = total
+                total += linear_map[a, k] * grid[k, c]
+            out[a, c] = total
+    return out
 
-    cos_yaw, sin_yaw = math.cos(u[6]), math.sin(u[6])
-    f_left, m_left, dp_left, dy_left = _nozzle(thrust_left_n, u[4], cos_yaw, sin_yaw, nozzle_arms[0])
-    f_right, m_right, dp_right, dy_right = _nozzle(thrust_right_n, u[5], cos_yaw, sin_yaw, nozzle_arms[1])
+
+@jit("(f8[:], i8[:], f8, f8, f8, f8[:], f8[:, :], f8, f8, f8, f8, f8, f8, f8, f8, f8, f8[:])")
+def _loads(table, cells, span_m: float, chord_m: float, wing_area_m2: float, ref_arm, nozzle_arms, v_mps: float,
+           alpha_rad: float, beta_rad: float, p_rps: float, q_rps: float, r_rps: float, qbar_pa: float,
+           thrust_left_n: float, thrust_right_n: float, u):
+    """``evaluate``'s arithmetic: the ModelPoint fields as a tuple of arrays, from the coefficient
+    ``table`` at alpha.
+
+    Two matrix products do the aerodynamics: the (axis x variable) table times the variables and
+    their derivative scales gives every coefficient with its surface and rate derivatives
+    (``coefficient_grid``: 6 x 8, columns value, d/d surfaces (rad), d/d p, q, r (rad/s)), and one
+    linear map (``to_loads``, 6 x 6) turns those into wind-axis forces and CG moments
+    (``loads_product``). The nozzles are scalar arithmetic (``_nozzle``).
+    """
+    grid = coefficient_grid(table, cells, span_m, chord_m, v_mps, beta_rad, p_rps, q_rps, r_rps, u, 8)
+    c_bw = body_from_wind(alpha_rad, beta_rad)
+    loads = loads_product(to_loads(qbar_pa, wing_area_m2, span_m, chord_m, ref_arm, c_bw), grid, 6)
+
+    (f_left, m_left, dp_left, dy_left), (f_right, m_right, dp_right, dy_right) = nozzles(
+        thrust_left_n, thrust_right_n, u, nozzle_arms)
     thrust, moment, effectiveness = np.empty(3), np.empty(3), np.empty((3, 7))
     for i in range(3):
         thrust[i] = f_left[i] + f_right[i]
