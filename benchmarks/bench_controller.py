@@ -14,10 +14,10 @@ loop / bare JSBSim measured in the same run (goal >= 1/3 with the recommended co
 1/2) and the controller's own cost per step (us). Whether the control laws' cores are compiled
 (``HARV_NUMBA``, ``controllers.compiled``) is printed first.
 ``--every K`` calls the controller every K-th JSBSim step (the harness's controller_every).
-Then the cost per call of the two look-ups the closed loop makes outside ``controllers/``: the
-reference table (``ReferenceTable.at``, once a controller step: the simulation passes its values to
-the controller and logs them) and the aero table (``AeroModel.coefficients``, once a controller
-step, inside the on-board model).
+Then the cost per call of the two look-ups of a step: the reference table (``ReferenceTable.at``,
+once a controller step: the simulation passes its values to the controller and logs them) and the
+aero table (``OnboardModel.coefficients`` from Python; the DI's compiled step looks it up itself,
+at the state's alpha and, with the guidance loop, at the reference's alpha and 0.5 deg above).
 
 ``--parts``: where a step of the recommended closed loop goes (JSBSim, the harness side, the
 controller's pieces). ``--cold``: CPU seconds of a fresh process importing the controllers: compiled with an empty numba
@@ -53,7 +53,7 @@ from controllers.inversion import allocation_step, outer_step
 from controllers.guidance import CHANNELS as GUIDANCE_CHANNELS
 from controllers.guidance import GuidanceParams, GuidedController, guidance_arguments, guided_commands
 from controllers.ndi import NDIController, NDIParams, ndi_step
-from controllers.onboard import _loads, evaluate, positions, table_coefficients
+from controllers.onboard import OnboardModel, _loads, evaluate, positions, table_coefficients
 from harness.adapter import JSBSimAdapter
 from harness.simulation import DepartureLimits, Simulation, SimulationConfig
 from trajectory.reference import COLUMNS, ReferenceTable, read_reference, write_reference
@@ -338,9 +338,11 @@ def main() -> None:
         if args.parts:
             parts(reference, args.seconds, airframe)
         at = _per_call_us(lambda: reference.at(3.0))
-        lookup = _per_call_us(lambda: airframe.aero.coefficients(30.0))
+        model = OnboardModel.from_airframe(airframe)
+        lookup = _per_call_us(lambda: model.coefficients(30.0))
     print(f"look-ups per call: reference.at {at:.1f} us (once a controller step), "
-          f"AeroModel.coefficients {lookup:.1f} us (once)")
+          f"OnboardModel.coefficients {lookup:.1f} us (called from Python; the compiled step looks the "
+          f"tables up itself)")
     print("goal: closed loop (recommended controller + logging) >= 1/3 of bare JSBSim, target 1/2")
     if args.cold:
         cold_start()

@@ -219,6 +219,8 @@ class GuidedController:
         fold = getattr(controller, "fold_guidance", None)
         self.folded = fold is not None and getattr(controller, "model", None) is model and fold(params)
         self._input, self._array = StepInput(), params.array
+        if self.folded:         # the controller's own step is the loop's: called without this layer
+            self.step = controller.step
 
     def reset(self, initial_state: FlightState) -> None:
         self.controller.reset(initial_state)
@@ -228,8 +230,6 @@ class GuidedController:
         self.controller.effector_fault(name, pinned_rad, effectiveness)
 
     def step(self, t_s: float, state: FlightState, reference: Mapping[str, float]) -> EffectorCommands:
-        if self.folded:
-            return self.controller.step(t_s, state, reference)
         alpha_c, mu_c = guided_commands(self._input.fill(state, reference),
                                         *guidance_arguments(self.model, reference), self._array)
         cmd = self.controller.step(t_s, state, {**reference, "alpha_rad": alpha_c, "mu_rad": mu_c})

@@ -111,9 +111,8 @@ class NDIController(InversionController):
         return True
 
     def _given(self, state: FlightState, reference: Mapping[str, float]) -> np.ndarray:
-        """The coefficients the compiled step cannot look up itself (``ndi_step``'s ``given``)."""
-        if self._looks_up:
-            return NO_ROWS
+        """The coefficients the compiled step cannot look up itself (``ndi_step``'s ``given``) of
+        a polynomial model."""
         here = self.model.coefficients(math.degrees(state.alpha_rad))
         if not self._flags[GUIDED]:
             return here[None, :]
@@ -125,8 +124,8 @@ class NDIController(InversionController):
         if box is not self._step_for:          # the first step, or a fault or a reset since the last
             self._step_for = box
             self._step_arguments = (*self._model, *box, *self._fixed, self._scalars, self._gains, self._flags)
-        status = ndi_step(t_s, self._input.fill(state, reference), self._given(state, reference),
-                          *self._step_arguments, out)
+        status = ndi_step(t_s, self._input.fill(state, reference),
+                          NO_ROWS if self._looks_up else self._given(state, reference), *self._step_arguments, out)
         if status == _SINGULAR:
             raise np.linalg.LinAlgError("commanded_rates: c(x) of eq. 28 is singular")
         if status == _NOT_CONVERGED:

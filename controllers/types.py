@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import functools
 from collections.abc import Iterator, Mapping
-from dataclasses import dataclass, field
+from types import MappingProxyType
 from typing import NamedTuple, Protocol
 
 import numpy as np
@@ -54,9 +54,9 @@ class FlightState(NamedTuple):
         return sum(self.thrust_n)
 
 
-@dataclass(frozen=True)
-class EffectorCommands:
-    """Commanded values of the aircraft's command channels and the throttle.
+class EffectorCommands(NamedTuple):
+    """Commanded values of the aircraft's command channels and the throttle (a NamedTuple: a
+    controller builds one every step, in half the time of a frozen dataclass).
 
     ``commands`` are in the order of the aircraft's ``EffectorTable.channels`` (rad for a ``-rad``
     channel, -1..1 for a ``-norm`` one); empty means every channel at zero. The HARV's channels
@@ -71,7 +71,7 @@ class EffectorCommands:
 
     commands: tuple[float, ...] = ()
     throttle: float = 1.0
-    extras: Mapping[str, float] = field(default_factory=dict)
+    extras: Mapping[str, float] = MappingProxyType({})
 
 
 class ExtrasRow(Mapping[str, float]):

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import csv
 import math
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -23,7 +24,7 @@ from aircraft.model import load_airframe
 from controllers import outer
 from controllers.guidance import GuidanceParams, GuidedController, alpha_share, guided_attitude, path_forces_n
 from controllers.inversion import INTEGRAL_MAX_RPS, AllocationLimits, OuterLoop
-from controllers.ndi import NDIParams
+from controllers.ndi import NDIController, NDIParams
 from controllers.onboard import OnboardModel, evaluate, positions
 from controllers.types import EffectorCommands, ExtrasRow
 from harness.batch import expand_spec
@@ -37,6 +38,7 @@ from trajectory.reference import read_reference
 REPO = Path(__file__).resolve().parent.parent
 TABLES_CSV = REPO / "aircraft/f18harv/aero/harv_aero_alpha.csv"
 TABLES_XML = REPO / "aircraft/f18harv/aero/harv_tables.xml"
+POLYNOMIAL_XML = REPO / "aircraft/f18harv/aero/harv_polynomial.xml"
 STUDY = REPO / "runs/herbst/study-harv.toml"
 ON = GuidanceParams(enabled=True)
 
@@ -300,6 +302,39 @@ class _Fixed:
 
     def step(self, t_s, state, reference):
         return EffectorCommands((0.0,) * 7, 1.0, self.extras)
+
+
+@pytest.mark.parametrize("aero", ["tables", "polynomial"])
+def test_the_dis_step_with_the_loop_folded_in_equals_the_loop_around_the_di(aero):
+    """The DI runs the loop inside its one compiled call (``fold_guidance``); wrapped around a DI
+    whose model is another object (not folded) the loop runs as its own compiled call before the
+    DI's: the commands and every extra are the same to the bit, step after step (the rate box and
+    the WLS warm start carry over), on tables (looked up inside the step) and on the polynomial
+    fit (its coefficients given from Python)."""
+    params = NDIParams(aileron="constrained", allocator="wls", roll_vectoring=True, command_limit="actuators",
+                       feedforward=True, k_p=10.0, k_q=10.0, k_r=10.0, k_alpha=5.0, k_beta=5.0, k_mu=5.0,
+                       model_aero=str(POLYNOMIAL_XML) if aero == "polynomial" else None)
+    airframe = load_airframe()
+    guidance = GuidanceParams(enabled=True, k_gamma=0.8, k_chi=0.6)
+    di = NDIController(params, airframe)
+    folded = GuidedController(di, guidance, di.model)
+    other = NDIController(params, airframe)
+    wrapped = GuidedController(other, guidance, replace(other.model))
+    assert folded.folded and not wrapped.folded
+    state = _state(alpha_deg=25.0, mu_deg=20.0)
+    folded.reset(state)
+    wrapped.reset(state)
+    for k, (d_gamma, d_chi) in enumerate(((2.0, -3.0), (-1.0, 10.0), (0.5, -40.0), (0.0, 0.0))):
+        now = state._replace(t_s=k / 120.0, alpha_rad=state.alpha_rad + 0.01 * k)
+        reference = {**_reference(now, d_gamma_deg=d_gamma, d_chi_deg=d_chi), "beta_rad": 0.0,
+                     "alpha_dot_rps": 0.1, "beta_dot_rps": 0.0, "mu_dot_rps": -0.2}
+        one, two = folded.step(now.t_s, now, reference), wrapped.step(now.t_s, now, reference)
+        assert one.commands == two.commands and one.throttle == two.throttle
+        assert list(one.extras) == list(two.extras)
+        assert one.extras.values.tobytes() == two.extras.values.tobytes()
+        acted = (one.extras["alpha_guided_deg"], one.extras["mu_guided_deg"]) != pytest.approx(
+            (math.degrees(reference["alpha_rad"]), math.degrees(reference["mu_rad"])), abs=1e-9)
+        assert acted is (d_gamma != 0.0 or d_chi != 0.0)      # on the path the loop leaves the commands
 
 
 def test_the_loops_extras_follow_the_controllers_whether_a_row_or_a_dict(model):

@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 from scipy.linalg import expm
 
+from aircraft.model import load_airframe
 from controllers import inner, outer
 from controllers.onboard import OnboardModel, evaluate, positions
 from test_controllers_support import G_MPS2, SmallAirframe, dcm_body_from_ned, make_state, wind_angles
@@ -30,6 +31,25 @@ def test_coefficients_come_from_one_vectorised_lookup(model):
     model.aero.coefficients = lambda alpha_deg: calls.append(alpha_deg) or original(alpha_deg)
     evaluate(model, make_state(), positions(make_state()))
     assert len(calls) == 1
+
+
+def test_the_compiled_table_look_up_interpolates_between_breakpoints_and_holds_at_the_ends():
+    """``OnboardModel.coefficients`` on the HARV's tables (``table_coefficients``, compiled) against
+    the aero model's vectorised interpolation: the rows themselves at the breakpoints (the last
+    is the end of the last interval: to round-off), the same line between them (to round-off:
+    the two write the interpolation differently), alpha held at the ends outside the range."""
+    harv = OnboardModel.from_airframe(load_airframe())
+    aero = harv.aero
+    assert aero.kind == "table" and harv.table[0].shape[0] == len(aero.breakpoints_deg)
+    for i, alpha in enumerate(aero.breakpoints_deg[:-1]):
+        assert np.array_equal(harv.coefficients(float(alpha)), aero.values[i])
+    lo, hi = aero.alpha_range_deg
+    sweep = np.linspace(lo - 5.0, hi + 5.0, 397)
+    looked_up = np.array([harv.coefficients(float(a)) for a in sweep])
+    assert np.allclose(looked_up, aero.coefficients(sweep), rtol=1e-12, atol=1e-14)
+    assert np.array_equal(looked_up[0], aero.values[0])
+    assert np.array_equal(looked_up[-1], harv.coefficients(hi))
+    assert np.allclose(looked_up[-1], aero.values[-1], rtol=1e-12, atol=1e-14)
 
 
 def test_lift_and_yawing_coefficients_sum_every_tabulated_term(model):
