@@ -19,7 +19,7 @@ from __future__ import annotations
 import math
 from collections import deque
 from dataclasses import dataclass
-from collections.abc import Mapping
+from collections.abc import Iterator, Mapping
 
 import numpy as np
 
@@ -150,6 +150,7 @@ class NoisyMeasurements:
         self._rng: np.random.Generator | None = None     # drawn afresh at every reset
         self.bias_rad: tuple[float, ...] = (0.0,) * 6     # alpha, beta, mu (rad), p, q, r (rad/s)
         self._past: deque[FlightState] = deque()
+        self._errors: Iterator[list[float]] = iter(())
 
     def reseed(self, seed: int) -> None:
         """Draw from ``seed`` from the next reset on."""
@@ -160,7 +161,16 @@ class NoisyMeasurements:
         self._rng = streams[1]
         self.bias_rad = tuple(s * z for s, z in zip(self._bias_sd, streams[3].standard_normal(6).tolist()))
         self._past = deque([initial_state] * self._delay)
+        self._errors = self._draws()
         self.controller.reset(initial_state)
+
+    def _draws(self) -> Iterator[list[float]]:
+        """Each step's measurement errors (alpha, beta, mu (rad), p, q, r (rad/s)): noise plus bias,
+        drawn _BLOCK steps at a time (the same numbers, in the same order, as six draws a step; a
+        draw a step cost more than the rest of the step's noise)."""
+        sd, bias = np.array(self._sd), np.array(self.bias_rad)
+        while True:
+            yield from (sd * self._rng.standard_normal((_BLOCK, 6)) + bias).tolist()
 
     def effector_fault(self, name: str, pinned_rad: float | None = None, effectiveness: float = 1.0) -> None:
         """A known fault, told to the controller behind the measurements."""
@@ -170,8 +180,7 @@ class NoisyMeasurements:
         if self._delay:
             self._past.append(state)
             state = self._past.popleft()
-        da, db, dm, dp, dq, dr = (s * z + b for s, z, b in zip(self._sd, self._rng.standard_normal(6).tolist(),
-                                                               self.bias_rad))
+        da, db, dm, dp, dq, dr = next(self._errors)
         alpha, beta, mu = state[_WIND:_WIND + 3]
         p, q, r = state[_RATES:_RATES + 3]
         # state._replace(alpha_rad=alpha + da, ...), built as a tuple: a third of _replace's cost
@@ -180,6 +189,7 @@ class NoisyMeasurements:
         return self.controller.step(t_s, measured, reference)
 
 
+_BLOCK = 1024                                       # steps of measurement errors drawn at once
 _WIND = FlightState._fields.index("alpha_rad")      # alpha_rad, beta_rad, mu_rad: three fields in a row
 _RATES = FlightState._fields.index("p_rps")         # p_rps, q_rps, r_rps
 assert FlightState._fields[_WIND:_WIND + 3] == ("alpha_rad", "beta_rad", "mu_rad")
