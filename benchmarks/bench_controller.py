@@ -51,7 +51,7 @@ from aircraft.model import load_airframe, load_plant
 from controllers import compiled
 from controllers.inversion import allocation_step, outer_step
 from controllers.guidance import CHANNELS as GUIDANCE_CHANNELS
-from controllers.guidance import GuidanceParams, GuidedController, guidance_arguments, guided_commands
+from controllers.guidance import NO_ROWS, GuidanceParams, GuidedController, guidance_arguments, guided_commands
 from controllers.ndi import NDIController, NDIParams, ndi_step
 from controllers.onboard import OnboardModel, _loads, evaluate, positions, table_coefficients
 from harness.adapter import JSBSimAdapter
@@ -178,7 +178,7 @@ def parts(reference: ReferenceTable, seconds: float, airframe: Airframe) -> None
         return guided.step(state.t_s, state, ref)
 
     x = controller._input.fill(state, ref).copy()
-    given = controller._given(state, ref)
+    given = NO_ROWS if controller._looks_up else controller._given(state, ref)
     model = controller.model
     table = model.coefficients(math.degrees(state.alpha_rad))
     u = positions(state)

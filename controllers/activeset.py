@@ -164,8 +164,8 @@ def wls_active_set(B, v, lower, upper, w_u, w_v, gamma: float, u_pref, u_start, 
                     active[i] = 0      # a start on the row limit; moved variables leave the working set
             if abs(dot(row, u) - target) > AT_BOUND_RAD:
                 active[n] = 0
+    free, step, residual = np.empty(n, dtype=np.int64), np.empty(n), np.empty(m + n)    # work arrays
     for _ in range(max_iterations):
-        free = np.empty(n, dtype=np.int64)
         n_free = 0
         row_free = False
         for i in range(n):
@@ -174,9 +174,9 @@ def wls_active_set(B, v, lower, upper, w_u, w_v, gamma: float, u_pref, u_start, 
                 n_free += 1
                 row_free = row_free or row[i] != 0.0
         on_row = has_row and active[n] != 0 and row_free
-        step = np.zeros(n)
+        step[:] = 0.0
         if n_free:
-            residual = b.copy()
+            residual[:] = b
             for r in range(m + n):
                 for j in range(n):
                     residual[r] -= A[r, j] * u[j]

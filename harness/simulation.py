@@ -313,6 +313,7 @@ class Simulation:
                 row_bytes, buffer = rows.shape[1] * 8, memoryview(rows).cast("B")
                 pack_base = struct.Struct(f"={n_base}d").pack_into
                 pack_extras = struct.Struct(f"={len(extras)}d").pack_into
+                extras_rows = rows[:, n_base:]          # a compiled step's row is copied in here
             if cmd is not written:            # a controller may return the same commands object again
                 write(cmd)
                 written = cmd
@@ -321,7 +322,7 @@ class Simulation:
             if extras:
                 given = cmd.extras
                 if type(given) is ExtrasRow and given.names is extras:    # a compiled step's row, in order
-                    rows[tick, n_base:] = given.values
+                    extras_rows[tick] = given.values
                 else:
                     try:                      # the usual case: the same keys every step
                         pack_extras(buffer, offset + n_base * 8, *map(given.__getitem__, extras))
