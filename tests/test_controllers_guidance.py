@@ -23,7 +23,7 @@ from aircraft.errors import InputError
 from aircraft.model import load_airframe
 from controllers import outer
 from controllers.guidance import GuidanceParams, GuidedController, alpha_share, guided_attitude, path_forces_n
-from controllers.inversion import INTEGRAL_MAX_RPS, AllocationLimits, OuterLoop
+from controllers.inversion import INTEGRAL_MAX_RPS, AllocationLimits, OuterLoop, onboard_model
 from controllers.ndi import NDIController, NDIParams
 from controllers.onboard import OnboardModel, evaluate, positions
 from controllers.types import EffectorCommands, ExtrasRow
@@ -123,6 +123,23 @@ def test_where_the_reference_has_little_normal_force_the_bank_turns_by_what_one_
     across = lateral * math.cos(state.mu_rad)
     assert mu_c - state.mu_rad == pytest.approx(math.atan2(across, m * 9.80665), rel=1e-6)
     assert -math.radians(ON.max_mu_correction_deg) < mu_c - state.mu_rad < 0.0      # banks left, inside the bound
+
+
+@pytest.mark.parametrize("aero", ["tables", "polynomial"])
+def test_the_alpha_correction_is_the_wanted_force_over_the_normal_forces_slope(aero):
+    """alpha_c - alpha_ref = share x along / (dF/dalpha), the slope and the share from the forces
+    at the reference's alpha and 0.5 deg above it (``path_forces_n``), on the tables (looked up in
+    the compiled law) and on the polynomial fit (its coefficients given to the law from Python)."""
+    model = onboard_model(load_airframe(), str(POLYNOMIAL_XML) if aero == "polynomial" else None)
+    assert model.aero.kind == ("polynomial" if aero == "polynomial" else "table")
+    state = _state(alpha_deg=15.0)
+    u = positions(state)
+    (x0, f0), (x1, f1) = (path_forces_n(model, state, state.alpha_rad + d, u) for d in (0.0, math.radians(0.5)))
+    along = state.mass_kg * state.v_mps * ON.k_gamma * math.radians(1.0)
+    expected = alpha_share((x0 - x1) / (f1 - f0)) * along / ((f1 - f0) / math.radians(0.5))
+    alpha_c, _ = guided_attitude(model, state, _reference(state, d_gamma_deg=1.0), ON)
+    assert 0.0 < expected < math.radians(ON.max_alpha_correction_deg)
+    assert alpha_c - state.alpha_rad == pytest.approx(expected, rel=1e-9)
 
 
 def test_alpha_moves_only_where_normal_force_is_cheap_in_speed(model):
