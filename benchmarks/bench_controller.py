@@ -20,9 +20,11 @@ aero table (``OnboardModel.coefficients`` from Python; the DI's compiled step lo
 at the state's alpha and, with the guidance loop, at the reference's alpha and 0.5 deg above).
 
 ``--parts``: where a step of the recommended closed loop goes (JSBSim, the harness side, the
-controller's pieces). ``--cold``: CPU seconds of a fresh process importing the controllers: compiled with an empty numba
-cache (``NUMBA_CACHE_DIR`` a new folder: every core compiled), with the cache warm (loaded), and
-plain (``HARV_NUMBA=0``). ``--montecarlo N``: ``harv batch --jobs 2`` of the Monte Carlo
+controller's pieces, each called from Python, and the compiled step called from compiled code:
+its arithmetic without the cost of a call from Python). ``--cold``: CPU seconds of a fresh
+process importing the controllers: compiled with an empty numba cache (``NUMBA_CACHE_DIR`` a new
+folder: every core compiled), with the cache warm (loaded), and plain (``HARV_NUMBA=0``).
+``--montecarlo N``: ``harv batch --jobs 2`` of the Monte Carlo
 ``runs/herbst/montecarlo-harv.toml`` cut to seed 1 and to seeds 1..N: wall and CPU seconds, the CPU
 time a run adds (their difference) and the batch's start-up, and the 1,000-run time they give on
 2 cores.
@@ -43,6 +45,7 @@ import tomllib
 from pathlib import Path
 from typing import TYPE_CHECKING
 
+import numba
 import numpy as np
 import pandas as pd
 
@@ -221,6 +224,22 @@ def parts(reference: ReferenceTable, seconds: float, airframe: Airframe) -> None
                                                                                                   memory)))
     for label, call in costs:
         print(f"  controller: {label:55s} {_per_call_us(call, 3000):6.1f} us")
+    if compiled.ENABLED:       # the compiled step's own arithmetic: called from compiled code, 20,000 times
+        arguments = (state.t_s, x_step, given, *controller._step_arguments, out)
+        _compiled_calls(1, ndi_step, *arguments)
+        t0 = time.process_time()
+        _compiled_calls(20000, ndi_step, *arguments)
+        print(f"  controller: {'  ndi_step from compiled code (no call from Python)':55s} "
+              f"{1e6 * (time.process_time() - t0) / 20000:6.1f} us")
+
+
+if compiled.ENABLED:
+    @numba.njit
+    def _compiled_calls(n: int, function, *arguments) -> None:
+        """``function(*arguments)`` n times from compiled code (what a step costs without its call
+        from Python; the memory is not restored between the calls)."""
+        for _ in range(n):
+            function(*arguments)
 
 
 def _guided(params: NDIParams, airframe: Airframe) -> GuidedController:
