@@ -104,7 +104,10 @@ class NDIController(InversionController):
     def fold_guidance(self, params: GuidanceParams) -> bool:
         """Run the guidance loop ``params`` inside the compiled step (``guided_commands`` on the
         reference before the outer loop; its extras, ``controllers.guidance.EXTRAS``, after the
-        DI's): a guided step is one compiled call. True: folded."""
+        DI's): a guided step is one compiled call. True: folded; False: a loop is folded in
+        already (another loop around it is then a wrapper)."""
+        if self._flags[GUIDED]:
+            return False
         self._gains[GUIDANCE:] = params.array
         self._flags[GUIDED] = True
         self.extra_keys = (*self.extra_keys, *GUIDANCE_EXTRAS)
