@@ -14,15 +14,17 @@ loop / bare JSBSim measured in the same run (goal >= 1/3 with the recommended co
 1/2) and the controller's own cost per step (us). Whether the control laws' cores are compiled
 (``HARV_NUMBA``, ``controllers.compiled``) is printed first.
 ``--every K`` calls the controller every K-th JSBSim step (the harness's controller_every).
-Then the cost per call of the two look-ups the closed loop makes outside ``controllers/``: the
-reference table (``ReferenceTable.at``, once a controller step: the simulation passes its values to
-the controller and logs them) and the aero table (``AeroModel.coefficients``, once a controller
-step, inside the on-board model).
+Then the cost per call of the two look-ups of a step: the reference table (``ReferenceTable.at``,
+once a controller step: the simulation passes its values to the controller and logs them) and the
+aero table (``OnboardModel.coefficients`` from Python; the DI's compiled step looks it up itself,
+at the state's alpha and, with the guidance loop, at the reference's alpha and 0.5 deg above).
 
 ``--parts``: where a step of the recommended closed loop goes (JSBSim, the harness side, the
-controller's pieces). ``--cold``: CPU seconds of a fresh process importing the controllers: compiled with an empty numba
-cache (``NUMBA_CACHE_DIR`` a new folder: every core compiled), with the cache warm (loaded), and
-plain (``HARV_NUMBA=0``). ``--montecarlo N``: ``harv batch --jobs 2`` of the Monte Carlo
+controller's pieces, each called from Python, and the compiled step called from compiled code:
+its arithmetic without the cost of a call from Python). ``--cold``: CPU seconds of a fresh
+process importing the controllers: compiled with an empty numba cache (``NUMBA_CACHE_DIR`` a new
+folder: every core compiled), with the cache warm (loaded), and plain (``HARV_NUMBA=0``).
+``--montecarlo N``: ``harv batch --jobs 2`` of the Monte Carlo
 ``runs/herbst/montecarlo-harv.toml`` cut to seed 1 and to seeds 1..N: wall and CPU seconds, the CPU
 time a run adds (their difference) and the batch's start-up, and the 1,000-run time they give on
 2 cores.
@@ -43,6 +45,7 @@ import tomllib
 from pathlib import Path
 from typing import TYPE_CHECKING
 
+import numba
 import numpy as np
 import pandas as pd
 
@@ -51,9 +54,9 @@ from aircraft.model import load_airframe, load_plant
 from controllers import compiled
 from controllers.inversion import allocation_step, outer_step
 from controllers.guidance import CHANNELS as GUIDANCE_CHANNELS
-from controllers.guidance import GuidanceParams, GuidedController
+from controllers.guidance import NO_ROWS, GuidanceParams, GuidedController, guidance_arguments, guided_commands
 from controllers.ndi import NDIController, NDIParams, ndi_step
-from controllers.onboard import _loads, evaluate, positions
+from controllers.onboard import OnboardModel, _loads, evaluate, positions, table_coefficients
 from harness.adapter import JSBSimAdapter
 from harness.simulation import DepartureLimits, Simulation, SimulationConfig
 from trajectory.reference import COLUMNS, ReferenceTable, read_reference, write_reference
@@ -148,13 +151,14 @@ class Replay:
 
 
 def parts(reference: ReferenceTable, seconds: float, airframe: Airframe) -> None:
-    """Where a step of the recommended closed loop goes: JSBSim, the harness side (the loop with
-    ``Replay``), and the controller's pieces, each timed on its own at one state (us, CPU)."""
+    """Where a step of the recommended closed loop (with its guidance loop, folded into the DI's
+    compiled step) goes: JSBSim, the harness side (the loop with ``Replay``), and the controller's
+    pieces, each timed on its own at one state (us, CPU)."""
     params = NDIParams(aileron="constrained", **recommended())
     adapter = _trimmed(params.resolved_limit_set)
     lo, hi = airframe.aero.alpha_range_deg
     limits = DepartureLimits(math.radians(lo), math.radians(hi), math.radians(30.0), 15.0)
-    replay = Replay(NDIController(params, airframe))
+    replay = Replay(_guided(params, airframe))
     simulation = Simulation(adapter, replay, reference, SimulationConfig(seconds, 1, limits), lambda a: None,
                             initialised=True)
     t0 = time.process_time()
@@ -163,30 +167,34 @@ def parts(reference: ReferenceTable, seconds: float, airframe: Airframe) -> None
     bare_us = 1e6 / bare(log.jsbsim_steps)
     print(f"a step of the recommended closed loop: JSBSim {bare_us:.1f} us, the harness side "
           f"{loop_us - bare_us:.1f} us (the loop with the commands replayed: {loop_us:.1f} us)")
-    controller = NDIController(params, airframe)
+    guided = _guided(params, airframe)
+    controller = guided.controller
     state = _trimmed(params.resolved_limit_set).read().state
     ref = dict(zip(reference.channels, reference.at(3.0)))
-    controller.reset(state)
-    controller.step(0.0, state, ref)
+    guided.reset(state)
+    guided.step(0.0, state, ref)
     state = state._replace(t_s=1.0 / RATE_HZ)
     memory, active = controller.memory.copy(), controller.active.copy()
 
     def step():           # from the same memory every call: the rate box and the warm start of the loop
         controller.memory[:], controller.active[:] = memory, active
-        return controller.step(state.t_s, state, ref)
+        return guided.step(state.t_s, state, ref)
 
-    x = controller._input.fill(state, ref)
-    table = controller.model.aero.coefficients(math.degrees(state.alpha_rad))
+    x = controller._input.fill(state, ref).copy()
+    given = NO_ROWS if controller._looks_up else controller._given(state, ref)
+    model = controller.model
+    table = model.coefficients(math.degrees(state.alpha_rad))
     u = positions(state)
-    point = evaluate(controller.model, state, u)
+    point = evaluate(model, state, u)
     out = np.empty(controller._n_channels + len(controller.extra_keys))
+    x_step = x.copy()
 
     def compiled_step():
         controller.memory[:], controller.active[:] = memory, active
-        return ndi_step(state.t_s, x, table, *controller._model, *controller._outer,
-                        *controller.allocation_arguments(), *controller.allocation_limits.mix, out)
+        x_step[:] = x
+        return ndi_step(state.t_s, x_step, given, *controller._step_arguments, out)
 
-    outer_args = (x, point.effectiveness, controller.model.inverse_inertia, u, *controller.allocation_limits.arrays(),
+    outer_args = (x, point.effectiveness, model.inverse_inertia, u, *controller.allocation_limits.arrays(),
                   controller.allocation_limits.rate_array, point.force_wind_n, point.body_from_wind,
                   point.thrust_body_n, point.force_wind_rate, *controller.outer.arrays, controller.outer.by_actuators,
                   controller.outer.margin, controller.outer.feedforward, controller.outer.integrates, memory.copy())
@@ -198,12 +206,15 @@ def parts(reference: ReferenceTable, seconds: float, airframe: Airframe) -> None
         return allocation_step(state.t_s, point.effectiveness, point.surface_derivatives, point.moment_nm, moment, u,
                                *controller.allocation_arguments())
 
-    model = controller.model
-    costs = (("the whole step (NDIController.step)", step),
-             ("  the aero table look-up (AeroModel.coefficients)", lambda: model.aero.coefficients(30.0)),
+    guidance = recommended_guidance().array
+    costs = (("the whole step (GuidedController.step)", step),
              ("  the input vector (StepInput.fill)", lambda: controller._input.fill(state, ref)),
              ("  the compiled step (ndi_step)", compiled_step),
-             ("    of it the on-board model (_loads)", lambda: _loads(
+             ("    of it the aero table look-up (table_coefficients)",
+              lambda: table_coefficients(*model.table, 30.0)),
+             ("    the guidance loop (guided_commands)", lambda: guided_commands(
+                 x, *guidance_arguments(model, ref), guidance)),
+             ("    the on-board model (_loads)", lambda: _loads(
                  table, model.cells, model.span_m, model.chord_m, model.wing_area_m2, model.aero_ref_from_cg_m,
                  model.nozzles_from_cg_m, state.v_mps, state.alpha_rad, state.beta_rad, state.p_rps, state.q_rps,
                  state.r_rps, state.qbar_pa, state.thrust_n[0], state.thrust_n[1], u)),
@@ -212,7 +223,29 @@ def parts(reference: ReferenceTable, seconds: float, airframe: Airframe) -> None
              ("  restoring the memory (in each of the above)", lambda: controller.memory.__setitem__(slice(None),
                                                                                                   memory)))
     for label, call in costs:
-        print(f"  controller: {label:50s} {_per_call_us(call, 3000):6.1f} us")
+        print(f"  controller: {label:55s} {_per_call_us(call, 3000):6.1f} us")
+    if compiled.ENABLED:       # the compiled step's own arithmetic: called from compiled code, 20,000 times
+        arguments = (state.t_s, x_step, given, *controller._step_arguments, out)
+        _compiled_calls(1, ndi_step, *arguments)
+        t0 = time.process_time()
+        _compiled_calls(20000, ndi_step, *arguments)
+        print(f"  controller: {'  ndi_step from compiled code (no call from Python)':55s} "
+              f"{1e6 * (time.process_time() - t0) / 20000:6.1f} us")
+
+
+if compiled.ENABLED:
+    @numba.njit
+    def _compiled_calls(n: int, function, *arguments) -> None:
+        """``function(*arguments)`` n times from compiled code (what a step costs without its call
+        from Python; the memory is not restored between the calls)."""
+        for _ in range(n):
+            function(*arguments)
+
+
+def _guided(params: NDIParams, airframe: Airframe) -> GuidedController:
+    """The recommended controller in its guidance loop, as ``harv`` flies it."""
+    inner = NDIController(params, airframe)
+    return GuidedController(inner, recommended_guidance(), inner.model)
 
 
 def _study_overrides() -> dict:
@@ -324,9 +357,11 @@ def main() -> None:
         if args.parts:
             parts(reference, args.seconds, airframe)
         at = _per_call_us(lambda: reference.at(3.0))
-        lookup = _per_call_us(lambda: airframe.aero.coefficients(30.0))
+        model = OnboardModel.from_airframe(airframe)
+        lookup = _per_call_us(lambda: model.coefficients(30.0))
     print(f"look-ups per call: reference.at {at:.1f} us (once a controller step), "
-          f"AeroModel.coefficients {lookup:.1f} us (once)")
+          f"OnboardModel.coefficients {lookup:.1f} us (called from Python; the compiled step looks the "
+          f"tables up itself)")
     print("goal: closed loop (recommended controller + logging) >= 1/3 of bare JSBSim, target 1/2")
     if args.cold:
         cold_start()

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import csv
 import math
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -22,8 +23,8 @@ from aircraft.errors import InputError
 from aircraft.model import load_airframe
 from controllers import outer
 from controllers.guidance import GuidanceParams, GuidedController, alpha_share, guided_attitude, path_forces_n
-from controllers.inversion import INTEGRAL_MAX_RPS, AllocationLimits, OuterLoop
-from controllers.ndi import NDIParams
+from controllers.inversion import INTEGRAL_MAX_RPS, AllocationLimits, OuterLoop, onboard_model
+from controllers.ndi import NDIController, NDIParams
 from controllers.onboard import OnboardModel, evaluate, positions
 from controllers.types import EffectorCommands, ExtrasRow
 from harness.batch import expand_spec
@@ -37,6 +38,7 @@ from trajectory.reference import read_reference
 REPO = Path(__file__).resolve().parent.parent
 TABLES_CSV = REPO / "aircraft/f18harv/aero/harv_aero_alpha.csv"
 TABLES_XML = REPO / "aircraft/f18harv/aero/harv_tables.xml"
+POLYNOMIAL_XML = REPO / "aircraft/f18harv/aero/harv_polynomial.xml"
 STUDY = REPO / "runs/herbst/study-harv.toml"
 ON = GuidanceParams(enabled=True)
 
@@ -121,6 +123,23 @@ def test_where_the_reference_has_little_normal_force_the_bank_turns_by_what_one_
     across = lateral * math.cos(state.mu_rad)
     assert mu_c - state.mu_rad == pytest.approx(math.atan2(across, m * 9.80665), rel=1e-6)
     assert -math.radians(ON.max_mu_correction_deg) < mu_c - state.mu_rad < 0.0      # banks left, inside the bound
+
+
+@pytest.mark.parametrize("aero", ["tables", "polynomial"])
+def test_the_alpha_correction_is_the_wanted_force_over_the_normal_forces_slope(aero):
+    """alpha_c - alpha_ref = share x along / (dF/dalpha), the slope and the share from the forces
+    at the reference's alpha and 0.5 deg above it (``path_forces_n``), on the tables (looked up in
+    the compiled law) and on the polynomial fit (its coefficients given to the law from Python)."""
+    model = onboard_model(load_airframe(), str(POLYNOMIAL_XML) if aero == "polynomial" else None)
+    assert model.aero.kind == ("polynomial" if aero == "polynomial" else "table")
+    state = _state(alpha_deg=15.0)
+    u = positions(state)
+    (x0, f0), (x1, f1) = (path_forces_n(model, state, state.alpha_rad + d, u) for d in (0.0, math.radians(0.5)))
+    along = state.mass_kg * state.v_mps * ON.k_gamma * math.radians(1.0)
+    expected = alpha_share((x0 - x1) / (f1 - f0)) * along / ((f1 - f0) / math.radians(0.5))
+    alpha_c, _ = guided_attitude(model, state, _reference(state, d_gamma_deg=1.0), ON)
+    assert 0.0 < expected < math.radians(ON.max_alpha_correction_deg)
+    assert alpha_c - state.alpha_rad == pytest.approx(expected, rel=1e-9)
 
 
 def test_alpha_moves_only_where_normal_force_is_cheap_in_speed(model):
@@ -300,6 +319,39 @@ class _Fixed:
 
     def step(self, t_s, state, reference):
         return EffectorCommands((0.0,) * 7, 1.0, self.extras)
+
+
+@pytest.mark.parametrize("aero", ["tables", "polynomial"])
+def test_the_dis_step_with_the_loop_folded_in_equals_the_loop_around_the_di(aero):
+    """The DI runs the loop inside its one compiled call (``fold_guidance``); wrapped around a DI
+    whose model is another object (not folded) the loop runs as its own compiled call before the
+    DI's: the commands and every extra are the same to the bit, step after step (the rate box and
+    the WLS warm start carry over), on tables (looked up inside the step) and on the polynomial
+    fit (its coefficients given from Python)."""
+    params = NDIParams(aileron="constrained", allocator="wls", roll_vectoring=True, command_limit="actuators",
+                       feedforward=True, k_p=10.0, k_q=10.0, k_r=10.0, k_alpha=5.0, k_beta=5.0, k_mu=5.0,
+                       model_aero=str(POLYNOMIAL_XML) if aero == "polynomial" else None)
+    airframe = load_airframe()
+    guidance = GuidanceParams(enabled=True, k_gamma=0.8, k_chi=0.6)
+    di = NDIController(params, airframe)
+    folded = GuidedController(di, guidance, di.model)
+    other = NDIController(params, airframe)
+    wrapped = GuidedController(other, guidance, replace(other.model))
+    assert folded.folded and not wrapped.folded
+    state = _state(alpha_deg=25.0, mu_deg=20.0)
+    folded.reset(state)
+    wrapped.reset(state)
+    for k, (d_gamma, d_chi) in enumerate(((2.0, -3.0), (-1.0, 10.0), (0.5, -40.0), (0.0, 0.0))):
+        now = state._replace(t_s=k / 120.0, alpha_rad=state.alpha_rad + 0.01 * k)
+        reference = {**_reference(now, d_gamma_deg=d_gamma, d_chi_deg=d_chi), "beta_rad": 0.0,
+                     "alpha_dot_rps": 0.1, "beta_dot_rps": 0.0, "mu_dot_rps": -0.2}
+        one, two = folded.step(now.t_s, now, reference), wrapped.step(now.t_s, now, reference)
+        assert one.commands == two.commands and one.throttle == two.throttle
+        assert list(one.extras) == list(two.extras)
+        assert one.extras.values.tobytes() == two.extras.values.tobytes()
+        acted = (one.extras["alpha_guided_deg"], one.extras["mu_guided_deg"]) != pytest.approx(
+            (math.degrees(reference["alpha_rad"]), math.degrees(reference["mu_rad"])), abs=1e-9)
+        assert acted is (d_gamma != 0.0 or d_chi != 0.0)      # on the path the loop leaves the commands
 
 
 def test_the_loops_extras_follow_the_controllers_whether_a_row_or_a_dict(model):
