@@ -22,10 +22,13 @@ FLOAT_FORMAT = "%.9g"
 
 
 def write_log(out_dir: Path, columns: tuple[str, ...], table: np.ndarray) -> Path:
-    """``log.csv``: a header of column names, then one row per controller step."""
+    """``log.csv``: a header of column names, then one row per controller step, each number
+    ``FLOAT_FORMAT`` (the bytes ``np.savetxt`` writes, in about half its time: one format string
+    a row, on Python floats)."""
     path = Path(out_dir) / LOG_NAME
-    atomic_write(path, lambda fh: np.savetxt(fh, table, fmt=FLOAT_FORMAT, delimiter=",",
-                                             header=",".join(columns), comments=""))
+    row = ",".join([FLOAT_FORMAT] * table.shape[1]) + "\n"
+    text = ",".join(columns) + "\n" + "".join([row % values for values in map(tuple, table.tolist())])
+    atomic_write(path, lambda fh: fh.write(text))
     return path
 
 
