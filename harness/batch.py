@@ -14,7 +14,7 @@ A spec (TOML) lists base scenarios and how to vary them; paths are relative to t
 Runs are numbered in that order (scenario, sweep point, override set): ``DIR/0001-<scenario>/``
 holds ``log.csv`` and ``meta.json``; ``DIR/batch.json`` the run list; ``DIR/summary.csv`` one row
 per finished run: appended as runs finish, and written in run order when the batch ends or is
-interrupted. Executors: ``local`` (one forked process per run, at most ``jobs`` at a time) or
+interrupted. Executors: ``local`` (at most ``jobs`` forked worker processes, each flying run after run) or
 ``dask`` (a LocalCluster, or an existing scheduler, ``--scheduler``). A Dask worker flies its run
 in a temporary folder of its own and sends the files back; this process writes them, so workers
 on other machines need no access to ``--out``, but they need harv installed at the same version
@@ -240,13 +240,17 @@ class Summary:
             fh.write(line)
 
 
-def _child(run: dict, out_dir: str) -> None:
+def _worker(conn, out_dir: str) -> None:
+    """A forked worker of the local executor: flies the runs it is sent, one at a time, and
+    answers each with its id once its files are written; None ends it."""
     # Ctrl-C ends an unfinished run without a meta.json; started with SIGINT ignored, the batch's
     # workers ignore it too, as the batch does
     if signal.getsignal(signal.SIGINT) is not signal.SIG_IGN:
         signal.signal(signal.SIGINT, signal.SIG_DFL)
     signal.pthread_sigmask(signal.SIG_UNBLOCK, {signal.SIGINT})     # held by sigint_held in the parent
-    execute(run, out_dir)
+    while (run := conn.recv()) is not None:
+        execute(run, out_dir)
+        conn.send(run["id"])
 
 
 def _exit_reason(code: int) -> str:
@@ -256,31 +260,65 @@ def _exit_reason(code: int) -> str:
 
 
 def _run_local(todo: list[dict], out_dir: Path, jobs: int, finished) -> None:
-    ctx = multiprocessing.get_context("fork")   # a forked child starts in milliseconds, imports done
-    runlog.code_versions()       # looked up once, here: each forked run inherits them (else two git calls a run)
+    """At most ``jobs`` forked workers, each flying run after run: a fork per run cost a quarter
+    of a Monte Carlo run's CPU time (the copied pages of the parent's memory, touched again in
+    every new process). A worker that dies marks the run it was flying failed, and a new one
+    takes its place."""
+    ctx = multiprocessing.get_context("fork")   # a forked worker starts in milliseconds, imports done
+    runlog.code_versions()       # looked up once, here: each forked worker inherits them (else two git calls a run)
     pending = list(reversed(todo))
-    running: dict[int, tuple] = {}
+    idle: list = []
+    busy: dict = {}              # connection -> (process, run)
+
+    def start():
+        ours, theirs = ctx.Pipe()
+        proc = ctx.Process(target=_worker, args=(theirs, str(out_dir)), name="harv-worker")
+        # SIGINT held: a Ctrl-C that lands during a fork would otherwise raise KeyboardInterrupt
+        # inside an at-fork hook (logging's), where Python prints and drops it, and the batch
+        # would go on. Held, it is raised on leaving, once the worker is in the books.
+        with sigint_held():
+            proc.start()
+            idle.append((proc, ours))
+        theirs.close()
+
     try:
-        while pending or running:
-            while pending and len(running) < jobs:
-                run = pending.pop()
-                proc = ctx.Process(target=_child, args=(run, str(out_dir)), name=f"harv-{run['id']}")
-                # SIGINT held: a Ctrl-C that lands during a fork would otherwise raise KeyboardInterrupt
-                # inside an at-fork hook (logging's), where Python prints and drops it, and the batch
-                # would go on. Held, it is raised on leaving, once the new run is in the books.
-                with sigint_held():
-                    proc.start()
-                    running[proc.sentinel] = (proc, run)
-            for sentinel in multiprocessing.connection.wait(list(running)):
-                proc, run = running.pop(sentinel)
+        while pending or busy:
+            while pending and len(idle) + len(busy) < jobs:
+                start()
+            while pending and idle:
+                proc, conn = idle.pop()
+                try:
+                    conn.send(pending[-1])
+                except OSError:            # it died idle: another takes its place
+                    proc.join()
+                    continue
+                busy[conn] = (proc, pending.pop())
+            ready = multiprocessing.connection.wait([*busy, *(proc.sentinel for proc, _ in busy.values())])
+            for conn in [c for c in busy if c in ready or busy[c][0].sentinel in ready]:
+                proc, run = busy.pop(conn)
+                try:
+                    done = conn.recv() if conn.poll() else None
+                except (EOFError, OSError):        # it died: its end of the pipe is closed
+                    done = None
+                if done == run["id"]:
+                    meta = runlog.read_meta(out_dir / run["id"])
+                    finished(summary_row(run, meta) if meta else _failed_row(run, "its run wrote no meta.json"))
+                    idle.append((proc, conn))
+                    continue
                 proc.join()
                 if proc.exitcode == -signal.SIGINT:     # a Ctrl-C that reached the worker: the batch's
                     raise KeyboardInterrupt
-                meta = runlog.read_meta(out_dir / run["id"]) if proc.exitcode == 0 else None
+                meta = runlog.read_meta(out_dir / run["id"])    # written before it died, or not
                 finished(summary_row(run, meta) if meta else _failed_row(run, _exit_reason(proc.exitcode)))
     finally:
-        for proc, _ in running.values():
+        for _, conn in idle:
+            try:
+                conn.send(None)
+            except OSError:
+                pass
+        for proc, _ in busy.values():
             proc.terminate()
+        for proc, _ in [*idle, *busy.values()]:
             proc.join()
 
 

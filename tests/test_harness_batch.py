@@ -154,6 +154,23 @@ def test_a_killed_worker_marks_its_run_failed(tmp_path):
     assert not (tmp_path / "out" / failed["run"] / "meta.json").exists()
 
 
+def test_one_worker_flies_run_after_run_and_a_dead_one_is_replaced(tmp_path):
+    spec = write(tmp_path, 'scenarios = ["level.toml"]\n[sweep]\ninitial.h_m = [3000.0, 4000.0, 5000.0]\n', LONG_S)
+    proc = _start_batch(spec, tmp_path / "out", "--jobs", "1")
+    _wait_for(lambda: workers(proc.pid))
+    first = workers(proc.pid)
+    _wait_for(lambda: (tmp_path / "out" / "0001-level" / "meta.json").is_file(), 120.0)
+    time.sleep(0.5)           # into the second run (a few seconds long)
+    assert workers(proc.pid) == first      # the second run is flown by the worker of the first
+    os.kill(first[0], signal.SIGKILL)
+    _, err = proc.communicate(timeout=120)
+    assert proc.returncode == 1, err
+    rows = {r["run"]: r for r in summary(tmp_path / "out")}
+    assert rows["0001-level"]["status"] == "completed" and rows["0003-level"]["status"] == "completed"
+    assert rows["0002-level"]["status"] == "failed"
+    assert rows["0002-level"]["reason"] == "worker killed by SIGKILL"
+
+
 def test_ctrl_c_keeps_finished_runs_and_resume_completes_the_rest(tmp_path):
     spec = write(tmp_path, 'scenarios = ["level.toml"]\n[sweep]\ninitial.h_m = [3000.0, 4000.0, 5000.0]\n', LONG_S / 2)
     out = tmp_path / "out"
