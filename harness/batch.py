@@ -260,15 +260,15 @@ def _exit_reason(code: int) -> str:
 
 
 def _run_local(todo: list[dict], out_dir: Path, jobs: int, finished) -> None:
-    """At most ``jobs`` forked workers, each flying run after run: a fork per run cost a quarter
-    of a Monte Carlo run's CPU time (the copied pages of the parent's memory, touched again in
-    every new process). A worker that dies marks the run it was flying failed, and a new one
-    takes its place."""
+    """At most ``jobs`` forked workers (no more than there are runs left), each flying run after
+    run: a fork per run cost a quarter of a Monte Carlo run's CPU time (the copied pages of the
+    parent's memory, touched again in every new process). A worker that dies marks the run it was
+    flying failed (unless that run's ``meta.json`` was written since it was sent), and a new one
+    takes its place; one that a Ctrl-C ended, busy or idle, ends the batch."""
     ctx = multiprocessing.get_context("fork")   # a forked worker starts in milliseconds, imports done
     runlog.code_versions()       # looked up once, here: each forked worker inherits them (else two git calls a run)
     pending = list(reversed(todo))
-    idle: list = []
-    busy: dict = {}              # connection -> (process, run)
+    workers: dict = {}           # connection -> [process, the run it flies (None: idle), when it was sent]
 
     def start():
         ours, theirs = ctx.Pipe()
@@ -278,48 +278,71 @@ def _run_local(todo: list[dict], out_dir: Path, jobs: int, finished) -> None:
         # would go on. Held, it is raised on leaving, once the worker is in the books.
         with sigint_held():
             proc.start()
-            idle.append((proc, ours))
+            workers[ours] = [proc, None, 0.0]
         theirs.close()
 
+    def ended(conn) -> None:
+        """A worker that died: out of the books, its run failed (a Ctrl-C that reached it: the batch's)."""
+        proc, run, sent_at = workers.pop(conn)
+        proc.join()
+        if proc.exitcode == -signal.SIGINT:
+            raise KeyboardInterrupt
+        if run is not None:
+            meta = runlog.read_meta(out_dir / run["id"]) if _written_since(out_dir / run["id"], sent_at) else None
+            finished(summary_row(run, meta) if meta else _failed_row(run, _exit_reason(proc.exitcode)))
+
     try:
-        while pending or busy:
-            while pending and len(idle) + len(busy) < jobs:
+        while pending or any(entry[1] is not None for entry in workers.values()):
+            busy = sum(entry[1] is not None for entry in workers.values())
+            while len(workers) < min(jobs, busy + len(pending)):
                 start()
-            while pending and idle:
-                proc, conn = idle.pop()
-                try:
-                    conn.send(pending[-1])
-                except OSError:            # it died idle: another takes its place
-                    proc.join()
-                    continue
-                busy[conn] = (proc, pending.pop())
-            ready = multiprocessing.connection.wait([*busy, *(proc.sentinel for proc, _ in busy.values())])
-            for conn in [c for c in busy if c in ready or busy[c][0].sentinel in ready]:
-                proc, run = busy.pop(conn)
-                try:
-                    done = conn.recv() if conn.poll() else None
-                except (EOFError, OSError):        # it died: its end of the pipe is closed
-                    done = None
-                if done == run["id"]:
-                    meta = runlog.read_meta(out_dir / run["id"])
-                    finished(summary_row(run, meta) if meta else _failed_row(run, "its run wrote no meta.json"))
-                    idle.append((proc, conn))
-                    continue
-                proc.join()
-                if proc.exitcode == -signal.SIGINT:     # a Ctrl-C that reached the worker: the batch's
-                    raise KeyboardInterrupt
-                meta = runlog.read_meta(out_dir / run["id"])    # written before it died, or not
-                finished(summary_row(run, meta) if meta else _failed_row(run, _exit_reason(proc.exitcode)))
+            for conn, entry in list(workers.items()):
+                if entry[1] is None and pending:
+                    with sigint_held():        # a Ctrl-C between the send and the books: on leaving
+                        try:
+                            conn.send(pending[-1])
+                        except OSError:        # it died idle
+                            ended(conn)
+                            continue
+                        entry[1:] = [pending.pop(), time.time()]
+            if not any(entry[1] is not None for entry in workers.values()):
+                continue                       # every worker it sent to had died: start others
+            sentinels = {entry[0].sentinel: conn for conn, entry in workers.items()}
+            ready = multiprocessing.connection.wait([*workers, *sentinels])
+            for conn in {c if c in workers else sentinels[c] for c in ready}:
+                with sigint_held():
+                    try:
+                        done = conn.recv() if conn.poll() else None
+                    except (EOFError, OSError):    # it died: its end of the pipe is closed
+                        done = None
+                    proc, run, _ = workers[conn]
+                    if run is not None and done == run["id"]:
+                        meta = runlog.read_meta(out_dir / run["id"])
+                        finished(summary_row(run, meta) if meta else _failed_row(run, "its run wrote no meta.json"))
+                        workers[conn][1] = None
+                    if done is None or not proc.is_alive():     # dead, after its answer or without one
+                        ended(conn)
     finally:
-        for _, conn in idle:
-            try:
-                conn.send(None)
-            except OSError:
-                pass
-        for proc, _ in busy.values():
-            proc.terminate()
-        for proc, _ in [*idle, *busy.values()]:
+        for conn, (proc, run, _) in workers.items():
+            if run is None:
+                try:
+                    conn.send(None)
+                except OSError:
+                    pass
+            else:
+                proc.terminate()
+        for proc, _, _ in workers.values():
             proc.join()
+
+
+def _written_since(run_dir: Path, t: float) -> bool:
+    """Whether ``run_dir/meta.json`` was written since ``t`` (time.time()): by the run sent then,
+    not left by an earlier attempt of a resumed batch. A file's time comes from a coarser clock
+    (a few ms) than time.time(): 50 ms of slack, far less than a run takes."""
+    try:
+        return (run_dir / runlog.META_NAME).stat().st_mtime >= t - 0.05
+    except OSError:
+        return False
 
 
 def local_cluster(n_workers: int) -> LocalCluster:

@@ -3,15 +3,18 @@ not stop the others, a killed worker, Ctrl-C and --resume."""
 
 import csv
 import json
+import multiprocessing
 import os
 import signal
 import subprocess
 import sys
+import threading
 import time
 from pathlib import Path
 
 import pytest
 
+from harness.batch import _run_local, expand_spec
 from harness.cli import main
 from processes import children, workers
 
@@ -143,7 +146,8 @@ def _wait_for(condition, timeout_s: float = 60.0) -> None:
 def test_a_killed_worker_marks_its_run_failed(tmp_path):
     spec = write(tmp_path, 'scenarios = ["level.toml"]\n[sweep]\ninitial.h_m = [3000.0, 4000.0]\n', LONG_S)
     proc = _start_batch(spec, tmp_path / "out", "--jobs", "2")
-    _wait_for(lambda: workers(proc.pid))
+    _wait_for(lambda: len(workers(proc.pid)) == 2)
+    time.sleep(0.5)           # both flying (a worker killed before it is sent a run has none to fail)
     os.kill(workers(proc.pid)[0], signal.SIGKILL)
     _, err = proc.communicate(timeout=120)
     assert proc.returncode == 1, err
@@ -169,6 +173,67 @@ def test_one_worker_flies_run_after_run_and_a_dead_one_is_replaced(tmp_path):
     assert rows["0001-level"]["status"] == "completed" and rows["0003-level"]["status"] == "completed"
     assert rows["0002-level"]["status"] == "failed"
     assert rows["0002-level"]["reason"] == "worker killed by SIGKILL"
+
+
+def _local_batch_ending_a_worker_after_the_first_run(tmp_path, signum) -> list[dict]:
+    """``_run_local`` on three short runs with one worker, ``signum`` sent to the worker as the
+    first run's row arrives (the worker idle, waiting for its next run); the rows it gave."""
+    runs = expand_spec(write(tmp_path, 'scenarios = ["level.toml"]\n[sweep]\ninitial.h_m = [3000.0, 4000.0, 5000.0]\n'))
+    rows: list[dict] = []
+
+    def finished(row):
+        rows.append(row)
+        if len(rows) == 1:
+            for child in multiprocessing.active_children():
+                os.kill(child.pid, signum)
+                child.join()
+
+    flight = threading.Thread(target=lambda: rows.append(_catching(_run_local, runs, tmp_path / "out", 1, finished)),
+                              daemon=True)
+    flight.start()
+    flight.join(120.0)
+    assert not flight.is_alive(), "the batch hangs"
+    return rows
+
+
+def _catching(function, *args):
+    try:
+        function(*args)
+    except KeyboardInterrupt:
+        return "KeyboardInterrupt"
+    return "returned"
+
+
+def test_a_worker_that_dies_between_runs_is_replaced(tmp_path):
+    rows = _local_batch_ending_a_worker_after_the_first_run(tmp_path, signal.SIGKILL)
+    assert rows[-1] == "returned"
+    assert [(r["run"], r["status"]) for r in rows[:-1]] == [
+        ("0001-level", "completed"), ("0002-level", "completed"), ("0003-level", "completed")]
+
+
+def test_sigint_that_ends_an_idle_worker_ends_the_batch(tmp_path):
+    rows = _local_batch_ending_a_worker_after_the_first_run(tmp_path, signal.SIGINT)
+    assert rows[-1] == "KeyboardInterrupt" and [r["run"] for r in rows[:-1]] == ["0001-level"]
+
+
+def test_a_killed_worker_fails_its_run_whatever_an_earlier_attempt_left(tmp_path):
+    # a resumed run that failed before still has its old meta.json while it is flown again
+    runs = expand_spec(write(tmp_path, 'scenarios = ["level.toml"]\n[sweep]\n'
+                                       f'simulation.duration_s = [1.0, {LONG_S}]\n'))
+    old = tmp_path / "out" / runs[1]["id"] / "meta.json"
+    old.parent.mkdir(parents=True)
+    old.write_text(json.dumps({"status": "failed", "reason": "RuntimeError: the earlier attempt", "metrics": {}}))
+    os.utime(old, (time.time() - 3600.0,) * 2)
+    rows: list[dict] = []
+
+    def finished(row):
+        rows.append(row)
+        if len(rows) == 1:          # into the long run: its worker killed
+            threading.Timer(0.5, lambda: [os.kill(c.pid, signal.SIGKILL) for c in multiprocessing.active_children()]
+                            ).start()
+
+    _run_local(runs, tmp_path / "out", 1, finished)
+    assert [(r["status"], r["reason"]) for r in rows] == [("completed", ""), ("failed", "worker killed by SIGKILL")]
 
 
 def test_ctrl_c_keeps_finished_runs_and_resume_completes_the_rest(tmp_path):
