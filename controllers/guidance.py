@@ -34,7 +34,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from aircraft.errors import InputError, reject_unknown_keys
-from aircraft.units import G0_MPS2, wrap_rad
+from aircraft.units import G0_MPS2
 from controllers.compiled import jit
 from controllers.inversion import (BETA, CHI, COMMAND, GAMMA, MASS, P_RPS, PATH, POSITIONS, Q_RPS, QBAR,
                                    R_RPS, THRUST, V_MPS, StepInput, _wrap_rad)
@@ -182,6 +182,14 @@ def guided_commands(x, breakpoints_deg, values, slopes, given, cells, span_m: fl
     return alpha_ref + d_alpha, _wrap_rad(mu_c)
 
 
+@jit
+def record_guidance(x, alpha_c: float, mu_c: float, own) -> None:
+    """The loop's logged extras (``EXTRAS``, deg) into ``own``: the guided commands and the
+    flight-path errors of the input vector ``x`` (``StepInput``) it closes on."""
+    own[0], own[1] = math.degrees(alpha_c), math.degrees(mu_c)
+    own[2], own[3] = math.degrees(x[PATH] - x[GAMMA]), math.degrees(_wrap_rad(x[PATH + 1] - x[CHI]))
+
+
 def guidance_arguments(model: OnboardModel, reference: Mapping[str, float]) -> tuple:
     """What ``guided_commands`` takes of the on-board model after ``x``: its tables, the given
     coefficients (``given_rows``) and its geometry."""
@@ -230,17 +238,16 @@ class GuidedController:
         self.controller.effector_fault(name, pinned_rad, effectiveness)
 
     def step(self, t_s: float, state: FlightState, reference: Mapping[str, float]) -> EffectorCommands:
-        alpha_c, mu_c = guided_commands(self._input.fill(state, reference),
-                                        *guidance_arguments(self.model, reference), self._array)
+        x = self._input.fill(state, reference)
+        alpha_c, mu_c = guided_commands(x, *guidance_arguments(self.model, reference), self._array)
+        own = np.empty(len(EXTRAS))
+        record_guidance(x, alpha_c, mu_c, own)
         cmd = self.controller.step(t_s, state, {**reference, "alpha_rad": alpha_c, "mu_rad": mu_c})
-        d = math.degrees
-        own = (d(alpha_c), d(mu_c), d(reference["gamma_rad"] - state.gamma_rad),
-               d(wrap_rad(reference["chi_rad"] - state.chi_rad)))
         given = cmd.extras
         if type(given) is ExtrasRow:      # the controller's row and the loop's four, as one row
             extras = ExtrasRow(_joined_names(given.names), np.concatenate((given.values, own)))
         else:
-            extras = {**given, **dict(zip(EXTRAS, own))}
+            extras = {**given, **dict(zip(EXTRAS, own.tolist()))}
         return EffectorCommands(cmd.commands, cmd.throttle, extras)
 
 

@@ -22,11 +22,10 @@ from controllers import inner
 from controllers.allocation import MAX_WLS_ITERATIONS
 from controllers.compiled import jit
 from controllers.guidance import EXTRAS as GUIDANCE_EXTRAS
-from controllers.guidance import NO_ROWS, GuidanceParams, given_rows, guided_commands
-from controllers.inversion import (AILERON_LIMITS, AILERON_MODES, ALPHA, BETA, CHI, COMMAND, GAMMA, P_RPS, PATH,
-                                   POSITIONS, Q_RPS, QBAR, R_RPS, THRUST, V_MPS, InversionController, InversionParams,
-                                   StepInput, _wrap_rad, allocation_step, outer_step, record_commands,
-                                   reference_channels)
+from controllers.guidance import NO_ROWS, GuidanceParams, given_rows, guided_commands, record_guidance
+from controllers.inversion import (AILERON_LIMITS, AILERON_MODES, ALPHA, BETA, COMMAND, P_RPS, POSITIONS, Q_RPS,
+                                   QBAR, R_RPS, THRUST, V_MPS, InversionController, InversionParams, StepInput,
+                                   allocation_step, outer_step, record_commands, reference_channels)
 from controllers.onboard import EFFECTORS, _loads, coefficients_at
 from controllers.registry import ControllerContext, ControllerType
 from controllers.types import EffectorCommands, ExtrasRow, FlightState
@@ -206,9 +205,7 @@ def ndi_step(t_s: float, x, given, breakpoints_deg, values, slopes, cells, ref_a
     record_commands(u, lower, upper, rolls, row, limit_equivalent_aileron, row_lower, row_upper, roll_vectoring,
                     mix_weights, mix_direct, out[:n_channels], extras[len(_EXTRA_KEYS):])
     if guided:
-        own = out[out.shape[0] - len(GUIDANCE_EXTRAS):]
-        own[0], own[1] = math.degrees(x[COMMAND]), math.degrees(x[COMMAND + 2])
-        own[2], own[3] = math.degrees(x[PATH] - x[GAMMA]), math.degrees(_wrap_rad(x[PATH + 1] - x[CHI]))
+        record_guidance(x, x[COMMAND], x[COMMAND + 2], out[out.shape[0] - len(GUIDANCE_EXTRAS):])
     return 0
 
 
