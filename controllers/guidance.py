@@ -1,6 +1,7 @@
 """The guidance loop: the slowest of three time scales (Snell, Enns & Garrard, "Nonlinear
 inversion flight control for a supermaneuverable aircraft", JGCD 1992), closed on the reference's
-flight path (gamma, chi) by correcting the alpha and mu commands that the attitude loops track.
+flight path (gamma, chi) by correcting the alpha and mu commands that the attitude loops track,
+and on its speed by taking the throttle back.
 
 Point mass in wind axes at beta = 0 (eq. set 1): the normal force F (lift and the thrust's
 component normal to the velocity, in the plane of symmetry) turns the velocity vector,
@@ -16,12 +17,23 @@ normal force and across it. Across turns the vector: mu_c = mu_ref + atan(across
 force after the change along it but at least the weight m g, so that where the reference has
 little or negative normal force (the push-over at alpha near 0) the bank moves by what one g
 could do, not by the bound. Along changes the size: alpha_c = alpha_ref + along / (dF/dalpha)
-where the lift curve still rises, in full where a newton of normal force costs at most one newton
-of axial force (thrust less drag, -dX/dF along alpha), not at all from two on (``alpha_share``):
-on the flat top of the lift curve the force would be bought with speed. Both corrections are
-bounded, so the slow loop can never ask the attitude loops for more than a few degrees away from
-the optimised path. Speed is not closed: the throttle stays at maximum (the paper's assumption
-4), and alpha is spent on the path.
+where the normal force still changes that way (alpha above alpha_ref to add force, below it to
+shed force: on the front of the curve that sheds drag too), in full where a newton of normal
+force costs at most one newton of axial force (thrust less drag, -dX/dF along alpha), not at all
+from two on (``alpha_share``): on the flat top of the curve the force would be bought with speed.
+Past the top alpha is left alone both ways: a higher alpha would shed force there at a cost in
+speed, and the slower aircraft turns faster on the same force (gamma_dot = F cos(mu) / (m v) ...).
+Both corrections are bounded, so the slow loop can never ask the attitude loops for more than a
+few degrees away from the optimised path.
+
+Speed: the throttle is the reference's (else the controller's: the paper's assumption 4, maximum
+afterburner), taken back when the aircraft is faster than the reference, by the thrust
+m k_v (v - v_ref) (thrust taken as proportional to the throttle) down to ``min_throttle``, and
+only while the path loop wants less normal force (along < 0): at high alpha the thrust is a good
+part of the normal force (T sin alpha), and an aircraft short of its turn is often fast because it
+turns too little. A plant with more lift than the model turns too much at the reference's alpha;
+the loop sheds that force by a lower alpha, which sheds drag too, and the throttle takes back the
+speed it would gain.
 """
 
 from __future__ import annotations
@@ -37,12 +49,12 @@ from aircraft.errors import InputError, reject_unknown_keys
 from aircraft.units import G0_MPS2
 from controllers.compiled import jit
 from controllers.inversion import (BETA, CHI, COMMAND, GAMMA, MASS, P_RPS, PATH, POSITIONS, Q_RPS, QBAR,
-                                   R_RPS, THRUST, V_MPS, StepInput, _wrap_rad)
+                                   R_RPS, THROTTLE, THRUST, V_MPS, StepInput, _wrap_rad)
 from controllers.onboard import (EFFECTORS, OnboardModel, body_from_wind, coefficient_grid, coefficients_at,
                                  loads_product, nozzles, to_loads)
 from controllers.types import Controller, EffectorCommands, ExtrasRow, FlightState
 
-CHANNELS = ("gamma_rad", "chi_rad")     # what the loop needs of the reference, besides alpha and mu
+CHANNELS = ("gamma_rad", "chi_rad", "v_mps")     # what the loop needs of the reference, besides alpha and mu
 _DALPHA_RAD = math.radians(0.5)         # the step of the numerical dF/dalpha
 _MIN_SLOPE_N_PER_RAD = 1.0              # below it (the lift curve's top and beyond) alpha is not moved
 # alpha is moved in full where a newton of normal force costs at most one newton of axial force,
@@ -62,14 +74,17 @@ class GuidanceParams:
     k_chi: float = 0.5
     max_alpha_correction_deg: float = 5.0
     max_mu_correction_deg: float = 30.0
+    k_v: float = 0.75               # 1/s; 0: the speed is not closed
+    min_throttle: float = 0.5       # the HARV's military power: below it the afterburner is out
 
-    KEYS = ("enabled", "k_gamma", "k_chi", "max_alpha_correction_deg", "max_mu_correction_deg")
+    KEYS = ("enabled", "k_gamma", "k_chi", "max_alpha_correction_deg", "max_mu_correction_deg", "k_v",
+            "min_throttle")
 
     @property
     def array(self) -> np.ndarray:
         """The gains and bounds (rad) as ``guided_commands`` takes them (K_GAMMA...)."""
         return np.array([self.k_gamma, self.k_chi, math.radians(self.max_alpha_correction_deg),
-                         math.radians(self.max_mu_correction_deg)])
+                         math.radians(self.max_mu_correction_deg), self.k_v, self.min_throttle])
 
     @classmethod
     def from_mapping(cls, mapping: Mapping[str, object], source: str, via: Mapping[str, str] | None = None
@@ -83,10 +98,8 @@ class GuidanceParams:
             if key == "enabled":
                 if not isinstance(value, bool):
                     raise InputError(f"{where}: expected true or false, got {value!r}")
-            elif isinstance(value, bool) or not isinstance(value, (int, float)) or not 0.0 < value <= (
-                    10.0 if key.startswith("k_") else 90.0):
-                bound = "10 1/s" if key.startswith("k_") else "90 deg"
-                raise InputError(f"{where}: expected a number in (0, {bound}], got {value!r}")
+            elif isinstance(value, bool) or not isinstance(value, (int, float)) or not _RANGES[key][0](value):
+                raise InputError(f"{where}: expected a number in {_RANGES[key][1]}, got {value!r}")
             values[key] = value if key == "enabled" else float(value)
         return cls(**values)
 
@@ -100,7 +113,19 @@ class GuidanceParams:
                 f"max_alpha_correction_deg   the largest change of the alpha command (deg); default "
                 f"{d.max_alpha_correction_deg:g}",
                 f"max_mu_correction_deg      the largest change of the mu command (deg); default "
-                f"{d.max_mu_correction_deg:g}"]
+                f"{d.max_mu_correction_deg:g}",
+                f"k_v                a gain in [0, 10] 1/s on the speed error, by the throttle (0: off); default "
+                f"{d.k_v:g}",
+                f"min_throttle       the lowest throttle the speed loop commands, in [0, 1]; default "
+                f"{d.min_throttle:g}"]
+
+
+# what each number key of [guidance] may be: (test, as the error line shows it)
+_RANGES = {"k_gamma": (lambda x: 0.0 < x <= 10.0, "(0, 10 1/s]"), "k_chi": (lambda x: 0.0 < x <= 10.0, "(0, 10 1/s]"),
+           "k_v": (lambda x: 0.0 <= x <= 10.0, "[0, 10 1/s]"),
+           "max_alpha_correction_deg": (lambda x: 0.0 < x <= 90.0, "(0, 90 deg]"),
+           "max_mu_correction_deg": (lambda x: 0.0 < x <= 90.0, "(0, 90 deg]"),
+           "min_throttle": (lambda x: 0.0 <= x <= 1.0, "[0, 1]")}
 
 
 def path_forces_n(model: OnboardModel, state: FlightState, alpha_rad: float, u) -> tuple[float, float]:
@@ -141,18 +166,20 @@ def alpha_share(axial_cost: float) -> float:
 
 
 # the guidance loop's parameters as the compiled law takes them (``GuidanceParams.array``)
-K_GAMMA, K_CHI, MAX_ALPHA_RAD, MAX_MU_RAD = range(4)
+K_GAMMA, K_CHI, MAX_ALPHA_RAD, MAX_MU_RAD, K_V, MIN_THROTTLE = range(6)
+N_PARAMS = 6
 
 
 @jit("(f8[:], f8[:], f8[:, :], f8[:, :], f8[:, :], i8[:], f8, f8, f8, f8[:], f8[:, :], f8[:])")
 def guided_commands(x, breakpoints_deg, values, slopes, given, cells, span_m: float, chord_m: float,
-                    wing_area_m2: float, ref_arm, nozzle_arms, guidance) -> tuple[float, float]:
-    """(alpha_c, mu_c) (rad): the reference's alpha and mu of the input vector ``x``
-    (``controllers.inversion.StepInput``) corrected so that the normal force turns the flight
-    path towards its gamma and chi (module docstring), with the gains and bounds ``guidance``
-    (K_GAMMA...). The forces are the on-board model's (``_path_forces``) at the reference's alpha
-    and 0.5 deg above it, its coefficients looked up in the tables (``table_coefficients``) or,
-    where there are none (a polynomial model), the rows of ``given`` at those two alphas."""
+                    wing_area_m2: float, ref_arm, nozzle_arms, guidance) -> tuple[float, float, float]:
+    """(alpha_c (rad), mu_c (rad), throttle_c): the reference's alpha and mu of the input vector
+    ``x`` (``controllers.inversion.StepInput``) corrected so that the normal force turns the
+    flight path towards its gamma and chi, and its throttle taken back towards its speed (module
+    docstring), with the gains and bounds ``guidance`` (K_GAMMA...). The forces are the on-board
+    model's (``_path_forces``) at the reference's alpha and 0.5 deg above it (to add force) or
+    below it (to shed it), its coefficients looked up in the tables (``table_coefficients``) or,
+    where there are none (a polynomial model), the rows of ``given`` at those three alphas."""
     alpha_ref, mu_ref = x[COMMAND], x[COMMAND + 2]
     u = x[POSITIONS:POSITIONS + len(EFFECTORS)].copy()
     m, v, gamma = x[MASS], x[V_MPS], x[GAMMA]
@@ -168,18 +195,25 @@ def guided_commands(x, breakpoints_deg, values, slopes, given, cells, span_m: fl
     across = -d_vertical * math.sin(mu_ref) + d_lateral * math.cos(mu_ref)
     max_mu = guidance[MAX_MU_RAD]
     mu_c = mu_ref + max(-max_mu, min(max_mu, math.atan2(across, max(force_ref + along, m * G0_MPS2))))
-    alpha_up = alpha_ref + _DALPHA_RAD
+    # the slope on the side the force is to change: above alpha_ref to add, below to shed
+    sheds = along < 0.0
+    d_step = -_DALPHA_RAD if sheds else _DALPHA_RAD
+    alpha_step = alpha_ref + d_step
     axial, force = _path_forces(
-        coefficients_at(breakpoints_deg, values, slopes, given, 1, math.degrees(alpha_up)), cells, span_m, chord_m,
-        wing_area_m2, ref_arm, nozzle_arms, v, alpha_up, x[BETA], x[P_RPS], x[Q_RPS], x[R_RPS], x[QBAR], x[THRUST],
-        x[THRUST + 1], u)
-    slope = (force - force_ref) / _DALPHA_RAD
+        coefficients_at(breakpoints_deg, values, slopes, given, 2 if sheds else 1, math.degrees(alpha_step)), cells,
+        span_m, chord_m, wing_area_m2, ref_arm, nozzle_arms, v, alpha_step, x[BETA], x[P_RPS], x[Q_RPS], x[R_RPS],
+        x[QBAR], x[THRUST], x[THRUST + 1], u)
+    slope = (force - force_ref) / d_step
     d_alpha = 0.0
     if slope > _MIN_SLOPE_N_PER_RAD:
         max_alpha = guidance[MAX_ALPHA_RAD]
-        share = alpha_share((axial_ref - axial) / (force - force_ref))
+        share = alpha_share((axial_ref - axial) / abs(force - force_ref))
         d_alpha = max(-max_alpha, min(max_alpha, share * along / slope))
-    return alpha_ref + d_alpha, _wrap_rad(mu_c)
+    throttle, thrust = x[THROTTLE], x[THRUST] + x[THRUST + 1]
+    if sheds and thrust > 0.0 and v > x[PATH + 2]:
+        wanted = throttle * (1.0 - m * guidance[K_V] * (v - x[PATH + 2]) / thrust)
+        throttle = max(wanted, min(throttle, guidance[MIN_THROTTLE]))
+    return alpha_ref + d_alpha, _wrap_rad(mu_c), throttle
 
 
 @jit
@@ -202,17 +236,20 @@ NO_ROWS = np.zeros((0, 0))      # given_rows on tables: none
 
 def given_rows(model: OnboardModel, alpha_ref_rad: float) -> np.ndarray:
     """The coefficients the compiled loop cannot look up itself (a polynomial model's: rows at the
-    reference's alpha and 0.5 deg above it); none on tables."""
+    reference's alpha and 0.5 deg above and below it); none on tables."""
     if model.table[0].shape[0]:
         return NO_ROWS
-    return np.array([model.coefficients(math.degrees(a)) for a in (alpha_ref_rad, alpha_ref_rad + _DALPHA_RAD)])
+    return np.array([model.coefficients(math.degrees(a))
+                     for a in (alpha_ref_rad, alpha_ref_rad + _DALPHA_RAD, alpha_ref_rad - _DALPHA_RAD)])
 
 
 def guided_attitude(model: OnboardModel, state: FlightState, reference: Mapping[str, float],
-                    params: GuidanceParams) -> tuple[float, float]:
-    """(alpha_c, mu_c) (rad): the reference's alpha and mu corrected so that the normal force
-    turns the flight path towards the reference's gamma and chi (``guided_commands``, compiled)."""
-    return guided_commands(StepInput().fill(state, reference), *guidance_arguments(model, reference), params.array)
+                    params: GuidanceParams, throttle: float = 1.0) -> tuple[float, float, float]:
+    """(alpha_c (rad), mu_c (rad), throttle_c): the reference's alpha and mu corrected so that
+    the normal force turns the flight path towards the reference's gamma and chi, and its
+    throttle (else ``throttle``) taken back towards its speed (``guided_commands``, compiled)."""
+    return guided_commands(StepInput().fill(state, reference, throttle), *guidance_arguments(model, reference),
+                           params.array)
 
 
 class GuidedController:
@@ -227,6 +264,8 @@ class GuidedController:
         fold = getattr(controller, "fold_guidance", None)
         self.folded = fold is not None and getattr(controller, "model", None) is model and fold(params)
         self._input, self._array = StepInput(), params.array
+        # the throttle of the controller it wraps where the reference gives none
+        self._throttle = getattr(getattr(controller, "params", None), "throttle", 1.0)
         if self.folded:         # the controller's own step is the loop's: called without this layer
             self.step = controller.step
 
@@ -238,11 +277,12 @@ class GuidedController:
         self.controller.effector_fault(name, pinned_rad, effectiveness)
 
     def step(self, t_s: float, state: FlightState, reference: Mapping[str, float]) -> EffectorCommands:
-        x = self._input.fill(state, reference)
-        alpha_c, mu_c = guided_commands(x, *guidance_arguments(self.model, reference), self._array)
+        x = self._input.fill(state, reference, self._throttle)
+        alpha_c, mu_c, throttle_c = guided_commands(x, *guidance_arguments(self.model, reference), self._array)
         own = np.empty(len(EXTRAS))
         record_guidance(x, alpha_c, mu_c, own)
-        cmd = self.controller.step(t_s, state, {**reference, "alpha_rad": alpha_c, "mu_rad": mu_c})
+        cmd = self.controller.step(t_s, state, {**reference, "alpha_rad": alpha_c, "mu_rad": mu_c,
+                                                "throttle": throttle_c})
         given = cmd.extras
         if type(given) is ExtrasRow:      # the controller's row and the loop's four, as one row
             extras = ExtrasRow(_joined_names(given.names), np.concatenate((given.values, own)))

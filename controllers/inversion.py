@@ -55,7 +55,8 @@ SATURATION_FLAGS = ("sat_stab", "sat_aileron", "sat_rudder", "sat_tv_pitch", "sa
 # The compiled steps' input vector (``StepInput``): the FlightState's scalars in its field order, the
 # two engines' thrust (N), the effector positions (rad, EFFECTORS order), then the reference: the
 # commands (COMMANDS, beta 0 where it gives none), the rates fed forward (FEEDFORWARD, 0 where none) and
-# the flight path the guidance loop closes on (PATH: gamma, chi; 0 where none).
+# the flight path the guidance loop closes on (PATH: gamma, chi, v; 0, 0, NaN where none) and the throttle
+# (THROTTLE: the reference's, else the controller's; the guidance loop's speed loop lowers it).
 _FIELD = FlightState._fields.index
 T_S, V_MPS, ALPHA, BETA, MU, GAMMA, CHI = (_FIELD(f) for f in ("t_s", "v_mps", "alpha_rad", "beta_rad", "mu_rad",
                                                                "gamma_rad", "chi_rad"))
@@ -65,8 +66,9 @@ THRUST = N_SCALARS                        # left, right engine
 POSITIONS = THRUST + 2
 COMMAND = POSITIONS + len(EFFECTORS)      # alpha_c, beta_c, mu_c
 FED = COMMAND + 3                         # the reference's alpha_dot, beta_dot, mu_dot
-PATH = FED + 3                            # the reference's gamma, chi
-INPUT_SIZE = PATH + 2
+PATH = FED + 3                            # the reference's gamma, chi, v
+THROTTLE = PATH + 3
+INPUT_SIZE = THROTTLE + 1
 
 # What a controller remembers between compiled steps, one float array (``InversionController.memory``):
 # the previous command (flag, time, positions) and the outer loop's fed-forward rates and integrated
@@ -387,12 +389,13 @@ class StepInput:
         self._buffer = memoryview(self.array).cast("B")
         self._pack = struct.Struct(f"={INPUT_SIZE}d").pack_into
 
-    def fill(self, state: FlightState, reference: Mapping[str, float]) -> np.ndarray:
+    def fill(self, state: FlightState, reference: Mapping[str, float], throttle: float = 1.0) -> np.ndarray:
+        """The vector of ``state`` and ``reference``; the throttle the reference's, else ``throttle``."""
         get = reference.get
         self._pack(self._buffer, 0, *state[:N_SCALARS], state.thrust_n[0], state.thrust_n[1], *state.effectors_rad,
                    reference["alpha_rad"], get("beta_rad", 0.0), reference["mu_rad"],
                    get("alpha_dot_rps", 0.0), get("beta_dot_rps", 0.0), get("mu_dot_rps", 0.0),
-                   get("gamma_rad", 0.0), get("chi_rad", 0.0))
+                   get("gamma_rad", 0.0), get("chi_rad", 0.0), get("v_mps", math.nan), get("throttle", throttle))
         return self.array
 
 

@@ -22,10 +22,11 @@ from controllers import inner
 from controllers.allocation import MAX_WLS_ITERATIONS
 from controllers.compiled import jit
 from controllers.guidance import EXTRAS as GUIDANCE_EXTRAS
+from controllers.guidance import N_PARAMS as GUIDANCE_PARAMS
 from controllers.guidance import NO_ROWS, GuidanceParams, given_rows, guided_commands, record_guidance
 from controllers.inversion import (AILERON_LIMITS, AILERON_MODES, ALPHA, BETA, COMMAND, P_RPS, POSITIONS, Q_RPS,
-                                   QBAR, R_RPS, THRUST, V_MPS, InversionController, InversionParams, StepInput,
-                                   allocation_step, outer_step, record_commands, reference_channels)
+                                   QBAR, R_RPS, THROTTLE, THRUST, V_MPS, InversionController, InversionParams,
+                                   StepInput, allocation_step, outer_step, record_commands, reference_channels)
 from controllers.onboard import EFFECTORS, _loads, coefficients_at
 from controllers.registry import ControllerContext, ControllerType
 from controllers.types import EffectorCommands, ExtrasRow, FlightState
@@ -93,7 +94,7 @@ class NDIController(InversionController):
         w_v, w_u, wls_gamma = self._wls
         self._scalars = np.array([model.span_m, model.chord_m, model.wing_area_m2, outer.margin,
                                   self.limits.aileron.min_rad, self.limits.aileron.max_rad, wls_gamma])
-        self._gains = np.concatenate((*outer.arrays, self._inner_gains, np.zeros(4)))
+        self._gains = np.concatenate((*outer.arrays, self._inner_gains, np.zeros(GUIDANCE_PARAMS)))
         self._flags = np.array([outer.by_actuators, outer.feedforward, outer.integrates,
                                 limits.limit_equivalent_aileron, limits.allocator.code, limits.allocator.rate_box,
                                 params.roll_vectoring, False], dtype=np.int64)
@@ -126,14 +127,15 @@ class NDIController(InversionController):
         if box is not self._step_for:          # the first step, or a fault or a reset since the last
             self._step_for = box
             self._step_arguments = (*self._model, *box, *self._fixed, self._scalars, self._gains, self._flags)
-        status = ndi_step(t_s, self._input.fill(state, reference),
+        x = self._input.fill(state, reference, self.params.throttle)
+        status = ndi_step(t_s, x,
                           NO_ROWS if self._looks_up else self._given(state, reference), *self._step_arguments, out)
         if status == _SINGULAR:
             raise np.linalg.LinAlgError("commanded_rates: c(x) of eq. 28 is singular")
         if status == _NOT_CONVERGED:
             raise RuntimeError(f"WLS active-set allocation did not converge in {MAX_WLS_ITERATIONS} iterations")
         n = self._n_channels
-        return EffectorCommands(tuple(out[:n].tolist()), reference.get("throttle", self.params.throttle),
+        return EffectorCommands(tuple(out[:n].tolist()), float(x[THROTTLE]),
                                 ExtrasRow(self.extra_keys, out[n:]))
 
 
@@ -156,8 +158,8 @@ def ndi_step(t_s: float, x, given, breakpoints_deg, values, slopes, cells, ref_a
              mix_direct, scalars, gains, flags, out) -> int:
     """One step of ``NDIController`` on the input vector ``x`` (``StepInput``): the aero
     coefficients at its alpha (``coefficients_at``: the tables, or row 0 of ``given``), with the
-    flag GUIDED the guidance loop's commands in place of the reference's alpha and mu
-    (``guidance.guided_commands``, rows 1 and 2 of ``given``), the on-board model at the measured
+    flag GUIDED the guidance loop's commands in place of the reference's alpha, mu and throttle
+    (``guidance.guided_commands``, rows 1 to 3 of ``given``), the on-board model at the measured
     positions (``_loads``), the outer loop (``outer_step``), the inner loop
     (``inner.required_moments``), the allocation (``allocation_step``) and the logged commands
     (``record_commands``); the fixed parameters in ``scalars``, ``gains`` and ``flags`` (SPAN...).
@@ -169,9 +171,9 @@ def ndi_step(t_s: float, x, given, breakpoints_deg, values, slopes, cells, ref_a
         flags[ROLL_VECTORING] != 0)
     table = coefficients_at(breakpoints_deg, values, slopes, given, 0, math.degrees(x[ALPHA]))
     if guided:
-        alpha_c, mu_c = guided_commands(x, breakpoints_deg, values, slopes, given[1:], cells, span_m, chord_m,
-                                        wing_area_m2, ref_arm, nozzle_arms, gains[GUIDANCE:])
-        x[COMMAND], x[COMMAND + 2] = alpha_c, mu_c
+        x[COMMAND], x[COMMAND + 2], x[THROTTLE] = guided_commands(
+            x, breakpoints_deg, values, slopes, given[1:], cells, span_m, chord_m, wing_area_m2, ref_arm, nozzle_arms,
+            gains[GUIDANCE:])
     u_now = x[POSITIONS:POSITIONS + len(EFFECTORS)].copy()
     (_, force_wind_n, force_wind_rate, body_from_wind, thrust_body_n, moment_nm, effectiveness,
      surface_derivatives) = _loads(table, cells, span_m, chord_m, wing_area_m2, ref_arm, nozzle_arms, x[V_MPS],

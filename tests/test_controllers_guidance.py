@@ -68,7 +68,7 @@ def _reference(state, d_gamma_deg=0.0, d_chi_deg=0.0, mu_deg=None):
 
 def test_on_the_reference_path_the_commands_are_the_references(model):
     state = _state(mu_deg=30.0)
-    alpha_c, mu_c = guided_attitude(model, state, _reference(state), ON)
+    alpha_c, mu_c, _ = guided_attitude(model, state, _reference(state), ON)
     assert alpha_c == pytest.approx(state.alpha_rad, abs=1e-12)
     assert mu_c == pytest.approx(state.mu_rad, abs=1e-12)
 
@@ -77,20 +77,20 @@ def test_below_the_reference_path_it_asks_for_more_normal_force_on_the_rising_li
     state = _state(alpha_deg=15.0)
     u = positions(state)
     assert normal_force_n(model, state, state.alpha_rad + 0.01, u) > normal_force_n(model, state, state.alpha_rad, u)
-    alpha_c, mu_c = guided_attitude(model, state, _reference(state, d_gamma_deg=2.0), ON)
+    alpha_c, mu_c, _ = guided_attitude(model, state, _reference(state, d_gamma_deg=2.0), ON)
     assert alpha_c > state.alpha_rad
     assert mu_c == pytest.approx(0.0, abs=1e-12)          # wings level: only the vertical force changes
-    alpha_lo, _ = guided_attitude(model, state, _reference(state, d_gamma_deg=-2.0), ON)
+    alpha_lo, _, _ = guided_attitude(model, state, _reference(state, d_gamma_deg=-2.0), ON)
     assert alpha_lo < state.alpha_rad
 
 
 def test_the_corrections_are_bounded_where_the_errors_are_large(model):
     state = _state(alpha_deg=15.0, mu_deg=20.0)
     params = GuidanceParams(enabled=True, max_alpha_correction_deg=3.0, max_mu_correction_deg=10.0)
-    alpha_c, mu_c = guided_attitude(model, state, _reference(state, d_gamma_deg=40.0, d_chi_deg=60.0), params)
+    alpha_c, mu_c, _ = guided_attitude(model, state, _reference(state, d_gamma_deg=40.0, d_chi_deg=60.0), params)
     assert math.degrees(alpha_c - state.alpha_rad) == pytest.approx(3.0, abs=1e-9)
     assert math.degrees(mu_c - state.mu_rad) == pytest.approx(10.0, abs=1e-9)   # banks into the turn asked for
-    _, mu_left = guided_attitude(model, state, _reference(state, d_chi_deg=-60.0), params)
+    _, mu_left, _ = guided_attitude(model, state, _reference(state, d_chi_deg=-60.0), params)
     assert math.degrees(mu_left - state.mu_rad) == pytest.approx(-10.0, abs=1e-9)
 
 
@@ -106,7 +106,7 @@ def test_in_a_bank_the_force_change_is_split_along_and_across_the_normal_force(m
         up = m * v * ON.k_gamma * math.radians(d_gamma)
         side = m * v * math.cos(state.gamma_rad) * ON.k_chi * math.radians(d_chi)
         along, across = up * math.cos(mu) + side * math.sin(mu), -up * math.sin(mu) + side * math.cos(mu)
-        alpha_c, mu_c = guided_attitude(model, state, _reference(state, d_gamma_deg=d_gamma, d_chi_deg=d_chi), ON)
+        alpha_c, mu_c, _ = guided_attitude(model, state, _reference(state, d_gamma_deg=d_gamma, d_chi_deg=d_chi), ON)
         assert mu_c - mu == pytest.approx(math.atan2(across, force + along), rel=1e-9)
         assert alpha_c > state.alpha_rad                     # both want more normal force
         assert (mu_c < mu) is (d_gamma > 0.0)                # up: towards wings level; right: more bank
@@ -117,7 +117,7 @@ def test_where_the_reference_has_little_normal_force_the_bank_turns_by_what_one_
     # turns the bank by atan(across / (m g)), not towards the opposite side or to the bound
     state = _state(alpha_deg=-3.0, mu_deg=-45.0, gamma_deg=60.0)
     assert normal_force_n(model, state, state.alpha_rad, positions(state)) < 0.0
-    alpha_c, mu_c = guided_attitude(model, state, _reference(state, d_chi_deg=-5.0), ON)
+    alpha_c, mu_c, _ = guided_attitude(model, state, _reference(state, d_chi_deg=-5.0), ON)
     m, v = state.mass_kg, state.v_mps
     lateral = m * v * math.cos(state.gamma_rad) * ON.k_chi * math.radians(-5.0)
     across = lateral * math.cos(state.mu_rad)
@@ -126,19 +126,22 @@ def test_where_the_reference_has_little_normal_force_the_bank_turns_by_what_one_
 
 
 @pytest.mark.parametrize("aero", ["tables", "polynomial"])
-def test_the_alpha_correction_is_the_wanted_force_over_the_normal_forces_slope(aero):
+@pytest.mark.parametrize("d_gamma_deg", [1.0, -1.0])
+def test_the_alpha_correction_is_the_wanted_force_over_the_normal_forces_slope(aero, d_gamma_deg):
     """alpha_c - alpha_ref = share x along / (dF/dalpha), the slope and the share from the forces
-    at the reference's alpha and 0.5 deg above it (``path_forces_n``), on the tables (looked up in
-    the compiled law) and on the polynomial fit (its coefficients given to the law from Python)."""
+    at the reference's alpha and 0.5 deg above it to add force, below it to shed force
+    (``path_forces_n``), on the tables (looked up in the compiled law) and on the polynomial fit
+    (its coefficients given to the law from Python)."""
     model = onboard_model(load_airframe(), str(POLYNOMIAL_XML) if aero == "polynomial" else None)
     assert model.aero.kind == ("polynomial" if aero == "polynomial" else "table")
     state = _state(alpha_deg=15.0)
     u = positions(state)
-    (x0, f0), (x1, f1) = (path_forces_n(model, state, state.alpha_rad + d, u) for d in (0.0, math.radians(0.5)))
-    along = state.mass_kg * state.v_mps * ON.k_gamma * math.radians(1.0)
-    expected = alpha_share((x0 - x1) / (f1 - f0)) * along / ((f1 - f0) / math.radians(0.5))
-    alpha_c, _ = guided_attitude(model, state, _reference(state, d_gamma_deg=1.0), ON)
-    assert 0.0 < expected < math.radians(ON.max_alpha_correction_deg)
+    step = math.copysign(math.radians(0.5), d_gamma_deg)
+    (x0, f0), (x1, f1) = (path_forces_n(model, state, state.alpha_rad + d, u) for d in (0.0, step))
+    along = state.mass_kg * state.v_mps * ON.k_gamma * math.radians(d_gamma_deg)
+    expected = alpha_share((x0 - x1) / abs(f1 - f0)) * along / ((f1 - f0) / step)
+    alpha_c, _, _ = guided_attitude(model, state, _reference(state, d_gamma_deg=d_gamma_deg), ON)
+    assert 0.0 < expected * d_gamma_deg < math.radians(ON.max_alpha_correction_deg)
     assert alpha_c - state.alpha_rad == pytest.approx(expected, rel=1e-9)
 
 
@@ -151,17 +154,58 @@ def test_alpha_moves_only_where_normal_force_is_cheap_in_speed(model):
         (x0, f0), (x1, f1) = (path_forces_n(model, state, a, u) for a in (state.alpha_rad, state.alpha_rad + 0.01))
         assert f1 > f0                                         # the lift curve still rises at both
         assert ((x0 - x1) / (f1 - f0) < 1.0) is moved
-        alpha_c, _ = guided_attitude(model, state, _reference(state, d_gamma_deg=2.0), ON)
+        alpha_c, _, _ = guided_attitude(model, state, _reference(state, d_gamma_deg=2.0), ON)
         assert (alpha_c > state.alpha_rad + 1e-6) is moved, alpha_deg
         assert alpha_c >= state.alpha_rad
+        # shedding force on the front of the curve sheds drag as well: in full at both
+        (x2, f2) = path_forces_n(model, state, state.alpha_rad - 0.01, u)
+        assert f2 < f0 and x2 > x0
+        alpha_lo, _, _ = guided_attitude(model, state, _reference(state, d_gamma_deg=-2.0), ON)
+        along = state.mass_kg * state.v_mps * ON.k_gamma * math.radians(-2.0)
+        below = path_forces_n(model, state, state.alpha_rad - math.radians(0.5), u)[1]
+        assert alpha_lo - state.alpha_rad == pytest.approx(
+            max(-math.radians(ON.max_alpha_correction_deg), along / ((f0 - below) / math.radians(0.5))), rel=1e-9)
 
 
 def test_past_the_top_of_the_lift_curve_alpha_is_left_alone(model):
+    """Both ways: a lower alpha adds no force there, and a higher one would shed it at a cost
+    in speed, which turns the aircraft faster on what force is left."""
     state = _state(alpha_deg=60.0)
     u = positions(state)
-    assert normal_force_n(model, state, state.alpha_rad + 0.01, u) < normal_force_n(model, state, state.alpha_rad, u)
-    alpha_c, _ = guided_attitude(model, state, _reference(state, d_gamma_deg=5.0), ON)
-    assert alpha_c == state.alpha_rad
+    here = normal_force_n(model, state, state.alpha_rad, u)
+    assert normal_force_n(model, state, state.alpha_rad + 0.01, u) < here
+    assert normal_force_n(model, state, state.alpha_rad - 0.01, u) > here
+    for d_gamma_deg in (5.0, -5.0):
+        alpha_c, _, _ = guided_attitude(model, state, _reference(state, d_gamma_deg=d_gamma_deg), ON)
+        assert alpha_c == state.alpha_rad, d_gamma_deg
+
+
+def _speed_reference(state, d_v_mps, d_gamma_deg):
+    return {**_reference(state, d_gamma_deg=d_gamma_deg), "v_mps": state.v_mps + d_v_mps}
+
+
+def test_the_throttle_comes_back_by_the_speed_error_while_the_path_wants_less_force(model):
+    """Faster than the reference by dv while above its path: the thrust is taken back by
+    m k_v dv (thrust taken as proportional to the throttle), down to ``min_throttle``."""
+    state = _state(alpha_deg=15.0)
+    thrust = sum(state.thrust_n)
+    for d_v, given in ((-2.0, 1.0), (-2.0, 0.9), (-40.0, 1.0)):
+        _, _, throttle = guided_attitude(model, state, _speed_reference(state, d_v, -1.0), ON, throttle=given)
+        wanted = given * (1.0 + state.mass_kg * ON.k_v * d_v / thrust)
+        assert wanted < given
+        assert throttle == pytest.approx(max(wanted, ON.min_throttle), rel=1e-12), (d_v, given)
+    assert wanted < ON.min_throttle                  # the last one rests on the floor
+
+
+def test_the_throttle_stays_when_slower_when_the_path_wants_more_force_or_without_the_loop(model):
+    state = _state(alpha_deg=15.0)
+    off = GuidanceParams(enabled=True, k_v=0.0)
+    for d_v, d_gamma, params in ((+3.0, -1.0, ON), (-3.0, +1.0, ON), (-3.0, -1.0, off), (-3.0, 0.0, ON)):
+        _, _, throttle = guided_attitude(model, state, _speed_reference(state, d_v, d_gamma), params, throttle=0.95)
+        assert throttle == 0.95, (d_v, d_gamma, params.k_v)
+    # a reference without a speed gives no speed error
+    _, _, throttle = guided_attitude(model, state, _reference(state, d_gamma_deg=-1.0), ON, throttle=0.95)
+    assert throttle == 0.95
 
 
 def test_bad_guidance_keys_are_one_line_naming_the_key():
@@ -169,6 +213,11 @@ def test_bad_guidance_keys_are_one_line_naming_the_key():
         GuidanceParams.from_mapping({"k_chi": 0.0}, "s.toml")
     with pytest.raises(InputError, match=r"s\.toml: \[guidance\]: unknown key 'k_gama' \(did you mean 'k_gamma'\?\)"):
         GuidanceParams.from_mapping({"k_gama": 1.0}, "s.toml")
+    with pytest.raises(InputError, match=r"s\.toml: \[guidance\] k_v: expected a number in \[0, 10 1/s\], got -1"):
+        GuidanceParams.from_mapping({"k_v": -1}, "s.toml")
+    with pytest.raises(InputError, match=r"s\.toml: \[guidance\] min_throttle: expected a number in \[0, 1\]"):
+        GuidanceParams.from_mapping({"min_throttle": 1.5}, "s.toml")
+    assert GuidanceParams.from_mapping({"k_v": 0, "min_throttle": 0.0}, "s.toml").k_v == 0.0      # 0: off
     with pytest.raises(InputError, match=r"\[guidance\] enabled: expected true or false"):
         GuidanceParams.from_mapping({"enabled": 1}, "s.toml")
 
@@ -243,7 +292,8 @@ def flights(plant_aero, tmp_path_factory):
     return {name: _fly(plant_aero, out / name, **extra) for name, extra in {
         "plain": {"controller.ki_alpha": 0.0, "guidance.enabled": False},
         "integral": {"controller.ki_alpha": 1.0, "guidance.enabled": False},
-        "guided": {"controller.ki_alpha": 1.0, "guidance.enabled": True}}.items()}
+        "guided": {"controller.ki_alpha": 1.0, "guidance.enabled": True},
+        "unsped": {"controller.ki_alpha": 1.0, "guidance.enabled": True, "guidance.k_v": 0.0}}.items()}
 
 
 def _rms_alpha_error_deg(log):
@@ -256,16 +306,18 @@ def test_the_integral_takes_out_the_alpha_error_the_models_lift_and_pitching_mom
     assert integral < 0.85 * plain, (plain, integral)
 
 
+def _end_state_errors(flights):
+    table = read_reference(REPO / "runs/optimise/min-time-collocation.csv").data
+    return {k: end_state_errors({c: log[c].to_numpy() for c in log}, table) for k, (_, log) in flights.items()}
+
+
 def test_the_guidance_loop_brings_the_heading_closer_to_the_references(flights):
     """The plant lifts 10 % more than the model: it turns faster and overshoots the reference's
     heading (measured -16.2 deg with ki_alpha 1); closing on chi and gamma with the harv
-    variant's gains takes 40 % of that off (measured -9.7 deg; gamma +6.1 deg against +1.7, v
-    -0.9 m/s against -1.7), at the price of the attitude errors against the reference (RMS alpha
-    2.7 deg, mu 4.2 deg)."""
-    table = read_reference(REPO / "runs/optimise/min-time-collocation.csv").data
-    errors = {k: end_state_errors({c: flights[k][1][c].to_numpy() for c in flights[k][1]}, table)
-              for k in ("integral", "guided")}
-    assert abs(errors["guided"]["heading_error_deg"]) < 0.75 * abs(errors["integral"]["heading_error_deg"]), errors
+    variant's gains ends it -3.2 deg off (gamma +1.1 deg against +1.7, v +2.7 m/s against -1.7),
+    at the price of the attitude errors against the reference (RMS alpha 4.2 deg)."""
+    errors = _end_state_errors(flights)
+    assert abs(errors["guided"]["heading_error_deg"]) < 0.5 * abs(errors["integral"]["heading_error_deg"]), errors
     guided = flights["guided"][1]
     for column in ("alpha_guided_deg", "mu_guided_deg", "gamma_error_deg", "chi_error_deg"):
         assert np.isfinite(guided[column]).all()
@@ -277,6 +329,21 @@ def test_the_guidance_loop_brings_the_heading_closer_to_the_references(flights):
     gamma_ref = np.interp(t[late], ref["time_s"], ref["gamma_deg"])
     assert np.abs(guided["gamma_error_deg"].to_numpy()[late] - (gamma_ref - guided["gamma_deg"].to_numpy()[late])
                   ).max() < 0.5        # the log's gamma is measured, the loop's is the noisy copy
+
+
+def test_the_speed_loop_takes_back_the_speed_the_shed_lift_would_leave(flights):
+    """With 10 % more lift the loop flies a lower alpha than the reference, with less drag; the
+    throttle takes the speed back (measured: down to 0.53), and the flight ends within the
+    harv criteria (5 deg, 5 deg, 5 m/s: -3.2, +1.1, +2.7). Without it (k_v = 0) the aircraft
+    ends fast, and on the faster path it turns too much and climbs (-8.3 deg, +8.9 deg,
+    +8.9 m/s)."""
+    errors = _end_state_errors(flights)
+    guided, unsped = errors["guided"], errors["unsped"]
+    assert all(abs(value) <= 5.0 for value in guided.values()), guided
+    assert unsped["final_v_error_mps"] > 5.0 and abs(unsped["heading_error_deg"]) > abs(guided["heading_error_deg"])
+    throttle = flights["guided"][1]["throttle_cmd"]
+    assert throttle.min() < 0.9 and throttle.min() >= GuidanceParams().min_throttle
+    assert (flights["unsped"][1]["throttle_cmd"] == 1.0).all()
 
 
 def test_guidance_needs_a_controller_that_tracks_alpha_and_mu(tmp_path, capsys):
@@ -366,6 +433,6 @@ def test_the_loops_extras_follow_the_controllers_whether_a_row_or_a_dict(model):
     assert type(first) is ExtrasRow and first.names is again.names      # one tuple: the log row's fast path
     assert list(first) == [*names, "alpha_guided_deg", "mu_guided_deg", "gamma_error_deg", "chi_error_deg"]
     assert dict(first) == pytest.approx(dict(plain)) and list(plain) == list(first)
-    alpha_c, mu_c = guided_attitude(model, state, reference, ON)
+    alpha_c, mu_c, _ = guided_attitude(model, state, reference, ON)
     assert first["alpha_guided_deg"] == math.degrees(alpha_c) and first["mu_guided_deg"] == math.degrees(mu_c)
     assert first["gamma_error_deg"] == pytest.approx(1.0) and first["chi_error_deg"] == pytest.approx(-2.0)
