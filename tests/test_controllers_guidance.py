@@ -408,17 +408,20 @@ def test_the_dis_step_with_the_loop_folded_in_equals_the_loop_around_the_di(aero
     state = _state(alpha_deg=25.0, mu_deg=20.0)
     folded.reset(state)
     wrapped.reset(state)
-    for k, (d_gamma, d_chi) in enumerate(((2.0, -3.0), (-1.0, 10.0), (0.5, -40.0), (0.0, 0.0))):
+    throttles = []
+    for k, (d_gamma, d_chi) in enumerate(((2.0, -3.0), (-1.0, 10.0), (0.5, -40.0), (-3.0, 0.0), (0.0, 0.0))):
         now = state._replace(t_s=k / 120.0, alpha_rad=state.alpha_rad + 0.01 * k)
         reference = {**_reference(now, d_gamma_deg=d_gamma, d_chi_deg=d_chi), "beta_rad": 0.0,
-                     "alpha_dot_rps": 0.1, "beta_dot_rps": 0.0, "mu_dot_rps": -0.2}
+                     "alpha_dot_rps": 0.1, "beta_dot_rps": 0.0, "mu_dot_rps": -0.2, "v_mps": now.v_mps - 5.0}
         one, two = folded.step(now.t_s, now, reference), wrapped.step(now.t_s, now, reference)
         assert one.commands == two.commands and one.throttle == two.throttle
+        throttles.append(one.throttle)
         assert list(one.extras) == list(two.extras)
         assert one.extras.values.tobytes() == two.extras.values.tobytes()
         acted = (one.extras["alpha_guided_deg"], one.extras["mu_guided_deg"]) != pytest.approx(
             (math.degrees(reference["alpha_rad"]), math.degrees(reference["mu_rad"])), abs=1e-9)
         assert acted is (d_gamma != 0.0 or d_chi != 0.0)      # on the path the loop leaves the commands
+    assert throttles[3] < 1.0 == throttles[0]       # 5 m/s fast and above the path: the throttle comes back
 
 
 def test_the_loops_extras_follow_the_controllers_whether_a_row_or_a_dict(model):
