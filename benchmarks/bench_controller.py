@@ -192,7 +192,7 @@ def parts(reference: ReferenceTable, seconds: float, airframe: Airframe) -> None
     def compiled_step():
         controller.memory[:], controller.active[:] = memory, active
         x_step[:] = x
-        return ndi_step(state.t_s, x_step, given, *controller._step_arguments, out)
+        return ndi_step(state.t_s, x_step, given, controller.step_params, out)
 
     outer_args = (x, point.effectiveness, model.inverse_inertia, u, *controller.allocation_limits.arrays(),
                   controller.allocation_limits.rate_array, point.force_wind_n, point.body_from_wind,
@@ -225,7 +225,7 @@ def parts(reference: ReferenceTable, seconds: float, airframe: Airframe) -> None
     for label, call in costs:
         print(f"  controller: {label:55s} {_per_call_us(call, 3000):6.1f} us")
     if compiled.ENABLED:       # the compiled step's own arithmetic: called from compiled code, 20,000 times
-        arguments = (state.t_s, x_step, given, *controller._step_arguments, out)
+        arguments = (state.t_s, x_step, given, controller.step_params, out)
         _compiled_calls(1, ndi_step, *arguments)
         t0 = time.process_time()
         _compiled_calls(20000, ndi_step, *arguments)

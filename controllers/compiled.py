@@ -7,14 +7,19 @@ whose result depends on how they sum), and marked ``@jit``. With compilation on 
 loads it instead of compiling it again. ``HARV_NUMBA=0`` in the environment leaves every core
 the plain Python function it is; the two paths run the same arithmetic in the same order
 (IEEE operations and libm, no fast-math), so their logs are the same to the last bit.
+
+``record`` declares a class of named fields (arrays) that a compiled core takes as one argument: a
+numba structref when compiled (passing it costs one argument, where each array costs its own
+type check and unboxing), a named tuple otherwise.
 """
 
 from __future__ import annotations
 
+import collections
 import functools
 import os
 import sys
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 
 SWITCH = "HARV_NUMBA"
 
@@ -33,6 +38,9 @@ ENABLED, PROBLEM = _switch()
 
 if ENABLED:
     import numba
+    from numba.experimental import structref
+
+_RECORDS: dict[str, object] = {}     # record name -> its numba type, for the signatures of ``jit``
 
 
 def _refused(function: Callable) -> Callable:
@@ -60,4 +68,29 @@ def _decorate(function: Callable, signature: str | None) -> Callable:
         return _refused(function)
     if not ENABLED:
         return function
-    return numba.njit(cache=True)(function) if signature is None else numba.njit(signature, cache=True)(function)
+    if signature is None:
+        return numba.njit(cache=True)(function)
+    return numba.njit(eval(signature, {}, {**vars(numba.types), **_RECORDS}), cache=True)(function)
+
+
+def record(name: str, module: str, fields: Sequence[tuple[str, str]]) -> type:
+    """A class of the named ``fields`` ((name, numba type as in a signature: "f8[:]", ...)),
+    built from them in this order, that a compiled core takes as one argument and reads by name
+    (``params.lower``); ``name`` is its type's name in the signatures of ``jit``, and the class
+    must be bound to ``name`` in ``module`` (the disk cache finds it there). Compiled: a numba
+    structref (its fields refer to the arrays given, which compiled code writes in place), made
+    by a compiled constructor that the defining module declares with ``jit(cls.signature)``
+    (the fields in, the record out); plain: a named tuple."""
+    names = tuple(field for field, _ in fields)
+    if not ENABLED:
+        cls = collections.namedtuple(name, names, module=module)
+    else:
+        cls = type(name, (structref.StructRefProxy,), {"__module__": module, "__slots__": ()})
+        cls.numba_type = type("numba_type", (numba.types.StructRef,),
+                              {"__module__": module, "__qualname__": f"{name}.numba_type"})
+        structref.register(cls.numba_type)
+        structref.define_proxy(cls, cls.numba_type, list(names))
+        kinds = (eval(kind, {}, vars(numba.types)) for _, kind in fields)
+        _RECORDS[name] = cls.numba_type(list(zip(names, kinds)))
+    cls.signature = f"{name}({', '.join(kind for _, kind in fields)})"
+    return cls

@@ -20,7 +20,7 @@ import numpy as np
 from aircraft.model import Airframe
 from controllers import inner
 from controllers.allocation import MAX_WLS_ITERATIONS
-from controllers.compiled import jit
+from controllers.compiled import jit, record
 from controllers.guidance import EXTRAS as GUIDANCE_EXTRAS
 from controllers.guidance import NO_ROWS, GuidanceParams, given_rows, guided_commands, record_guidance
 from controllers.inversion import (AILERON_LIMITS, AILERON_MODES, ALPHA, BETA, COMMAND, P_RPS, POSITIONS, Q_RPS,
@@ -98,7 +98,7 @@ class NDIController(InversionController):
                                 limits.limit_equivalent_aileron, limits.allocator.code, limits.allocator.rate_box,
                                 params.roll_vectoring, False], dtype=np.int64)
         self._fixed = (limits.rate_array, self._column_scale, w_v, w_u, self.memory, self.active, *limits.mix)
-        self._step_for: tuple | None = None
+        self._params_for: tuple | None = None
 
     def fold_guidance(self, params: GuidanceParams) -> bool:
         """Run the guidance loop ``params`` inside the compiled step (``guided_commands`` on the
@@ -123,11 +123,11 @@ class NDIController(InversionController):
     def step(self, t_s: float, state: FlightState, reference: Mapping[str, float]) -> EffectorCommands:
         out = np.empty(self._n_channels + len(self.extra_keys))
         box = self.allocation_limits.arrays()
-        if box is not self._step_for:          # the first step, or a fault or a reset since the last
-            self._step_for = box
-            self._step_arguments = (*self._model, *box, *self._fixed, self._scalars, self._gains, self._flags)
+        if box is not self._params_for:          # the first step, or a fault or a reset since the last
+            self._params_for = box
+            self.step_params = step_params(*self._model, *box, *self._fixed, self._scalars, self._gains, self._flags)
         status = ndi_step(t_s, self._input.fill(state, reference),
-                          NO_ROWS if self._looks_up else self._given(state, reference), *self._step_arguments, out)
+                          NO_ROWS if self._looks_up else self._given(state, reference), self.step_params, out)
         if status == _SINGULAR:
             raise np.linalg.LinAlgError("commanded_rates: c(x) of eq. 28 is singular")
         if status == _NOT_CONVERGED:
@@ -139,71 +139,92 @@ class NDIController(InversionController):
 
 _SINGULAR, _NOT_CONVERGED = 1, 2      # what ndi_step returns when it fails (0: a command)
 
-# ndi_step's fixed parameters, packed into three arrays set once (a compiled call's cost from
-# Python grows with its number of arguments): ``scalars`` (floats), ``gains`` (the outer loop's
-# gains, clips and integral gains, the inner loop's gains, three each, and the guidance loop's
-# ``GuidanceParams.array``) and ``flags`` (integers: booleans and the allocator's code).
+# ndi_step's fixed parameters: the on-board model's tables and geometry, the position box, the
+# allocation's rate limits, known losses, weights and channel mix, what the controller remembers
+# between steps (``memory``, ``active``: written in place) and three arrays of the rest, set once:
+# ``scalars`` (floats), ``gains`` (the outer loop's gains, clips and integral gains, the inner
+# loop's gains, three each, and the guidance loop's ``GuidanceParams.array``) and ``flags``
+# (integers: booleans and the allocator's code). One argument, where each array would cost a
+# compiled call from Python its own type check (about 60 ns an argument).
+StepParams = record("StepParams", __name__, (
+    ("breakpoints_deg", "f8[:]"), ("values", "f8[:, :]"), ("slopes", "f8[:, :]"), ("cells", "i8[:]"),
+    ("ref_arm", "f8[:]"), ("nozzle_arms", "f8[:, :]"), ("inertia", "f8[:, :]"), ("inverse_inertia", "f8[:, :]"),
+    ("lower", "f8[:]"), ("upper", "f8[:]"), ("rate_limits", "f8[:]"), ("column_scale", "f8[:]"), ("w_v", "f8[:]"),
+    ("w_u", "f8[:]"), ("memory", "f8[:]"), ("active", "i8[:]"), ("mix_weights", "f8[:, :]"), ("mix_direct", "i8[:]"),
+    ("scalars", "f8[:]"), ("gains", "f8[:]"), ("flags", "i8[:]")))
 SPAN, CHORD, AREA, MARGIN, AILERON_MIN, AILERON_MAX, WLS_GAMMA = range(7)
 OUTER_GAINS, CLIPS, INTEGRAL_GAINS, INNER_GAINS, GUIDANCE = 0, 3, 6, 9, 12
 BY_ACTUATORS, FEEDFORWARD, INTEGRATES, LIMIT_EQUIVALENT_AILERON, ALLOCATOR, RATE_LIMITED, ROLL_VECTORING, GUIDED = (
     range(8))
 
 
-@jit("(f8, f8[:], f8[:, :], f8[:], f8[:, :], f8[:, :], i8[:], f8[:], f8[:, :], f8[:, :], f8[:, :], f8[:], f8[:], "
-     "f8[:], f8[:], f8[:], f8[:], f8[:], i8[:], f8[:, :], i8[:], f8[:], f8[:], i8[:], f8[:])")
-def ndi_step(t_s: float, x, given, breakpoints_deg, values, slopes, cells, ref_arm, nozzle_arms, inertia,
-             inverse_inertia, lower, upper, rate_limits, column_scale, w_v, w_u, memory, active, mix_weights,
-             mix_direct, scalars, gains, flags, out) -> int:
+@jit(StepParams.signature)
+def step_params(breakpoints_deg, values, slopes, cells, ref_arm, nozzle_arms, inertia, inverse_inertia, lower, upper,
+                rate_limits, column_scale, w_v, w_u, memory, active, mix_weights, mix_direct, scalars, gains, flags):
+    """The ``StepParams`` of these arrays (compiled: a structref that refers to them)."""
+    return StepParams(breakpoints_deg, values, slopes, cells, ref_arm, nozzle_arms, inertia, inverse_inertia, lower,
+                      upper, rate_limits, column_scale, w_v, w_u, memory, active, mix_weights, mix_direct, scalars,
+                      gains, flags)
+
+
+@jit("(f8, f8[:], f8[:, :], StepParams, f8[:])")
+def ndi_step(t_s: float, x, given, params, out) -> int:
     """One step of ``NDIController`` on the input vector ``x`` (``StepInput``): the aero
     coefficients at its alpha (``coefficients_at``: the tables, or row 0 of ``given``), with the
     flag GUIDED the guidance loop's commands in place of the reference's alpha and mu
     (``guidance.guided_commands``, rows 1 and 2 of ``given``), the on-board model at the measured
     positions (``_loads``), the outer loop (``outer_step``), the inner loop
     (``inner.required_moments``), the allocation (``allocation_step``) and the logged commands
-    (``record_commands``); the fixed parameters in ``scalars``, ``gains`` and ``flags`` (SPAN...).
+    (``record_commands``); the fixed parameters in ``params`` (``StepParams``; its ``scalars``,
+    ``gains`` and ``flags`` indexed by SPAN...).
     Writes the channel commands and then the extras (``NDIController.extra_keys``; the guidance
     loop's last) into ``out``; returns 0, or _SINGULAR or _NOT_CONVERGED (then ``out`` is not
     written)."""
+    scalars, gains, flags, memory, active = params.scalars, params.gains, params.flags, params.memory, params.active
     span_m, chord_m, wing_area_m2 = scalars[SPAN], scalars[CHORD], scalars[AREA]
     guided, limit_equivalent_aileron, roll_vectoring = flags[GUIDED] != 0, flags[LIMIT_EQUIVALENT_AILERON] != 0, (
         flags[ROLL_VECTORING] != 0)
-    table = coefficients_at(breakpoints_deg, values, slopes, given, 0, math.degrees(x[ALPHA]))
+    table = coefficients_at(params.breakpoints_deg, params.values, params.slopes, given, 0, math.degrees(x[ALPHA]))
     if guided:
-        alpha_c, mu_c = guided_commands(x, breakpoints_deg, values, slopes, given[1:], cells, span_m, chord_m,
-                                        wing_area_m2, ref_arm, nozzle_arms, gains[GUIDANCE:])
+        alpha_c, mu_c = guided_commands(x, params.breakpoints_deg, params.values, params.slopes, given[1:],
+                                        params.cells, span_m, chord_m, wing_area_m2, params.ref_arm,
+                                        params.nozzle_arms, gains[GUIDANCE:])
         x[COMMAND], x[COMMAND + 2] = alpha_c, mu_c
     u_now = x[POSITIONS:POSITIONS + len(EFFECTORS)].copy()
     (_, force_wind_n, force_wind_rate, body_from_wind, thrust_body_n, moment_nm, effectiveness,
-     surface_derivatives) = _loads(table, cells, span_m, chord_m, wing_area_m2, ref_arm, nozzle_arms, x[V_MPS],
-                                   x[ALPHA], x[BETA], x[P_RPS], x[Q_RPS], x[R_RPS], x[QBAR], x[THRUST],
-                                   x[THRUST + 1], u_now)
-    command, rates, ok = outer_step(x, effectiveness, inverse_inertia, u_now, lower, upper, rate_limits,
-                                    force_wind_n, body_from_wind, thrust_body_n, force_wind_rate,
+     surface_derivatives) = _loads(table, params.cells, span_m, chord_m, wing_area_m2, params.ref_arm,
+                                   params.nozzle_arms, x[V_MPS], x[ALPHA], x[BETA], x[P_RPS], x[Q_RPS], x[R_RPS],
+                                   x[QBAR], x[THRUST], x[THRUST + 1], u_now)
+    command, rates, ok = outer_step(x, effectiveness, params.inverse_inertia, u_now, params.lower, params.upper,
+                                    params.rate_limits, force_wind_n, body_from_wind, thrust_body_n, force_wind_rate,
                                     gains[OUTER_GAINS:CLIPS], gains[CLIPS:INTEGRAL_GAINS],
                                     gains[INTEGRAL_GAINS:INNER_GAINS], flags[BY_ACTUATORS] != 0, scalars[MARGIN],
                                     flags[FEEDFORWARD] != 0, flags[INTEGRATES] != 0, memory)
     if not ok:
         return _SINGULAR
+    inertia = params.inertia
     inertia_rows = ((inertia[0, 0], inertia[0, 1], inertia[0, 2]), (inertia[1, 0], inertia[1, 1], inertia[1, 2]),
                     (inertia[2, 0], inertia[2, 1], inertia[2, 2]))
     moment_req = inner.required_moments(inertia_rows, (x[P_RPS], x[Q_RPS], x[R_RPS]), (rates[0], rates[1], rates[2]),
                                         (gains[INNER_GAINS], gains[INNER_GAINS + 1], gains[INNER_GAINS + 2]))
     required = np.array([moment_req[0], moment_req[1], moment_req[2]])
     u, achieved, rolls, row, row_lower, row_upper, converged = allocation_step(
-        t_s, effectiveness, surface_derivatives, moment_nm, required, u_now, lower, upper, rate_limits, column_scale,
-        scalars[AILERON_MIN], scalars[AILERON_MAX], limit_equivalent_aileron, flags[ALLOCATOR],
-        flags[RATE_LIMITED] != 0, roll_vectoring, w_v, w_u, scalars[WLS_GAMMA], memory, active)
+        t_s, effectiveness, surface_derivatives, moment_nm, required, u_now, params.lower, params.upper,
+        params.rate_limits, params.column_scale, scalars[AILERON_MIN], scalars[AILERON_MAX], limit_equivalent_aileron,
+        flags[ALLOCATOR], flags[RATE_LIMITED] != 0, roll_vectoring, params.w_v, params.w_u, scalars[WLS_GAMMA],
+        memory, active)
     if not converged:
         return _NOT_CONVERGED
-    n_channels = mix_direct.shape[0]
+    n_channels = params.mix_direct.shape[0]
     extras = out[n_channels:]
     for i in range(3):
         extras[i] = math.degrees(rates[i])
         extras[3 + i] = required[i]
         extras[6 + i] = achieved[i]
         extras[9 + i] = math.degrees(x[COMMAND + i])
-    record_commands(u, lower, upper, rolls, row, limit_equivalent_aileron, row_lower, row_upper, roll_vectoring,
-                    mix_weights, mix_direct, out[:n_channels], extras[len(_EXTRA_KEYS):])
+    record_commands(u, params.lower, params.upper, rolls, row, limit_equivalent_aileron, row_lower, row_upper,
+                    roll_vectoring, params.mix_weights, params.mix_direct, out[:n_channels],
+                    extras[len(_EXTRA_KEYS):])
     if guided:
         record_guidance(x, x[COMMAND], x[COMMAND + 2], out[out.shape[0] - len(GUIDANCE_EXTRAS):])
     return 0
