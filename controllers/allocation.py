@@ -461,10 +461,12 @@ def linearised_allocation(code: int, effectiveness, moment_nm, moment_req_nm, u_
     else:
         u, active, converged = _wls(effectiveness, v, lower, upper, roll_vectoring, u_lin, active, w_v, w_u, gamma,
                                     has_row, row, limit_lower, limit_upper)
-    du = u - u_lin
     achieved = np.empty(m)
     for i in range(m):
-        achieved[i] = moment_nm[i] + activeset.dot(effectiveness[i], du)
+        change = 0.0          # effectiveness[i] . (u - u_lin), in index order
+        for j in range(n_eff):
+            change += effectiveness[i, j] * (u[j] - u_lin[j])
+        achieved[i] = moment_nm[i] + change
     return u, active, achieved, converged
 
 

@@ -62,12 +62,12 @@ def attainable_table(effectiveness, inverse_inertia, u_now, lower, upper, rates_
                 total += inverse_inertia[i, k] * effectiveness[k, j]
             per_effector[i, j] = total
     ca, sa = math.cos(alpha_rad), math.sin(alpha_rad)
-    axes = np.array([[0.0, 1.0, 0.0], [ca, 0.0, sa], [sa, 0.0, -ca]])
+    axes = ((0.0, 1.0, 0.0), (ca, 0.0, sa), (sa, 0.0, -ca))
     out = np.zeros((3, 3))
     for a in range(3):
         up_total, down_total, jerk = 0.0, 0.0, 0.0
         for j in range(n):
-            g = axes[a, 0] * per_effector[0, j] + axes[a, 1] * per_effector[1, j] + axes[a, 2] * per_effector[2, j]
+            g = axes[a][0] * per_effector[0, j] + axes[a][1] * per_effector[1, j] + axes[a][2] * per_effector[2, j]
             down, up = g * (lower[j] - u_now[j]), g * (upper[j] - u_now[j])
             up_total += max(down, up)
             down_total += min(down, up)

@@ -477,7 +477,6 @@ def _outer_rates(effectiveness, inverse_inertia, u_now, lower, upper, rate_limit
     (moved by ``follow_rates`` when bounded by the actuators), the integral, and the inversion (eq. 28).
     Returns (rates, c(x) regular, fed-forward rates, integrated errors)."""
     max_rates = clips.copy()
-    follow = np.zeros((3, 2))
     if by_actuators:
         a = authority.attainable_table(effectiveness, inverse_inertia, u_now, lower, upper, rate_limits, alpha_rad)
         pitch = authority.Authority(a[0, 0], a[0, 1], a[0, 2])
@@ -485,17 +484,20 @@ def _outer_rates(effectiveness, inverse_inertia, u_now, lower, upper, rate_limit
         bound = authority.wind_rate_bounds(pitch, roll, yaw, error_rad[0], error_rad[1], error_rad[2], margin)
         for i in range(3):
             max_rates[i] = min(max_rates[i], bound[i])
-        follow[0, 0], follow[0, 1] = a[0, 0], a[0, 1]         # alpha: pitch
-        follow[1, 0], follow[1, 1] = a[2, 0], a[2, 1]         # beta: yaw
-        follow[2, 0], follow[2, 1] = a[1, 0], a[1, 1]         # mu: roll
-    fed_now = np.zeros(3)
-    if feedforward:
-        fed_now = reference_rates.copy()
-        if by_actuators:
+        if feedforward:
+            follow = np.empty((3, 2))
+            follow[0, 0], follow[0, 1] = a[0, 0], a[0, 1]         # alpha: pitch
+            follow[1, 0], follow[1, 1] = a[2, 0], a[2, 1]         # beta: yaw
+            follow[2, 0], follow[2, 1] = a[1, 0], a[1, 1]         # mu: roll
             fed_now = follow_rates(reference_rates, fed, fed_dt_s, margin, follow)
-    integral_now, integral_rates = np.zeros(3), np.zeros(3)
+        else:
+            fed_now = np.zeros(3)
+    else:
+        fed_now = reference_rates.copy() if feedforward else np.zeros(3)
     if integrates:
         integral_now, integral_rates = _integrate(error_rad, integral, integral_dt_s, integral_gains)
+    else:
+        integral_now = integral_rates = np.zeros(3)       # not written: one array for both
     rates, ok = outer.inverted_rates(alpha_rad, beta_rad, gamma_rad, mu_rad, v_mps, mass_kg, p_rps, q_rps, r_rps,
                                      force_wind_n, body_from_wind, thrust_body_n, force_wind_rate, error_rad, gains,
                                      max_rates, fed_now, integral_rates)
@@ -513,15 +515,15 @@ def outer_step(x, effectiveness, inverse_inertia, u_now, lower, upper, rate_limi
     regular); on a singular c(x) ``memory`` is left as it was."""
     t = x[T_S]
     command = x[COMMAND:COMMAND + 3].copy()
-    error = np.array([command[0] - x[ALPHA], command[1] - x[BETA], _wrap_rad(command[2] - x[MU])])
+    error = np.empty(3)
+    error[0], error[1], error[2] = command[0] - x[ALPHA], command[1] - x[BETA], _wrap_rad(command[2] - x[MU])
     fed_t = memory[FED_T] if memory[HAS_FED] != 0.0 else t
     integral_t = memory[INTEGRAL_T] if memory[HAS_INTEGRAL] != 0.0 else t
     rates, ok, fed, integral = _outer_rates(
         effectiveness, inverse_inertia, u_now, lower, upper, rate_limits, x[ALPHA], x[BETA], x[GAMMA], x[MU],
         x[V_MPS], x[MASS], x[P_RPS], x[Q_RPS], x[R_RPS], force_wind_n, body_from_wind, thrust_body_n,
-        force_wind_rate, error, gains, clips, by_actuators, margin, feedforward, x[FED:FED + 3].copy(), t - fed_t,
-        memory[FED_RATES:FED_RATES + 3].copy(), integral_gains, integrates, t - integral_t,
-        memory[INTEGRAL:INTEGRAL + 3].copy())
+        force_wind_rate, error, gains, clips, by_actuators, margin, feedforward, x[FED:FED + 3], t - fed_t,
+        memory[FED_RATES:FED_RATES + 3], integral_gains, integrates, t - integral_t, memory[INTEGRAL:INTEGRAL + 3])
     if ok and feedforward and by_actuators:
         memory[HAS_FED], memory[FED_T] = 1.0, t
         memory[FED_RATES:FED_RATES + 3] = fed

@@ -56,10 +56,12 @@ def _wind_angle_terms(alpha_rad: float, beta_rad: float, gamma_rad: float, mu_ra
     # specific force (aerodynamic, thrust, gravity) at zero rates, wind y and z
     a_y = (f_y + (c01 * t_x + c11 * t_y + c21 * t_z)) / m + G0_MPS2 * (cg * sm) - (y_p * p + y_q * q + y_r * r)
     a_z = (f_z + (c02 * t_x + c12 * t_y + c22 * t_z)) / m + G0_MPS2 * (cg * cm) - (z_p * p + z_q * q + z_r * r)
-    h = np.array([alpha_z * a_z, beta_y * a_y, mu_y * a_y + mu_z * a_z])
-    c = np.array([[-tb * ca + alpha_z * z_p, 1.0 + alpha_z * z_q, -tb * sa + alpha_z * z_r],
-                  [sa + beta_y * y_p, beta_y * y_q, -ca + beta_y * y_r],
-                  [ca / cb + (mu_y * y_p + mu_z * z_p), mu_y * y_q + mu_z * z_q, sa / cb + (mu_y * y_r + mu_z * z_r)]])
+    h, c = np.empty(3), np.empty((3, 3))       # filled element by element: no lists built in compiled code
+    h[0], h[1], h[2] = alpha_z * a_z, beta_y * a_y, mu_y * a_y + mu_z * a_z
+    c[0, 0], c[0, 1], c[0, 2] = -tb * ca + alpha_z * z_p, 1.0 + alpha_z * z_q, -tb * sa + alpha_z * z_r
+    c[1, 0], c[1, 1], c[1, 2] = sa + beta_y * y_p, beta_y * y_q, -ca + beta_y * y_r
+    c[2, 0], c[2, 1], c[2, 2] = (ca / cb + (mu_y * y_p + mu_z * z_p), mu_y * y_q + mu_z * z_q,
+                                 sa / cb + (mu_y * y_r + mu_z * z_r))
     return h, c
 
 
@@ -112,10 +114,10 @@ def inverted_rates(alpha_rad: float, beta_rad: float, gamma_rad: float, mu_rad: 
     """``commanded_rates``' arithmetic (compiled): the desired rates k e clipped to +-``max_rate_rps``,
     plus the feedforward and the integral (zeros when there are none), inverted through eq. 28;
     (rates, False) if c(x) is singular."""
-    desired = np.empty(3)
-    for i in range(3):
-        d, limit = gains_per_s[i] * error_rad[i], max_rate_rps[i]
-        desired[i] = (-limit if d < -limit else limit if d > limit else d) + feedforward_rps[i] + integral_rps[i]
     h, c = _wind_angle_terms(alpha_rad, beta_rad, gamma_rad, mu_rad, v_mps, mass_kg, p_rps, q_rps, r_rps,
                              force_wind_n, body_from_wind, thrust_body_n, force_wind_rate)
-    return cramer(c, desired - h)
+    rhs = np.empty(3)         # the desired rates less h
+    for i in range(3):
+        d, limit = gains_per_s[i] * error_rad[i], max_rate_rps[i]
+        rhs[i] = ((-limit if d < -limit else limit if d > limit else d) + feedforward_rps[i] + integral_rps[i]) - h[i]
+    return cramer(c, rhs)
