@@ -73,6 +73,19 @@ def _decorate(function: Callable, signature: str | None) -> Callable:
     return numba.njit(eval(signature, {}, {**vars(numba.types), **_RECORDS}), cache=True)(function)
 
 
+def entry(function: Callable) -> Callable:
+    """The machine code of the ``jit`` entry point ``function`` (one explicit signature), called
+    without numba's dispatch: the dispatcher types every argument (a structref through Python:
+    about 0.5 us) to choose the overload whose wrapper it then calls; this is that wrapper.
+    Only for calls whose arguments the caller builds itself with exactly the signature's types:
+    the wrapper does not check them, and a wrong one may crash the process. Plain (or refused):
+    the function itself."""
+    if not ENABLED or PROBLEM is not None:
+        return function
+    (signature,) = function.signatures
+    return function.overloads[signature].entry_point
+
+
 def record(name: str, module: str, fields: Sequence[tuple[str, str]]) -> type:
     """A class of the named ``fields`` ((name, numba type as in a signature: "f8[:]", ...)),
     built from them in this order, that a compiled core takes as one argument and reads by name

@@ -20,7 +20,7 @@ import numpy as np
 from aircraft.model import Airframe
 from controllers import inner
 from controllers.allocation import MAX_WLS_ITERATIONS
-from controllers.compiled import jit, record
+from controllers.compiled import entry, jit, record
 from controllers.guidance import EXTRAS as GUIDANCE_EXTRAS
 from controllers.guidance import NO_ROWS, GuidanceParams, given_rows, guided_commands, record_guidance
 from controllers.inversion import (AILERON_LIMITS, AILERON_MODES, ALPHA, BETA, COMMAND, P_RPS, POSITIONS, Q_RPS,
@@ -121,20 +121,21 @@ class NDIController(InversionController):
         return np.vstack((here, given_rows(self.model, reference["alpha_rad"])))
 
     def step(self, t_s: float, state: FlightState, reference: Mapping[str, float]) -> EffectorCommands:
-        out = np.empty(self._n_channels + len(self.extra_keys))
         box = self.allocation_limits.arrays()
         if box is not self._params_for:          # the first step, or a fault or a reset since the last
             self._params_for = box
             self.step_params = step_params(*self._model, *box, *self._fixed, self._scalars, self._gains, self._flags)
-        status = ndi_step(t_s, self._input.fill(state, reference),
-                          NO_ROWS if self._looks_up else self._given(state, reference), self.step_params, out)
-        if status == _SINGULAR:
-            raise np.linalg.LinAlgError("commanded_rates: c(x) of eq. 28 is singular")
-        if status == _NOT_CONVERGED:
-            raise RuntimeError(f"WLS active-set allocation did not converge in {MAX_WLS_ITERATIONS} iterations")
         n = self._n_channels
-        return EffectorCommands(tuple(out[:n].tolist()), reference.get("throttle", self.params.throttle),
-                                ExtrasRow(self.extra_keys, out[n:]))
+        out = np.empty(n + len(self.extra_keys))
+        # every argument is built here with the signature's types: called past numba's dispatch
+        status = _ndi_step(t_s, self._input.fill(state, reference),
+                           NO_ROWS if self._looks_up else self._given(state, reference), self.step_params, out)
+        if status:
+            if status == _SINGULAR:
+                raise np.linalg.LinAlgError("commanded_rates: c(x) of eq. 28 is singular")
+            raise RuntimeError(f"WLS active-set allocation did not converge in {MAX_WLS_ITERATIONS} iterations")
+        return _new_tuple(EffectorCommands, (tuple(out[:n].tolist()), reference.get("throttle", self.params.throttle),
+                                             ExtrasRow(self.extra_keys, out[n:])))    # without the NamedTuple's __new__
 
 
 _SINGULAR, _NOT_CONVERGED = 1, 2      # what ndi_step returns when it fails (0: a command)
@@ -228,6 +229,10 @@ def ndi_step(t_s: float, x, given, params, out) -> int:
     if guided:
         record_guidance(x, x[COMMAND], x[COMMAND + 2], out[out.shape[0] - len(GUIDANCE_EXTRAS):])
     return 0
+
+
+_ndi_step = entry(ndi_step)
+_new_tuple = tuple.__new__
 
 
 def _build(params: NDIParams, context: ControllerContext) -> NDIController:

@@ -388,8 +388,8 @@ class JSBSimAdapter:
         """Send the channels' commands (``cmd.commands``; none: all zero) and the throttle (every
         engine) to the flight control system."""
         values = (*(cmd.commands or self._zero_commands), *(cmd.throttle,) * self.n_engines)
-        for node, value in zip(self._command_nodes, values):
-            _set_double(node, value)
+        for _ in map(_set_double, self._command_nodes, values):      # cheaper than a loop of calls
+            pass
 
     def step(self, n: int = 1) -> None:
         """Advance JSBSim n fixed steps."""

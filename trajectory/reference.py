@@ -8,7 +8,6 @@ Both files are written to a temporary file in the target folder first, then move
 
 from __future__ import annotations
 
-import bisect
 import json
 import os
 from dataclasses import dataclass, field
@@ -21,6 +20,7 @@ from aircraft.errors import InputError
 from aircraft.files import atomic_write
 from aircraft.interrupts import sigint_held
 from aircraft.units import wrap_rad
+from controllers.compiled import jit
 
 COLUMNS = ("time_s", "alpha_deg", "mu_deg", "beta_deg", "v_mps", "gamma_deg", "chi_deg", "x_m",
            "y_m", "h_m", "tv_pitch_deg", "tv_yaw_deg", "nz_g", "stage")
@@ -78,13 +78,14 @@ class ReferenceTable:
     path: Path
     data: dict[str, np.ndarray]
     channels: tuple[str, ...] = ("alpha_rad", "beta_rad", "mu_rad")
-    _times: list = field(init=False, repr=False, compare=False)
-    _rows: list = field(init=False, repr=False, compare=False)
-    _wrapped: tuple = field(init=False, repr=False, compare=False)
+    _times: np.ndarray = field(init=False, repr=False, compare=False)
+    _rows: np.ndarray = field(init=False, repr=False, compare=False)
+    _wrapped: np.ndarray = field(init=False, repr=False, compare=False)
+    _out: np.ndarray = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
-        # the controller's look-up, once a step: plain lists, angles in rad; mu and chi crossing
-        # +-180 deg are interpolated the short way round
+        # the controller's look-up, once a step (``interpolate``, compiled): angles in rad; mu and
+        # chi crossing +-180 deg are interpolated the short way round
         columns = []
         for channel in self.channels:
             angle = RATE_CHANNELS.get(channel, channel)
@@ -93,9 +94,11 @@ class ReferenceTable:
                 x = np.degrees(np.unwrap(np.radians(x)))
             x = np.radians(x) if angle.endswith("_rad") else x
             columns.append(np.gradient(x, self.time_s) if channel in RATE_CHANNELS else x)
-        object.__setattr__(self, "_times", self.time_s.tolist())
-        object.__setattr__(self, "_rows", np.column_stack(columns).tolist())
-        object.__setattr__(self, "_wrapped", tuple(i for i, c in enumerate(self.channels) if c in _WRAPPED))
+        object.__setattr__(self, "_times", np.array(self.time_s, dtype=float))   # a writable copy
+        object.__setattr__(self, "_rows", np.array(np.column_stack(columns), dtype=float))
+        object.__setattr__(self, "_wrapped", np.array([i for i, c in enumerate(self.channels) if c in _WRAPPED],
+                                                      dtype=np.int64))
+        object.__setattr__(self, "_out", np.empty(len(self.channels)))
 
     @property
     def time_s(self) -> np.ndarray:
@@ -108,20 +111,38 @@ class ReferenceTable:
     def at(self, t_s: float) -> tuple[float, ...]:
         """The channels' values at ``t_s``: linear interpolation, held at the ends; mu and chi
         interpolated across +-180 deg the short way and returned within [-pi, pi)."""
-        times, rows = self._times, self._rows
-        i = bisect.bisect_right(times, t_s)
-        if i == 0:
-            values = rows[0]
-        elif i == len(times):
-            values = rows[-1]
+        out = self._out
+        interpolate(self._times, self._rows, self._wrapped, float(t_s), out)
+        return tuple(out.tolist())
+
+
+_wrap_rad = jit(wrap_rad)
+
+
+@jit("(f8[:], f8[:, :], i8[:], f8, f8[:])")
+def interpolate(times, rows, wrapped, t_s: float, out) -> None:
+    """Row ``t_s`` of the table ``rows`` (one row per time of ``times``, increasing) into
+    ``out``: a + w (b - a) between the rows around it (found as ``bisect.bisect_right`` does),
+    the first or last row outside them; the columns ``wrapped`` then wrapped to [-pi, pi)."""
+    n = times.shape[0]
+    lo, hi = 0, n
+    while lo < hi:
+        mid = (lo + hi) // 2
+        if t_s < times[mid]:
+            hi = mid
         else:
-            w = (t_s - times[i - 1]) / (times[i] - times[i - 1])
-            values = [a + w * (b - a) for a, b in zip(rows[i - 1], rows[i])]
-        if self._wrapped:
-            values = list(values)
-            for j in self._wrapped:
-                values[j] = wrap_rad(values[j])
-        return tuple(values)
+            lo = mid + 1
+    if lo == 0 or lo == n:
+        row = 0 if lo == 0 else n - 1
+        for j in range(rows.shape[1]):
+            out[j] = rows[row, j]
+    else:
+        w = (t_s - times[lo - 1]) / (times[lo] - times[lo - 1])
+        for j in range(rows.shape[1]):
+            a, b = rows[lo - 1, j], rows[lo, j]
+            out[j] = a + w * (b - a)
+    for j in wrapped:
+        out[j] = _wrap_rad(out[j])
 
 
 def read_reference(path: str | os.PathLike, channels: tuple[str, ...] = ("alpha_rad", "beta_rad", "mu_rad")
