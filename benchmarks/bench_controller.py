@@ -55,7 +55,7 @@ from controllers import compiled
 from controllers.inversion import allocation_step, outer_step
 from controllers.guidance import CHANNELS as GUIDANCE_CHANNELS
 from controllers.guidance import NO_ROWS, GuidanceParams, GuidedController, guidance_arguments, guided_commands
-from controllers.ndi import NDIController, NDIParams, ndi_step
+from controllers.ndi import NDIController, NDIParams, _ndi_step, ndi_step
 from controllers.onboard import OnboardModel, _loads, evaluate, positions, table_coefficients
 from harness.adapter import JSBSimAdapter
 from harness.simulation import DepartureLimits, Simulation, SimulationConfig
@@ -192,7 +192,7 @@ def parts(reference: ReferenceTable, seconds: float, airframe: Airframe) -> None
     def compiled_step():
         controller.memory[:], controller.active[:] = memory, active
         x_step[:] = x
-        return ndi_step(state.t_s, x_step, given, controller.step_params, out)
+        return _ndi_step(state.t_s, x_step, given, controller.step_params, out)    # as the controller calls it
 
     outer_args = (x, point.effectiveness, model.inverse_inertia, u, *controller.allocation_limits.arrays(),
                   controller.allocation_limits.rate_array, point.force_wind_n, point.body_from_wind,
@@ -209,7 +209,7 @@ def parts(reference: ReferenceTable, seconds: float, airframe: Airframe) -> None
     guidance = recommended_guidance().array
     costs = (("the whole step (GuidedController.step)", step),
              ("  the input vector (StepInput.fill)", lambda: controller._input.fill(state, ref)),
-             ("  the compiled step (ndi_step)", compiled_step),
+             ("  the compiled step (ndi_step, past the dispatcher)", compiled_step),
              ("    of it the aero table look-up (table_coefficients)",
               lambda: table_coefficients(*model.table, 30.0)),
              ("    the guidance loop (guided_commands)", lambda: guided_commands(

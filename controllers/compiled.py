@@ -55,9 +55,13 @@ def _refused(function: Callable) -> Callable:
 
 def jit(function_or_signature: Callable | str) -> Callable:
     """``@jit``: the function compiled (numba, nopython, cached on disk) at its first call, when
-    ``ENABLED``; else the function itself. ``@jit("(f8[:], i8)")``: compiled at import for these
-    argument types (an entry point called from Python): loaded from the disk cache by the process
-    that imports it, so that a batch's forked workers inherit it instead of each loading it."""
+    ``ENABLED``, and inlined into the compiled functions that call it (numba's IR inlining: the
+    same operations, without the call's reference counting of every array argument, which
+    took a third of a DI step's compiled time); else the function itself.
+    ``@jit("(f8[:], i8)")``: compiled at import for these argument types (an entry point called
+    from Python; called, not inlined, from compiled code): loaded from the disk cache by the
+    process that imports it, so that a batch's forked workers inherit it instead of each
+    loading it."""
     if callable(function_or_signature):
         return _decorate(function_or_signature, None)
     return functools.partial(_decorate, signature=function_or_signature)
@@ -69,7 +73,7 @@ def _decorate(function: Callable, signature: str | None) -> Callable:
     if not ENABLED:
         return function
     if signature is None:
-        return numba.njit(cache=True)(function)
+        return numba.njit(cache=True, inline="always")(function)
     return numba.njit(eval(signature, {}, {**vars(numba.types), **_RECORDS}), cache=True)(function)
 
 
