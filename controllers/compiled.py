@@ -56,8 +56,8 @@ def _refused(function: Callable) -> Callable:
 def jit(function_or_signature: Callable | str) -> Callable:
     """``@jit``: the function compiled (numba, nopython, cached on disk) at its first call, when
     ``ENABLED``, and inlined into the compiled functions that call it (numba's IR inlining: the
-    same operations, without the call's reference counting of every array argument, which
-    took a third of a DI step's compiled time); else the function itself.
+    same operations without the call and the reference counts of its array arguments; a DI
+    step's compiled arithmetic 5.7 -> 5.2 us); else the function itself.
     ``@jit("(f8[:], i8)")``: compiled at import for these argument types (an entry point called
     from Python; called, not inlined, from compiled code): loaded from the disk cache by the
     process that imports it, so that a batch's forked workers inherit it instead of each

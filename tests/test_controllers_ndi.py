@@ -15,6 +15,7 @@ from controllers import inner
 from controllers.inversion import channel_mix, record_commands
 from controllers.ndi import NDIController, NDIParams
 from controllers.onboard import evaluate, positions
+from controllers.outer import commanded_rates
 from controllers.types import EffectorCommands, ExtrasRow
 from test_controllers_support import HARV_EFFECTORS, make_state
 
@@ -242,6 +243,25 @@ def test_the_one_call_step_is_its_pieces_called_one_by_one(harv, allocator, roll
         assert cmd.commands == commanded
         assert list(cmd.extras) == list(whole.extra_keys) and len(logged) == len(whole.extra_keys)
         np.testing.assert_array_equal(np.array([cmd.extras[k] for k in whole.extra_keys]), np.array(logged))
+
+
+def test_without_the_actuator_bound_the_reference_rates_are_fed_forward_as_they_are(harv):
+    """feedforward with command_limit "fixed": the desired rates are k (y_c - y) plus the
+    reference's own rates, unmoved (eq. 27 with y_dot_ref, inverted by eq. 28), step after step."""
+    controller = NDIController(NDIParams(feedforward=True), harv)
+    reference = {"alpha_rad": math.radians(40.0), "beta_rad": 0.0, "mu_rad": math.radians(20.0),
+                 "alpha_dot_rps": 0.3, "beta_dot_rps": 0.0, "mu_dot_rps": -0.2}
+    state = make_state(alpha_deg=30.0)
+    controller.reset(state)
+    command = (reference["alpha_rad"], 0.0, reference["mu_rad"])
+    gains = (controller.params.k_alpha, controller.params.k_beta, controller.params.k_mu)
+    for n in range(3):
+        state = make_state(alpha_deg=30.0 + n, t_s=n / 120.0)
+        u_now = positions(state)
+        point = evaluate(controller.model, state, u_now)
+        _, rates = controller.outer.rates(controller.model, state, point, u_now, reference)
+        fed = commanded_rates(state, point, command, gains, controller.outer.clips, feedforward_rps=(0.3, 0.0, -0.2))
+        assert rates == fed and rates != commanded_rates(state, point, command, gains, controller.outer.clips)
 
 
 def test_the_extras_row_is_a_mapping_of_the_names_to_the_values():
