@@ -109,7 +109,7 @@ def test_in_a_bank_the_force_change_is_split_along_and_across_the_normal_force(m
         alpha_c, mu_c, _ = guided_attitude(model, state, _reference(state, d_gamma_deg=d_gamma, d_chi_deg=d_chi), ON)
         assert mu_c - mu == pytest.approx(math.atan2(across, force + along), rel=1e-9)
         assert alpha_c > state.alpha_rad                     # both want more normal force
-        assert (mu_c < mu) is (d_gamma > 0.0)                # up: towards wings level; right: more bank
+        assert bool(mu_c < mu) is (d_gamma > 0.0)                # up: towards wings level; right: more bank
 
 
 def test_where_the_reference_has_little_normal_force_the_bank_turns_by_what_one_g_could_do(model):
@@ -153,9 +153,9 @@ def test_alpha_moves_only_where_normal_force_is_cheap_in_speed(model):
         u = positions(state)
         (x0, f0), (x1, f1) = (path_forces_n(model, state, a, u) for a in (state.alpha_rad, state.alpha_rad + 0.01))
         assert f1 > f0                                         # the lift curve still rises at both
-        assert ((x0 - x1) / (f1 - f0) < 1.0) is moved
+        assert bool((x0 - x1) / (f1 - f0) < 1.0) is moved
         alpha_c, _, _ = guided_attitude(model, state, _reference(state, d_gamma_deg=2.0), ON)
-        assert (alpha_c > state.alpha_rad + 1e-6) is moved, alpha_deg
+        assert bool(alpha_c > state.alpha_rad + 1e-6) is moved, alpha_deg
         assert alpha_c >= state.alpha_rad
         # shedding force on the front of the curve sheds drag as well: in full at both
         (x2, f2) = path_forces_n(model, state, state.alpha_rad - 0.01, u)
