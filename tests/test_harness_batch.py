@@ -184,7 +184,7 @@ def _local_batch_ending_a_worker_after_the_first_run(tmp_path, signum) -> list[d
     def finished(row):
         rows.append(row)
         if len(rows) == 1:
-            for child in multiprocessing.active_children():
+            for child in _batch_workers():
                 os.kill(child.pid, signum)
                 child.join()
 
@@ -194,6 +194,13 @@ def _local_batch_ending_a_worker_after_the_first_run(tmp_path, signum) -> list[d
     flight.join(120.0)
     assert not flight.is_alive(), "the batch hangs"
     return rows
+
+
+def _batch_workers() -> list:
+    """This process's children that are the local executor's workers: not the processes an
+    earlier test's Dask cluster may still be closing (a SIGINT to one of those is ignored, and
+    joining it would hang the test)."""
+    return [child for child in multiprocessing.active_children() if child.name == "harv-worker"]
 
 
 def _catching(function, *args):
@@ -229,8 +236,7 @@ def test_a_killed_worker_fails_its_run_whatever_an_earlier_attempt_left(tmp_path
     def finished(row):
         rows.append(row)
         if len(rows) == 1:          # into the long run: its worker killed
-            threading.Timer(0.5, lambda: [os.kill(c.pid, signal.SIGKILL) for c in multiprocessing.active_children()]
-                            ).start()
+            threading.Timer(0.5, lambda: [os.kill(c.pid, signal.SIGKILL) for c in _batch_workers()]).start()
 
     _run_local(runs, tmp_path / "out", 1, finished)
     assert [(r["status"], r["reason"]) for r in rows] == [("completed", ""), ("failed", "worker killed by SIGKILL")]
