@@ -27,8 +27,10 @@ Both corrections are bounded, so the slow loop can never ask the attitude loops 
 few degrees away from the optimised path.
 
 Speed: the throttle is the reference's (else the controller's: the paper's assumption 4, maximum
-afterburner), taken back when the aircraft is faster than the reference, by the thrust
-m k_v (v - v_ref) (thrust taken as proportional to the throttle) down to ``min_throttle``, and
+afterburner), taken back when the aircraft is faster than the reference: times
+1 - m k_v (v - v_ref) / T, T the thrust the engines make now (taken as proportional to the
+throttle, so that m k_v (v - v_ref) is the thrust taken off where T is the given throttle's;
+once the throttle is down, T is smaller and the cut larger), down to ``min_throttle``, and
 only while the path loop wants less normal force (along < 0): at high alpha the thrust is a good
 part of the normal force (T sin alpha), and an aircraft short of its turn is often fast because it
 turns too little. A plant with more lift than the model turns too much at the reference's alpha;

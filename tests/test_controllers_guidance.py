@@ -24,6 +24,7 @@ from aircraft.model import load_airframe
 from controllers import outer
 from controllers.guidance import GuidanceParams, GuidedController, alpha_share, guided_attitude, path_forces_n
 from controllers.inversion import INTEGRAL_MAX_RPS, AllocationLimits, OuterLoop, onboard_model
+from controllers.indi import INDIController, INDIParams
 from controllers.ndi import NDIController, NDIParams
 from controllers.onboard import OnboardModel, evaluate, positions
 from controllers.types import EffectorCommands, ExtrasRow
@@ -195,6 +196,9 @@ def test_the_throttle_comes_back_by_the_speed_error_while_the_path_wants_less_fo
         assert wanted < given
         assert throttle == pytest.approx(max(wanted, ON.min_throttle), rel=1e-12), (d_v, given)
     assert wanted < ON.min_throttle                  # the last one rests on the floor
+    # a throttle given below the floor is never raised to it
+    _, _, throttle = guided_attitude(model, state, _speed_reference(state, -2.0, -1.0), ON, throttle=0.4)
+    assert throttle == 0.4
 
 
 def test_the_throttle_stays_when_slower_when_the_path_wants_more_force_or_without_the_loop(model):
@@ -422,6 +426,22 @@ def test_the_dis_step_with_the_loop_folded_in_equals_the_loop_around_the_di(aero
             (math.degrees(reference["alpha_rad"]), math.degrees(reference["mu_rad"])), abs=1e-9)
         assert acted is (d_gamma != 0.0 or d_chi != 0.0)      # on the path the loop leaves the commands
     assert throttles[3] < 1.0 == throttles[0]       # 5 m/s fast and above the path: the throttle comes back
+
+
+def test_a_wrapped_controller_is_sent_the_guided_throttle():
+    """INDI has no compiled step to take the loop into: the wrapper's guided throttle is the one
+    it commands (its own throttle, 0.9, where the reference gives none)."""
+    params = INDIParams(aileron="constrained", allocator="wls", roll_vectoring=True, throttle=0.9)
+    indi = INDIController(params, load_airframe(), 1.0 / 120.0)
+    guided = GuidedController(indi, ON, indi.model)
+    assert not guided.folded
+    state = _state(alpha_deg=15.0)
+    guided.reset(state)
+    for d_v, d_gamma in ((-4.0, -1.0), (0.0, 0.0)):
+        reference = {**_reference(state, d_gamma_deg=d_gamma), "beta_rad": 0.0, "v_mps": state.v_mps + d_v}
+        _, _, expected = guided_attitude(indi.model, state, reference, ON, throttle=0.9)
+        assert guided.step(0.0, state, reference).throttle == expected
+        assert (expected < 0.9) is (d_v < 0.0)          # 4 m/s fast and above the path: taken back
 
 
 def test_the_loops_extras_follow_the_controllers_whether_a_row_or_a_dict(model):

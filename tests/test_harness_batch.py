@@ -188,18 +188,23 @@ def _local_batch_ending_a_worker_after_the_first_run(tmp_path, signum) -> list[d
                 os.kill(child.pid, signum)
                 child.join()
 
-    flight = threading.Thread(target=lambda: rows.append(_catching(_run_local, runs, tmp_path / "out", 1, finished)),
-                              daemon=True)
-    flight.start()
-    flight.join(120.0)
+    # the workers fork from this process and keep its SIGINT: at its default, as from a terminal
+    # (a CI runner may start the tests with SIGINT ignored, and an ignored one would not end them)
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
+    try:
+        flight = threading.Thread(target=lambda: rows.append(_catching(_run_local, runs, tmp_path / "out", 1,
+                                                                       finished)), daemon=True)
+        flight.start()
+        flight.join(120.0)
+    finally:
+        signal.signal(signal.SIGINT, previous)
     assert not flight.is_alive(), "the batch hangs"
     return rows
 
 
 def _batch_workers() -> list:
-    """This process's children that are the local executor's workers: not the processes an
-    earlier test's Dask cluster may still be closing (a SIGINT to one of those is ignored, and
-    joining it would hang the test)."""
+    """This process's children that are the local executor's workers (not a process an earlier
+    test's Dask cluster may still be closing)."""
     return [child for child in multiprocessing.active_children() if child.name == "harv-worker"]
 
 

@@ -55,6 +55,25 @@ def test_reader_rejects_non_numbers_and_unordered_time(tmp_path):
         read_reference(path)
 
 
+@pytest.mark.parametrize(("column", "value", "expected"), [
+    ("v_mps", -0.5, "line 5, column v_mps: -0.5 is not a speed \\(>= 0\\)"),
+    ("v_mps", -50.0, "line 5, column v_mps: -50 is not a speed \\(>= 0\\)"),
+    ("throttle", 1.5, "line 5, column throttle: 1.5 is not in \\[0, 1\\]"),
+    ("throttle", -0.2, "line 5, column throttle: -0.2 is not in \\[0, 1\\]")])
+def test_reader_rejects_a_speed_or_a_throttle_a_controller_cannot_take(tmp_path, column, value, expected):
+    table = _table()
+    if column == "throttle":
+        table["throttle"] = 1.0
+    table.loc[3, column] = value
+    path = tmp_path / "bad.csv"
+    table.to_csv(path, index=False)
+    with pytest.raises(InputError, match=r"bad\.csv: " + expected):
+        read_reference(path)
+    table.loc[3, column] = 0.5 if column == "throttle" else 30.0
+    table.to_csv(path, index=False)
+    read_reference(path)        # inside: read
+
+
 def test_reader_reports_a_missing_file(tmp_path):
     with pytest.raises(InputError, match="not found"):
         read_reference(tmp_path / "none.csv")

@@ -145,6 +145,11 @@ def interpolate(times, rows, wrapped, t_s: float, out) -> None:
         out[j] = _wrap_rad(out[j])
 
 
+# columns a controller takes as they are: a speed the guidance loop closes on, a throttle the
+# engines are sent
+_RANGES = {"v_mps": (0.0, np.inf, "a speed (>= 0)"), THROTTLE_COLUMN: (0.0, 1.0, "in [0, 1]")}
+
+
 def read_reference(path: str | os.PathLike, channels: tuple[str, ...] = ("alpha_rad", "beta_rad", "mu_rad")
                    ) -> ReferenceTable:
     """Read and validate a reference CSV that is to give ``channels``; InputError (naming the file)
@@ -167,6 +172,10 @@ def read_reference(path: str | os.PathLike, channels: tuple[str, ...] = ("alpha_
         bad = np.flatnonzero(~np.isfinite(values))
         if bad.size:
             raise InputError(f"{path}: line {bad[0] + 2}, column {name}: not a finite number")
+        low, high, what = _RANGES.get(name, (-np.inf, np.inf, ""))
+        outside = np.flatnonzero((values < low) | (values > high))
+        if outside.size:
+            raise InputError(f"{path}: line {outside[0] + 2}, column {name}: {values[outside[0]]:g} is not {what}")
         data[name] = values
     if len(data["time_s"]) < 2:
         raise InputError(f"{path}: needs at least two rows, has {len(data['time_s'])}")
