@@ -108,7 +108,7 @@ class GuidanceParams:
     @classmethod
     def describe(cls) -> list[str]:
         d = cls()
-        return [f"enabled            true or false: the guidance loop on (the reference must give gamma, chi; "
+        return [f"enabled            true or false: the guidance loop on (the reference must give gamma, chi and v; "
                 f"added to [reference] channels); default {d.enabled}",
                 f"k_gamma            a gain in (0, 10] 1/s on the flight-path angle error; default {d.k_gamma:g}",
                 f"k_chi              a gain in (0, 10] 1/s on the heading error; default {d.k_chi:g}",
