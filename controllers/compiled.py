@@ -21,6 +21,8 @@ import os
 import sys
 from collections.abc import Callable, Sequence
 
+from aircraft import units
+
 SWITCH = "HARV_NUMBA"
 
 
@@ -111,3 +113,8 @@ def record(name: str, module: str, fields: Sequence[tuple[str, str]]) -> type:
         _RECORDS[name] = cls.numba_type(list(zip(names, kinds)))
     cls.signature = f"{name}({', '.join(kind for _, kind in fields)})"
     return cls
+
+
+# ``aircraft.units.wrap_rad`` compiled, the one copy the compiled cores call (the control laws'
+# mu and chi errors, the reference look-up's wrapped channels)
+wrap_rad = jit(units.wrap_rad)

@@ -49,9 +49,9 @@ import numpy as np
 
 from aircraft.errors import InputError, reject_unknown_keys
 from aircraft.units import G0_MPS2
-from controllers.compiled import jit
+from controllers.compiled import jit, wrap_rad
 from controllers.inversion import (BETA, CHI, COMMAND, GAMMA, MASS, P_RPS, PATH, POSITIONS, Q_RPS, QBAR,
-                                   R_RPS, THROTTLE, THRUST, V_MPS, StepInput, _wrap_rad)
+                                   R_RPS, THROTTLE, THRUST, V_MPS, StepInput)
 from controllers.onboard import (EFFECTORS, OnboardModel, body_from_wind, coefficient_grid, coefficients_at,
                                  loads_product, nozzles, to_loads)
 from controllers.types import Controller, EffectorCommands, ExtrasRow, FlightState
@@ -190,7 +190,7 @@ def guided_commands(x, breakpoints_deg, values, slopes, given, cells, span_m: fl
         wing_area_m2, ref_arm, nozzle_arms, v, alpha_ref, x[BETA], x[P_RPS], x[Q_RPS], x[R_RPS], x[QBAR], x[THRUST],
         x[THRUST + 1], u)
     d_vertical = m * v * guidance[K_GAMMA] * (x[PATH] - gamma)
-    d_lateral = m * v * math.cos(gamma) * guidance[K_CHI] * _wrap_rad(x[PATH + 1] - x[CHI])
+    d_lateral = m * v * math.cos(gamma) * guidance[K_CHI] * wrap_rad(x[PATH + 1] - x[CHI])
     # the wanted force change along the reference's normal force (its size: alpha) and across it
     # (its direction: mu), the vector turned by at least one weight's worth of normal force
     along = d_vertical * math.cos(mu_ref) + d_lateral * math.sin(mu_ref)
@@ -215,7 +215,7 @@ def guided_commands(x, breakpoints_deg, values, slopes, given, cells, span_m: fl
     if sheds and thrust > 0.0 and v > x[PATH + 2]:
         wanted = throttle * (1.0 - m * guidance[K_V] * (v - x[PATH + 2]) / thrust)
         throttle = max(wanted, min(throttle, guidance[MIN_THROTTLE]))
-    return alpha_ref + d_alpha, _wrap_rad(mu_c), throttle
+    return alpha_ref + d_alpha, wrap_rad(mu_c), throttle
 
 
 @jit
@@ -223,7 +223,7 @@ def record_guidance(x, alpha_c: float, mu_c: float, own) -> None:
     """The loop's logged extras (``EXTRAS``, deg) into ``own``: the guided commands and the
     flight-path errors of the input vector ``x`` (``StepInput``) it closes on."""
     own[0], own[1] = math.degrees(alpha_c), math.degrees(mu_c)
-    own[2], own[3] = math.degrees(x[PATH] - x[GAMMA]), math.degrees(_wrap_rad(x[PATH + 1] - x[CHI]))
+    own[2], own[3] = math.degrees(x[PATH] - x[GAMMA]), math.degrees(wrap_rad(x[PATH + 1] - x[CHI]))
 
 
 def guidance_arguments(model: OnboardModel, reference: Mapping[str, float]) -> tuple:

@@ -26,7 +26,6 @@ from pathlib import Path
 
 import numpy as np
 
-from aircraft import units
 from aircraft.effectors import EffectorTable
 from aircraft.errors import InputError, reject_unknown_keys
 from aircraft.model import LIMIT_SETS, Airframe, Limits, read_aero
@@ -34,7 +33,7 @@ from controllers.allocation import (ALLOCATORS, MAX_WLS_ITERATIONS, Allocator, B
                                     equivalent_aileron, linearised_allocation, position_bounds, rate_box, rate_limits,
                                     variable_weights, wls_row_weights)
 from controllers import activeset, authority, outer
-from controllers.compiled import jit
+from controllers.compiled import jit, wrap_rad
 from controllers.onboard import EFFECTORS, ModelPoint, OnboardModel
 from controllers.types import FlightState
 
@@ -78,7 +77,6 @@ HAS_FED, FED_T, FED_RATES = 9, 10, 11
 HAS_INTEGRAL, INTEGRAL_T, INTEGRAL = 14, 15, 16
 MEMORY_SIZE = 19
 
-_wrap_rad = jit(units.wrap_rad)
 
 
 def resolved_limit_set(limit_set: str | None, aileron: str) -> str:
@@ -519,7 +517,7 @@ def outer_step(x, effectiveness, inverse_inertia, u_now, lower, upper, rate_limi
     t = x[T_S]
     command = x[COMMAND:COMMAND + 3].copy()
     error = np.empty(3)
-    error[0], error[1], error[2] = command[0] - x[ALPHA], command[1] - x[BETA], _wrap_rad(command[2] - x[MU])
+    error[0], error[1], error[2] = command[0] - x[ALPHA], command[1] - x[BETA], wrap_rad(command[2] - x[MU])
     fed_t = memory[FED_T] if memory[HAS_FED] != 0.0 else t
     integral_t = memory[INTEGRAL_T] if memory[HAS_INTEGRAL] != 0.0 else t
     rates, ok, fed, integral = _outer_rates(

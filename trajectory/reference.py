@@ -19,8 +19,7 @@ import pandas as pd
 from aircraft.errors import InputError
 from aircraft.files import atomic_write
 from aircraft.interrupts import sigint_held
-from aircraft.units import wrap_rad
-from controllers.compiled import jit
+from controllers.compiled import jit, wrap_rad
 
 COLUMNS = ("time_s", "alpha_deg", "mu_deg", "beta_deg", "v_mps", "gamma_deg", "chi_deg", "x_m",
            "y_m", "h_m", "tv_pitch_deg", "tv_yaw_deg", "nz_g", "stage")
@@ -116,9 +115,6 @@ class ReferenceTable:
         return tuple(out.tolist())
 
 
-_wrap_rad = jit(wrap_rad)
-
-
 @jit("(f8[:], f8[:, :], i8[:], f8, f8[:])")
 def interpolate(times, rows, wrapped, t_s: float, out) -> None:
     """Row ``t_s`` of the table ``rows`` (one row per time of ``times``, increasing) into
@@ -142,7 +138,7 @@ def interpolate(times, rows, wrapped, t_s: float, out) -> None:
             a, b = rows[lo - 1, j], rows[lo, j]
             out[j] = a + w * (b - a)
     for j in wrapped:
-        out[j] = _wrap_rad(out[j])
+        out[j] = wrap_rad(out[j])
 
 
 # columns a controller takes as they are: a speed the guidance loop closes on, a throttle the
