@@ -123,7 +123,7 @@ def closed_loop(params: NDIParams, reference: ReferenceTable, seconds: float, ai
     adapter = _trimmed(params.resolved_limit_set)
     lo, hi = airframe.aero.alpha_range_deg
     limits = DepartureLimits(math.radians(lo), math.radians(hi), math.radians(30.0), 15.0)
-    inner = NDIController(params, airframe)
+    inner = NDIController(params, airframe, 1.0 / RATE_HZ)
     controller = TimedController(inner if guidance is None else GuidedController(inner, guidance, inner.model))
     simulation = Simulation(adapter, controller, reference, SimulationConfig(seconds, every, limits),
                             lambda a: None, initialised=True)      # trimmed already
@@ -244,7 +244,7 @@ if compiled.ENABLED:
 
 def _guided(params: NDIParams, airframe: Airframe) -> GuidedController:
     """The recommended controller in its guidance loop, as ``harv`` flies it."""
-    inner = NDIController(params, airframe)
+    inner = NDIController(params, airframe, 1.0 / RATE_HZ)
     return GuidedController(inner, recommended_guidance(), inner.model)
 
 

@@ -115,8 +115,8 @@ def harness_ndi(seconds: float) -> float:
     airframe = load_airframe()
     lo, hi = airframe.aero.alpha_range_deg
     limits = DepartureLimits(lo / DEG_PER_RAD, hi / DEG_PER_RAD, 0.5236, 15.0)
-    simulation = Simulation(adapter, NDIController(params, airframe), reference, SimulationConfig(seconds, 1, limits),
-                            _already_there, initialised=True)
+    simulation = Simulation(adapter, NDIController(params, airframe, 1.0 / RATE_HZ), reference,
+                            SimulationConfig(seconds, 1, limits), _already_there, initialised=True)
     t0 = time.process_time()
     log = simulation.run()
     return log.jsbsim_steps / (time.process_time() - t0)

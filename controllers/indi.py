@@ -148,7 +148,7 @@ class INDIController(InversionController):
                  aero_scale: Mapping[str, float] | None = None):
         """``dt_s`` is the controller period (the filter's sample time); ``aero_scale``
         ({coefficient: factor}) multiplies the on-board model's coefficients (its errors)."""
-        super().__init__(params, airframe, aero_scale)
+        super().__init__(params, airframe, dt_s, aero_scale)
         self.filter = LowPass2(params.filter_hz, dt_s, 3 + len(self.effectors.effectors))
         self.filtered: list[float] | None = None
         self._inertia = self.model.inertia_kgm2

@@ -539,10 +539,14 @@ class InversionController:
     ``model_aero`` and the drawn errors), the effector table, the allocation's limits, the outer
     loop, and in ``memory`` (MEMORY_SIZE floats) and ``active`` (the WLS working set) what the
     compiled steps carry from one step to the next: the previous command and its time, which
-    bound and warm-start the next allocation, and the outer loop's memory."""
+    bound and warm-start the next allocation, and the outer loop's memory. ``dt_s`` is the
+    controller period: at a reset the previous command is the actuators' positions one period
+    before the start, so that the first command is bounded by their rates too."""
 
-    def __init__(self, params: InversionParams, airframe: Airframe, aero_scale: Mapping[str, float] | None = None):
+    def __init__(self, params: InversionParams, airframe: Airframe, dt_s: float,
+                 aero_scale: Mapping[str, float] | None = None):
         self.params = params
+        self.dt_s = dt_s
         self.model = onboard_model(airframe, params.model_aero, aero_scale)
         self.effectors = airframe.effectors
         self.allocation_limits = AllocationLimits(
@@ -562,8 +566,15 @@ class InversionController:
         self._arguments_box: Bounds | None = None
 
     def reset(self, initial_state: FlightState) -> None:
+        """Forget the flight so far; the next command starts from where the actuators are in
+        ``initial_state`` (without it the first command could be anywhere in the position box,
+        and the actuators would chase it at their rate limits while later commands, each
+        bounded around it, held them there)."""
         self.memory[:] = 0.0
         self.active[:] = 0
+        n = len(initial_state.effectors_rad)
+        self.memory[HAS_PREVIOUS], self.memory[PREVIOUS_T] = 1.0, initial_state.t_s - self.dt_s
+        self.memory[PREVIOUS_U:PREVIOUS_U + n] = initial_state.effectors_rad
         self.outer.reset()
         self.allocation_limits.position = self._healthy_box     # faults are told again after a reset
         self._column_scale[:] = 1.0

@@ -80,10 +80,12 @@ class NDIController(InversionController):
     folded in (``fold_guidance``), the guidance loop.
     """
 
-    def __init__(self, params: NDIParams, airframe: Airframe, aero_scale: Mapping[str, float] | None = None):
-        """``aero_scale`` ({coefficient: factor}) multiplies the on-board model's coefficients:
-        its errors, in an uncertainty study; the plant is not changed."""
-        super().__init__(params, airframe, aero_scale)
+    def __init__(self, params: NDIParams, airframe: Airframe, dt_s: float,
+                 aero_scale: Mapping[str, float] | None = None):
+        """``dt_s`` is the controller period (s); ``aero_scale`` ({coefficient: factor})
+        multiplies the on-board model's coefficients: its errors, in an uncertainty study; the
+        plant is not changed."""
+        super().__init__(params, airframe, dt_s, aero_scale)
         self.extra_keys = (*_EXTRA_KEYS, *self.allocation_limits.extra_keys)
         self._input = StepInput()
         self._n_channels = len(self.effectors.channels)
@@ -236,7 +238,7 @@ _new_tuple = tuple.__new__
 
 
 def _build(params: NDIParams, context: ControllerContext) -> NDIController:
-    return NDIController(params, context.airframe(), aero_scale=context.model_factors)
+    return NDIController(params, context.airframe(), context.dt_s, aero_scale=context.model_factors)
 
 
 CONTROLLER_TYPE = ControllerType("ndi", NDIParams, _build, needs_reference=True,

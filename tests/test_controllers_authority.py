@@ -15,7 +15,7 @@ from controllers.inversion import OuterLoop, follow_rates
 from controllers.ndi import NDIController, NDIParams
 from controllers.onboard import evaluate, positions
 from harness.cli import main
-from test_controllers_support import make_state
+from test_controllers_support import DT_S, make_state
 
 REPO = Path(__file__).resolve().parent.parent
 MIN_TIME = REPO / "runs" / "herbst" / "scenarios" / "min-time.toml"
@@ -133,7 +133,7 @@ def test_a_pinned_effector_leaves_the_outer_loop_s_authority_when_the_fault_is_t
                        command_margin=0.25)
     state = make_state(alpha_deg=30.0, beta_deg=0.0)
     reference = {"alpha_rad": state.alpha_rad + math.radians(3.0), "mu_rad": state.mu_rad + math.radians(20.0)}
-    controller = NDIController(params, airframe)
+    controller = NDIController(params, airframe, DT_S)
     point = evaluate(controller.model, state, positions(state))
     controller.reset(state)
     healthy = controller.outer.rates(controller.model, state, point, positions(state), reference)[1]

@@ -33,7 +33,7 @@ from harness.cli import main
 from harness.metrics import end_state_errors
 from harness.run import _load_plant, _root, build_simulation, run_scenario
 from harness.scenario import load_scenario
-from test_controllers_support import make_state
+from test_controllers_support import DT_S, make_state
 from trajectory.reference import read_reference
 
 REPO = Path(__file__).resolve().parent.parent
@@ -404,9 +404,9 @@ def test_the_dis_step_with_the_loop_folded_in_equals_the_loop_around_the_di(aero
                        model_aero=str(POLYNOMIAL_XML) if aero == "polynomial" else None)
     airframe = load_airframe()
     guidance = GuidanceParams(enabled=True, k_gamma=0.8, k_chi=0.6)
-    di = NDIController(params, airframe)
+    di = NDIController(params, airframe, DT_S)
     folded = GuidedController(di, guidance, di.model)
-    other = NDIController(params, airframe)
+    other = NDIController(params, airframe, DT_S)
     wrapped = GuidedController(other, guidance, replace(other.model))
     assert folded.folded and not wrapped.folded
     state = _state(alpha_deg=25.0, mu_deg=20.0)
@@ -432,7 +432,7 @@ def test_a_wrapped_controller_is_sent_the_guided_throttle():
     """INDI has no compiled step to take the loop into: the wrapper's guided throttle is the one
     it commands (its own throttle, 0.9, where the reference gives none)."""
     params = INDIParams(aileron="constrained", allocator="wls", roll_vectoring=True, throttle=0.9)
-    indi = INDIController(params, load_airframe(), 1.0 / 120.0)
+    indi = INDIController(params, load_airframe(), DT_S)
     guided = GuidedController(indi, ON, indi.model)
     assert not guided.folded
     state = _state(alpha_deg=15.0)

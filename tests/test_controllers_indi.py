@@ -27,11 +27,10 @@ from harness.cli import main
 from harness.run import _load_plant, _root, build_simulation, run_scenario
 from harness.scenario import load_scenario
 from test_controllers_closed_loop import STEP_GAINS, _reference, step_response
-from test_controllers_support import make_state
+from test_controllers_support import DT_S, make_state
 
 REPO = Path(__file__).resolve().parent.parent
 POLYNOMIAL_AERO = "aircraft/f18harv/aero/harv_polynomial.xml"   # the tables' least-squares fit
-DT_S = 1.0 / 120.0
 SEGMENTS = [(0.0, 10.0, 0.0), (1.0, 30.0, 0.0), (6.0, 30.0, 60.0)]   # (from t_s, alpha_deg, mu_deg)
 END_S = 14.0
 ALPHA_SETTLED_S = (4.0, 5.9)        # alpha at 30 deg, mu still 0 (its step is on the 5.99 s row): settled
@@ -173,7 +172,7 @@ def test_the_increment_needs_only_the_effectiveness_not_the_models_moment(harv):
         for kind in ("indi", "ndi"):
             params = (INDIParams if kind == "indi" else NDIParams).from_mapping(SMALL_GAINS, "x.toml")
             controller = (INDIController(params, harv, DT_S, aero_scale=scale) if kind == "indi"
-                          else NDIController(params, harv, aero_scale=scale))
+                          else NDIController(params, harv, DT_S, aero_scale=scale))
             controller.reset(states[0])
             cmds[label, kind] = [controller.step(s.t_s, s, _command(s)).commands for s in states[1:]]
     # the outer loop sees only forces (unscaled here), so INDI's commands agree to rounding
@@ -250,7 +249,7 @@ def _with_scaled_model(kind):
         params = simulation.controller.params
         if kind == "indi":
             return INDIController(params, load_airframe(), DT_S, aero_scale=SCALE_07)
-        return NDIController(params, load_airframe(), aero_scale=SCALE_07)
+        return NDIController(params, load_airframe(), DT_S, aero_scale=SCALE_07)
     return build
 
 

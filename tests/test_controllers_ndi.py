@@ -13,11 +13,12 @@ from aircraft.errors import InputError
 from aircraft.model import load_airframe
 from controllers import inner
 from controllers.inversion import channel_mix, record_commands
+from controllers.indi import INDIController, INDIParams
 from controllers.ndi import NDIController, NDIParams
 from controllers.onboard import evaluate, positions
 from controllers.outer import commanded_rates
 from controllers.types import EffectorCommands, ExtrasRow
-from test_controllers_support import HARV_EFFECTORS, make_state
+from test_controllers_support import DT_S, HARV_EFFECTORS, make_state
 
 SOURCE = "runs/step.toml"
 
@@ -90,7 +91,7 @@ def test_bad_parameters_are_one_line_errors_naming_file_and_key(mapping, expecte
 def test_commands_never_leave_the_limits(harv, allocator, roll_vectoring):
     params = NDIParams(allocator=allocator, roll_vectoring=roll_vectoring, aileron="constrained")
     reference = StepReference((math.radians(10.0), 0.0, 0.0), (math.radians(70.0), 0.0, math.radians(170.0)))
-    controller = NDIController(params, harv)
+    controller = NDIController(params, harv, DT_S)
     limits = harv.limit_sets["paper"]
     rng = np.random.default_rng(4)
     controller.reset(make_state())
@@ -110,16 +111,18 @@ def test_commands_never_leave_the_limits(harv, allocator, roll_vectoring):
 
 @pytest.mark.parametrize("allocator", ["daisy-chain", "wls"])
 def test_the_constrained_aileron_limits_the_total_equivalent_unless_told_the_surface(harv, allocator):
-    """A hard roll demand at alpha 40 deg: the differential stabilator, free under "surface",
-    takes the total equivalent aileron far past 24 deg; "total-equivalent" (the default) holds it."""
+    """A hard roll demand at alpha 40 deg, held for 0.8 s (the rate box opens from the reset's
+    positions): the differential stabilator, free under "surface", takes the total equivalent
+    aileron far past 24 deg; "total-equivalent" (the default) holds it."""
     reference = StepReference((math.radians(40.0), 0.0, math.radians(170.0)), (math.radians(40.0), 0.0, 0.0))
     state = make_state(v_mps=80.0, alpha_deg=40.0, beta_deg=0.0, p_dps=0.0, q_dps=0.0, r_dps=0.0)
     equivalent = {}
     for mode in ("total-equivalent", "surface"):
         params = NDIParams.from_mapping({"aileron": "constrained", "allocator": allocator, "aileron_limit": mode}, SOURCE)
-        controller = NDIController(params, harv)
+        controller = NDIController(params, harv, DT_S)
         controller.reset(state)
-        cmd = _step(controller, reference, 0.0, state)
+        for k in range(100):          # 0.83 s, before the reference's step
+            cmd = _step(controller, reference, k * DT_S, state._replace(t_s=k * DT_S))
         equivalent[mode] = cmd.extras["aileron_equiv_cmd_deg"]
         assert cmd.extras["sat_aileron"] == 1.0
     assert equivalent["total-equivalent"] == pytest.approx(24.0, abs=1e-6)
@@ -128,7 +131,7 @@ def test_the_constrained_aileron_limits_the_total_equivalent_unless_told_the_sur
 
 def test_extras_log_rates_moments_references_and_saturation(harv):
     reference = StepReference((math.radians(20.0), 0.0, 0.0), (math.radians(20.0), 0.0, 0.0))
-    controller = NDIController(NDIParams(allocator="wls"), harv)
+    controller = NDIController(NDIParams(allocator="wls"), harv, DT_S)
     state = make_state(alpha_deg=20.0, beta_deg=0.0, p_dps=0.0, q_dps=0.0, r_dps=0.0)
     controller.reset(state)
     extras = _step(controller, reference, 0.0, state).extras
@@ -155,7 +158,7 @@ def test_wls_commands_move_at_most_one_rate_step_from_the_previous_command(harv)
     params = NDIParams(allocator="wls", roll_vectoring=True)
     dt = 1.0 / 120.0
     reference = StepReference((math.radians(60.0), 0.0, 1.5), (math.radians(-10.0), 0.0, -1.5), t_step_s=dt)
-    controller = NDIController(params, harv)       # full demand one way, then the other
+    controller = NDIController(params, harv, DT_S)       # full demand one way, then the other
     state = make_state(alpha_deg=20.0)
     controller.reset(state)
     first = _step(controller, reference, 0.0, state)
@@ -166,13 +169,32 @@ def test_wls_commands_move_at_most_one_rate_step_from_the_previous_command(harv)
     assert any(abs(m) == pytest.approx(getattr(limits, k).rate_rps * dt) for m, k in moves)  # a rate limit bites
 
 
+@pytest.mark.parametrize("kind", ["ndi", "indi"])
+def test_the_first_command_after_a_reset_moves_at_most_one_rate_step_from_the_positions(harv, kind):
+    """The reset's state says where the actuators are; the first command is bounded by their rates
+    from there, one controller period, as every later one is from the command before (without
+    it a noisy first sample could send the 82 deg/s rudder 23 deg away, and the bound around that
+    command would then hold it there while the actuator chased it)."""
+    params = (INDIParams if kind == "indi" else NDIParams)(allocator="wls", roll_vectoring=True)
+    controller = (INDIController if kind == "indi" else NDIController)(params, harv, DT_S)
+    reference = StepReference((math.radians(60.0), 0.0, 1.5), (math.radians(60.0), 0.0, 1.5))
+    state = make_state(alpha_deg=20.0, positions_deg=(-6.0, -2.0, 5.0, -8.0, 4.0, -3.0, 6.0))
+    controller.reset(state)
+    first = _step(controller, reference, 0.0, state)
+    limits = harv.limit_sets[params.resolved_limit_set]
+    moves = [(value - held, name) for (value, name), held in zip(_effectors(first), state.effectors_rad)]
+    assert all(abs(m) <= getattr(limits, k).rate_rps * DT_S + 1e-12 for m, k in moves)
+    assert any(abs(m) == pytest.approx(getattr(limits, k).rate_rps * DT_S) for m, k in moves)  # a rate limit bites
+
+
 @pytest.mark.parametrize("allocator", ["daisy-chain", "wls"])
 def test_saturation_flags_mark_commands_on_a_position_limit(harv, allocator):
     reference = StepReference((math.radians(80.0), 0.0, 2.5), (math.radians(80.0), 0.0, 2.5))
-    controller = NDIController(NDIParams(allocator=allocator, aileron="constrained"), harv)
+    controller = NDIController(NDIParams(allocator=allocator, aileron="constrained"), harv, DT_S)
     state = make_state(v_mps=60.0, alpha_deg=20.0)
     controller.reset(state)
-    cmd = _step(controller, reference, 0.0, state)
+    for k in range(110):              # 0.9 s: the effectors reach their limits from the reset
+        cmd = _step(controller, reference, k * DT_S, state._replace(t_s=k * DT_S))
     limits = harv.limit_sets["paper"]
     flags = 0.0
     for flag, value, name in (("sat_aileron", _channel(cmd, "aileron"), "aileron"),
@@ -192,8 +214,8 @@ def test_onboard_model_can_read_another_aero_file_than_the_plant(harv):
     params = NDIParams.from_mapping({"model_aero": "harv_polynomial.xml"}, str(aero_dir / "scenario.toml"))
     assert params.model_aero == str((aero_dir / "harv_polynomial.xml").resolve())
     reference = StepReference((math.radians(20.0), 0.0, 0.0), (math.radians(20.0), 0.0, 0.0))
-    mismatched = NDIController(params, harv)
-    matched = NDIController(NDIParams(), harv)
+    mismatched = NDIController(params, harv, DT_S)
+    matched = NDIController(NDIParams(), harv, DT_S)
     assert mismatched.model.aero.kind == "polynomial" and matched.model.aero.kind == "table"
     state = make_state(alpha_deg=37.0)
     for controller in (mismatched, matched):
@@ -226,7 +248,7 @@ def test_the_one_call_step_is_its_pieces_called_one_by_one(harv, allocator, roll
     a known fault told halfway."""
     params = NDIParams(allocator=allocator, roll_vectoring=roll_vectoring, aileron=aileron, k_p=10.0, k_q=10.0,
                        k_r=10.0, command_limit="actuators", command_margin=0.25, feedforward=True, ki_alpha=1.0)
-    whole, pieces = NDIController(params, harv), NDIController(params, harv)
+    whole, pieces = NDIController(params, harv, DT_S), NDIController(params, harv, DT_S)
     reference = {"alpha_rad": math.radians(45.0), "mu_rad": math.radians(30.0), "alpha_dot_rps": 0.2,
                  "mu_dot_rps": -0.1}
     dt = 1.0 / 120.0
@@ -248,7 +270,7 @@ def test_the_one_call_step_is_its_pieces_called_one_by_one(harv, allocator, roll
 def test_without_the_actuator_bound_the_reference_rates_are_fed_forward_as_they_are(harv):
     """feedforward with command_limit "fixed": the desired rates are k (y_c - y) plus the
     reference's own rates, unmoved (eq. 27 with y_dot_ref, inverted by eq. 28), step after step."""
-    controller = NDIController(NDIParams(feedforward=True), harv)
+    controller = NDIController(NDIParams(feedforward=True), harv, DT_S)
     reference = {"alpha_rad": math.radians(40.0), "beta_rad": 0.0, "mu_rad": math.radians(20.0),
                  "alpha_dot_rps": 0.3, "beta_dot_rps": 0.0, "mu_dot_rps": -0.2}
     state = make_state(alpha_deg=30.0)

@@ -21,6 +21,7 @@ from controllers.types import FlightState
 HARV_EFFECTORS = read_effectors(effector_table_path(aircraft_dir("f18harv")))
 
 G_MPS2 = 9.80665
+DT_S = 1.0 / 120.0      # the controller period of the tests' controllers (s), 120 Hz
 
 # name: (value at alpha = 0, slope per degree of alpha); per-degree derivatives as the data README
 _AERO = {

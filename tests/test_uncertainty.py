@@ -17,7 +17,7 @@ from harness.cli import main
 from harness.run import run_scenario
 from harness.scenario import load_scenario
 from harness.uncertainty import NoisyMeasurements, Uncertainty, _streams, draw_model_factors
-from test_controllers_support import make_state
+from test_controllers_support import DT_S, make_state
 
 REPO = Path(__file__).resolve().parent.parent
 CASE = REPO / "runs" / "herbst" / "scenarios" / "paper-roll-vectoring.toml"
@@ -86,7 +86,7 @@ def test_scaled_aero_multiplies_only_the_named_coefficients(aero_file):
 
 def test_the_controllers_model_carries_the_factors_and_the_plant_does_not():
     harv = load_airframe()
-    controller = NDIController(NDIParams(), harv, aero_scale={"Cn_dr": 0.8})
+    controller = NDIController(NDIParams(), harv, DT_S, aero_scale={"Cn_dr": 0.8})
     i = harv.aero.index["Cn_dr"]
     assert controller.model.aero.coefficients(25.0)[i] == pytest.approx(0.8 * harv.aero.coefficients(25.0)[i])
     assert harv.aero.coefficients(25.0)[i] != controller.model.aero.coefficients(25.0)[i]
