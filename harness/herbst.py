@@ -46,8 +46,9 @@ from aircraft.interrupts import INTERRUPTED
 from aircraft.model import load_airframe
 from harness import progress, runlog
 from harness.batch import BATCH_FILE, expand_spec, run_batch
-from trajectory.herbst_problems import NZ_BOUNDS_G, HerbstConfig
+from trajectory.herbst_problems import NZ_BOUNDS_G
 from trajectory.herbst_solve import SolverFailure, solve_collocation
+from trajectory.path_constraints import recorded_config
 from trajectory.reference import read_reference, sidecar_path, write_reference
 
 STUDY_SPEC = "study.toml"
@@ -322,14 +323,12 @@ def compute_reference(sidecar: Path, out_csv: Path) -> dict:
     """Solve again the problem a reference sidecar records, into ``out_csv`` (+ its sidecar)."""
     try:
         recorded = json.loads(sidecar.read_text(encoding="utf-8"))
-        config = {k: tuple(v) if isinstance(v, list) else v for k, v in recorded["config"].items()}
-        problem = config.pop("problem")
+        cfg = recorded_config(recorded)
     except (OSError, ValueError, KeyError, TypeError, AttributeError) as err:
         raise InputError(f"{sidecar}: not a reference sidecar harv wrote ({type(err).__name__}: {err})") from None
     if recorded.get("method") != "collocation":
         raise InputError(f"{sidecar}: method {recorded.get('method')!r}: the study recomputes collocation "
                          f"references only")
-    cfg = HerbstConfig.for_problem(problem, **config)
     cfg.validate(str(sidecar))
     table, meta, _ = solve_collocation(cfg, load_airframe(), dt_s=recorded.get("dt_s", 0.05))
     write_reference(out_csv, table, meta)

@@ -172,7 +172,7 @@ def test_tables_that_stop_at_alpha_30_warn_before_a_reference_that_goes_beyond(t
     assert len(err) == 2 and "warning" in err[0], err
     assert "min-time-collocation.csv: the reference's alpha reaches 38.2 deg" in err[0]
     assert "[-14, 30] deg" in err[0] and "low-alpha.xml" in err[0]
-    assert re.search(r"alpha 30\.\d deg outside the aero tables \[-14, 30\] deg", err[1]), err[1]
+    assert re.search(r"alpha 30\.\d+ deg outside the aero tables \[-14, 30\] deg", err[1]), err[1]
 
 
 # --- meta.json and log round-off ---------------------------------------------------------------------

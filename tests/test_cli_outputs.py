@@ -222,8 +222,8 @@ def test_optimise_and_aero_build_refuse_an_existing_file_unless_force(tmp_path, 
         patch.setattr(trajectory.cli, "solve_collocation", no_solve)
         assert main(["optimise", "herbst", "--out", str(table)]) == 2
     one_line(capsys, "ref.csv: already exists; --force")
-    assert main(["optimise", "herbst", "--problem", "min-time", "--intervals", "8", "--out", str(table),
-                 "--force"]) == 0
+    assert main(["optimise", "herbst", "--problem", "min-time", "--no-moment-feasibility", "--intervals", "8",
+                 "--out", str(table), "--force"]) == 0
     assert table.read_text().startswith("time_s,") and (tmp_path / "ref.json").is_file()
     xml = tmp_path / "aero.xml"
     xml.write_text("mine\n")

@@ -94,13 +94,24 @@ def _fly(tmp_path, name, *overrides):
     return json.loads((out / "meta.json").read_text())
 
 
-def test_the_paper_s_gains_fly_the_minimum_time_herbst_on_the_harv_s_actuators_with_the_actuator_bound(tmp_path):
-    """Unbounded, the paper's gains (30 / 7) limit-cycle on the 40 deg/s stabilators (max |beta| 12.7 deg,
-    the heading 71 deg short); with the desired rates bounded by the effectors' authority the same gains
-    fly the case to its end state: |beta| within the paper's 1 deg, heading, flight-path angle and speed
-    within 5 deg, 5 deg and 5 m/s of the reference's (measured 0.40 deg, -3.0, -3.4, +0.9)."""
-    free = _fly(tmp_path, "free")["metrics"]
-    bounded = _fly(tmp_path, "bounded", 'controller.command_limit="actuators"')
+@pytest.fixture(scope="module")
+def bang_bang_reference(tmp_path_factory):
+    """The minimum-time Herbst without moment feasibility: its roll-in and roll-out are bang-bang at
+    the 30 deg/s bound of mu' from t = 0, as the shipped reference was before that default."""
+    out = tmp_path_factory.mktemp("bang-bang") / "min-time.csv"
+    assert main(["optimise", "herbst", "--problem", "min-time", "--no-moment-feasibility", "--out", str(out)]) == 0
+    return out
+
+
+def test_the_paper_s_gains_fly_the_minimum_time_herbst_on_the_harv_s_actuators_with_the_actuator_bound(
+        tmp_path, bang_bang_reference):
+    """On the bang-bang reference, unbounded, the paper's gains (30 / 7) limit-cycle on the 40 deg/s
+    stabilators (max |beta| 12.7 deg, the heading 71 deg short); with the desired rates bounded by the
+    effectors' authority the same gains fly the case to its end state: |beta| within the paper's 1 deg,
+    heading, flight-path angle and speed within 5 deg, 5 deg and 5 m/s of the reference's."""
+    reference = f'reference.file="{bang_bang_reference}"'
+    free = _fly(tmp_path, "free", reference)["metrics"]
+    bounded = _fly(tmp_path, "bounded", reference, 'controller.command_limit="actuators"')
     m = bounded["metrics"]
     assert free["max_abs_beta_deg"] > 5.0 and abs(free["heading_error_deg"]) > 30.0     # the limit cycle
     assert bounded["status"] == "completed"

@@ -270,8 +270,8 @@ def test_shipped_sidecar_reports_the_check_of_its_own_table(name, airframe):
     check = pc.dense_check(pd.read_csv(SHIPPED / f"{name}.csv"), cfg, airframe, margins)
     recorded = meta["dense_check"]
     assert recorded["exceeding"] == check["exceeding"]
-    for key, entry in check["constraints"].items():
-        assert recorded["constraints"][key]["excess"] == pytest.approx(entry["excess"], abs=1e-9), key
+    for key, entry in check["constraints"].items():     # the CSV keeps 9 digits; a rate is a difference of two
+        assert recorded["constraints"][key]["excess"] == pytest.approx(entry["excess"], rel=1e-6, abs=1e-9), key
     # the references the study flies are within tolerance on their own meshes (so the study's
     # recomputation is not refined and gives the same tables)
     if name in ("paper-collocation", "min-time-collocation", "paper-feasible-collocation"):

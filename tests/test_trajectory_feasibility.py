@@ -236,7 +236,9 @@ def test_moment_feasibility_needs_the_flyable_formulation():
 def test_moment_feasible_reference_keeps_a_load_factor_margin_inside_eq5(problem):
     # the tracking's share of eq. 5: the reference's own bounds are inside the flown criterion's
     lo, hi = hp.NZ_BOUNDS_G
-    assert hp.HerbstConfig.for_problem(problem).nz_bounds_g == (lo, hi)
+    assert hp.HerbstConfig.for_problem(problem, moment_feasibility=False).nz_bounds_g == (lo, hi)
+    # moment-feasible by default: the min-time problem (its roll-in from rest), not the paper's
+    assert hp.HerbstConfig.for_problem(problem).moment_feasibility is (problem == "min-time")
     feasible = hp.HerbstConfig.for_problem(problem, moment_feasibility=True)
     assert feasible.nz_bounds_g == (lo + hp.FEASIBLE_NZ_MARGIN_G, hi - hp.FEASIBLE_NZ_MARGIN_G)
     assert 0.0 < hp.FEASIBLE_NZ_MARGIN_G < hi - 1.0

@@ -123,7 +123,7 @@ def test_trim_force_term_is_qs_times_stabilator_tables_times_trim_deflection(air
 
 
 def test_trim_forces_need_the_trim_constraint():
-    cfg = hp.HerbstConfig.for_problem("min-time", trim_constraint=False)
+    cfg = hp.HerbstConfig.for_problem("min-time", moment_feasibility=False, trim_constraint=False)
     with pytest.raises(InputError, match="stabilator_trim_forces needs the pitch-trim constraint"):
         cfg.validate()
 

@@ -172,7 +172,7 @@ def test_cli_writes_a_readable_reference_with_its_record(tmp_path):
 def test_cli_formulation_flags_reach_the_problem_and_its_record(tmp_path):
     # the min-time problem in the paper's formulation: the optimiser turns the thrust
     out = tmp_path / "min-time-vectored.csv"
-    assert main(["optimise", "herbst", "--problem", "min-time", "--intervals", "16",
+    assert main(["optimise", "herbst", "--problem", "min-time", "--intervals", "16", "--no-moment-feasibility",
                  "--vector-force", "--no-trim-forces", "--out", str(out)]) == 0
     meta = json.loads(out.with_suffix(".json").read_text())
     assert meta["config"]["vector_force"] is True

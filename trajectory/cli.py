@@ -84,7 +84,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                         default=None,
                         help="moment-feasible reference: pitch trimmable by the stabilator with "
                              "margin, roll and yaw moments of the mu profile attainable, thrust "
-                             "along body x, trim forces (default off: the paper's formulation)")
+                             "along body x, trim forces (default: on for min-time; off for "
+                             "paper, the paper's formulation)")
     herbst.add_argument("--moment-margin", type=float, default=None,
                         help="margin of --moment-feasibility: stabilator-range share kept to "
                              "either limit, 1 - largest needed/available roll-yaw (default 0.1)")

@@ -28,21 +28,24 @@ stabilator_trim_forces true): flown in JSBSim with ideal actuators it reverses t
 paper problem keeps the paper's: with the stage-1 target (30 m/s at gamma 60 deg) the trimmed
 formulation leaves the stabilator no authority.
 
-``moment_feasibility`` (either problem; default off, so that ``paper`` stays the paper's): the
-flyable formulation (vector_force false, stabilator_trim_forces true, trim constraint) with the
-pitch trim kept ``moment_margin`` of the stabilator range from either limit, and the roll and yaw
-moments that the alpha, mu, gamma, chi profile needs (body rates and their rates from the
-collocation's state interpolant) attainable by the lateral effectors with needed / available at
-most 1 - ``lateral_margin`` (default: ``moment_margin``), the pitching moment that turns alpha
-(the pitch acceleration the profile implies, less the pitch damping) within
-``pitch_accel_fraction`` of what the stabilator and the pitch vector attain from the trim, and the
-start at rest (alpha' = mu' = 0: the trimmed aircraft has no body rates; without it the paper
-reference asks for alpha' = 22 deg/s at t = 0, which the flown aircraft took 1 s to reach, 90 % of
-its RMS alpha error); see ``trajectory.feasibility``. The paper's stage targets stay: the
-solution meets the stage-1 target (30 m/s at gamma 60 deg) pushing alpha to its lower bound
-(``FEASIBLE_ALPHA_MIN_DEG``) after overshooting to gamma 75 deg, since at 30 m/s the stabilator
-trims alpha >= 0 only with less than 7 % of its range left. The load factor stays
-``FEASIBLE_NZ_MARGIN_G`` inside eq. 5 (-1.5 <= n_z <= 3.8), the tracking's share of the bound.
+``moment_feasibility`` (either problem; default on for min-time, off for paper, so that ``paper``
+stays the paper's; a min-time reference without it rolls in at the 30 deg/s bound from t = 0, which
+the aircraft at rest follows late: flown with the recommended controller from other starts, RMS mu
+errors up to 3.9 deg without it, at most 2.8 deg with it): the flyable formulation (vector_force
+false, stabilator_trim_forces true, trim constraint) with the pitch trim kept ``moment_margin`` of
+the stabilator range from either limit, and the roll and yaw moments that the alpha, mu, gamma, chi
+profile needs (body rates and their rates from the collocation's state interpolant) attainable by
+the lateral effectors with needed / available at most 1 - ``lateral_margin`` (default:
+``moment_margin``), the pitching moment that turns alpha (the pitch acceleration the profile
+implies, less the pitch damping) within ``pitch_accel_fraction`` of what the stabilator and the
+pitch vector attain from the trim, and the start at rest (alpha' = mu' = 0: the trimmed aircraft
+has no body rates; without it the paper reference asks for alpha' = 22 deg/s at t = 0, which the
+flown aircraft took 1 s to reach, 90 % of its RMS alpha error); see ``trajectory.feasibility``. The
+paper's stage targets stay: the solution meets the stage-1 target (30 m/s at gamma 60 deg) pushing
+alpha to its lower bound (``FEASIBLE_ALPHA_MIN_DEG``) after overshooting to gamma 75 deg, since at
+30 m/s the stabilator trims alpha >= 0 only with less than 7 % of its range left. The load factor
+stays ``FEASIBLE_NZ_MARGIN_G`` inside eq. 5 (-1.5 <= n_z <= 3.8), the tracking's share of the
+bound.
 
 Both: vector angle limits (eq. 3) and rates (eq. 4) from the aircraft's limit set, -2 <= n_z <= 4.3
 (eq. 5), |alpha'| and |mu'| bounded (defaults 30 deg/s: the DI outer loop must follow them), the
@@ -124,8 +127,8 @@ class HerbstConfig:
         if problem not in PROBLEMS:
             raise InputError(f"problem {problem!r}: unknown, expected one of {', '.join(PROBLEMS)}")
         base = cls(problem=problem)
-        if overrides.get("moment_feasibility"):
-            base = replace(base, vector_force=False, stabilator_trim_forces=True,
+        if overrides.get("moment_feasibility", problem == "min-time"):
+            base = replace(base, moment_feasibility=True, vector_force=False, stabilator_trim_forces=True,
                            trim_constraint=True, hessian="limited-memory",
                            alpha_bounds_deg=(FEASIBLE_ALPHA_MIN_DEG, base.alpha_bounds_deg[1]),
                            nz_bounds_g=(NZ_BOUNDS_G[0] + FEASIBLE_NZ_MARGIN_G, NZ_BOUNDS_G[1] - FEASIBLE_NZ_MARGIN_G))

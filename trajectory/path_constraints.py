@@ -182,8 +182,11 @@ def describe(check: dict) -> str:
 
 def recorded_config(meta: dict) -> HerbstConfig:
     """The ``HerbstConfig`` a reference sidecar records (lists back to tuples; keys a sidecar
-    written before a setting existed take its default)."""
+    written before a setting existed take its default, except ``moment_feasibility``: a sidecar
+    without it predates that formulation, so it is off there, though it is the min-time
+    problem's default now)."""
     config = {k: tuple(v) if isinstance(v, list) else v for k, v in meta["config"].items()}
+    config.setdefault("moment_feasibility", False)
     return HerbstConfig.for_problem(config.pop("problem"), **config)
 
 
