@@ -149,9 +149,10 @@ def test_ctrl_c_during_the_solve_is_130_not_a_solver_failure(tmp_path):
 
 @pytest.fixture(scope="module")
 def coarse_reference(tmp_path_factory) -> Path:
-    """A minimum-time reference on 8 intervals, and its sidecar (the study solves it again)."""
+    """A minimum-time reference on 8 intervals, and its sidecar (the study solves it again);
+    without moment feasibility, whose constraints would refine a mesh this coarse twice."""
     folder = tmp_path_factory.mktemp("refs")
-    assert main(["optimise", "herbst", "--problem", "min-time", "--intervals", "8",
+    assert main(["optimise", "herbst", "--problem", "min-time", "--no-moment-feasibility", "--intervals", "8",
                  "--out", str(folder / "min-time.csv")]) == 0
     return folder
 
