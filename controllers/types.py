@@ -113,6 +113,9 @@ class Reference(Protocol):
 
     def at(self, t_s: float) -> tuple[float, ...]: ...
 
+    def at_times(self, times_s: np.ndarray) -> np.ndarray:
+        """``at`` at each of ``times_s``: one row each."""
+
 
 class Controller(Protocol):
     """What the simulation calls: ``reset`` once, then ``step`` every controller period with the

@@ -7,8 +7,10 @@ lon 0): x north, y east, h above sea level.
 
 from __future__ import annotations
 
+import collections
 import contextlib
 import functools
+import itertools
 import math
 import os
 import sys
@@ -23,6 +25,7 @@ from aircraft.effectors import EffectorTable
 from aircraft.errors import did_you_mean
 from aircraft.model import LIMIT_SETS
 from aircraft.units import FT_M, LBF_N, PSF_PA, SLUG_KG, wrap_rad
+from controllers.compiled import entry
 from controllers.types import EffectorCommands, FlightState
 from harness import kinematics as kin
 
@@ -196,7 +199,8 @@ class JSBSimAdapter:
             raise RuntimeError(f"aircraft {name!r} lacks JSBSim properties: {', '.join(missing)} "
                                f"(effector table {effectors.source})")
         self._nodes = tuple(pm.get_node(p, False) for p in read)     # _CORE_PROPS, then the others
-        self._command_nodes = tuple(pm.get_node(p, False) for p in (*commands, *throttle))
+        self._channel_nodes = tuple(pm.get_node(p, False) for p in commands)
+        self._throttle_nodes = tuple(pm.get_node(p, False) for p in throttle)
         self._positions_end = self.n_engines + len(positions)     # in the read of the other nodes
         self._zero_commands = (0.0,) * len(commands)
         # the trim's pilot inputs fold into the channels when these command absolute positions (rad)
@@ -341,8 +345,7 @@ class JSBSimAdapter:
 
     def commands(self) -> EffectorCommands:
         """The commands the channels and the throttle hold now (after a trim: the trim's)."""
-        return EffectorCommands(tuple(map(_get_double, self._command_nodes[:len(self._zero_commands)])),
-                                self.throttle)
+        return EffectorCommands(tuple(map(_get_double, self._channel_nodes)), self.throttle)
 
     def shift_atmosphere(self, temperature_bias_k: float, sea_level_pressure_pa: float) -> None:
         """From the next start on, JSBSim's standard atmosphere with its temperature raised by
@@ -358,7 +361,7 @@ class JSBSimAdapter:
 
     def write_throttles(self, throttles: tuple[float, ...]) -> None:
         """Each engine's throttle command (0..1, 1 = maximum afterburner), in engine order."""
-        for node, value in zip(self._command_nodes[len(self._zero_commands):], throttles, strict=True):
+        for node, value in zip(self._throttle_nodes, throttles, strict=True):
             _set_double(node, value)
 
     # --- stepping ---------------------------------------------------------------------------
@@ -371,7 +374,7 @@ class JSBSimAdapter:
          *other) = map(_get_double, self._nodes)
         n_engines, end = self.n_engines, self._positions_end
         thrust_lbf_each, positions = other[:n_engines], tuple(other[n_engines:end])
-        mu, gamma, chi = kin.wind_angles(phi, theta, psi, alpha, beta)
+        mu, gamma, chi = _wind_angles(phi, theta, psi, alpha, beta)
         mass_kg = mass_slug * SLUG_KG
         nz = kin.load_factor_nz(fz_aero_lbf * LBF_N, fz_prop_lbf * LBF_N, mass_kg)
         thrust_lbf = sum(thrust_lbf_each)
@@ -387,9 +390,8 @@ class JSBSimAdapter:
     def write(self, cmd: EffectorCommands) -> None:
         """Send the channels' commands (``cmd.commands``; none: all zero) and the throttle (every
         engine) to the flight control system."""
-        values = (*(cmd.commands or self._zero_commands), *(cmd.throttle,) * self.n_engines)
-        for _ in map(_set_double, self._command_nodes, values):      # cheaper than a loop of calls
-            pass
+        _consume(map(_set_double, self._channel_nodes, cmd.commands or self._zero_commands))
+        _consume(map(_set_double, self._throttle_nodes, itertools.repeat(cmd.throttle)))
 
     def step(self, n: int = 1) -> None:
         """Advance JSBSim n fixed steps."""
@@ -398,6 +400,8 @@ class JSBSimAdapter:
             run()
 
 
+# kinematics.wind_angles called past numba's dispatcher (its arguments are JSBSim's values: floats)
+_wind_angles = entry(kin.wind_angles)
 STATE_FIELDS = FlightState._fields
 STATE_SCALARS = STATE_FIELDS[:-2]           # all but thrust_n and effectors_rad, the tuples
 
@@ -405,4 +409,6 @@ STATE_SCALARS = STATE_FIELDS[:-2]           # all but thrust_n and effectors_rad
 # each node's bound method.
 _get_double = jsbsim.FGPropertyNode.get_double_value
 _set_double = jsbsim.FGPropertyNode.set_double_value
+# runs an iterator to its end, keeping nothing: ``_consume(map(_set_double, nodes, values))``
+_consume = collections.deque(maxlen=0).extend
 

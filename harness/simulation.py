@@ -192,6 +192,18 @@ def departure_reason(sample: Sample, limits: DepartureLimits) -> str | None:
 _NO_REFERENCE: Mapping[str, float] = {}
 
 
+def tick_times(t0_s: float, dt_s: float, every: int, n_ticks: int) -> list[float]:
+    """The times JSBSim's clock reads at ticks 0..n_ticks of a flight from ``t0_s``, ``every``
+    steps of ``dt_s`` apart: it adds dt at each step (``FGFDMExec::IncrTime``), so the same sums
+    in the same order."""
+    times, t_s = [t0_s], t0_s
+    for _ in range(n_ticks):
+        for _ in range(every):
+            t_s += dt_s
+        times.append(t_s)
+    return times
+
+
 class Simulation:
     """One aircraft, one controller, an optional reference and timed events, stepped at a fixed rate.
 
@@ -286,16 +298,22 @@ class Simulation:
         adapter, controller, reference = self.adapter, self.controller, self.reference
         read, write, run = adapter.read, adapter.write, adapter.fdm.run
         limits, k, n_ticks, n_base = self.config.limits, self.config.controller_every, self._n_ticks, self._n_base
-        ref_at = reference.at if reference is not None else None
         channels, nan_ref = self._ref_channels, self._nan_ref
         next_event = self._apply_events(0)       # the step of the first event after t = 0 (reset applied those at 0)
         smp, cmd, written, step_index = self.sample, None, None, 0
+        # the reference at every tick's time, looked up in one call; a tick whose time is not the
+        # one expected (an event that set JSBSim's clock) looks it up itself
+        times = tick_times(smp.state.t_s, adapter.dt_s, k, n_ticks)
+        if reference is not None:
+            ref_at, refs = reference.at, reference.at_times(times).tolist()
+        else:
+            ref_at, refs = (lambda t_s: nan_ref), [nan_ref] * len(times)
         rows = None
         for tick in range(n_ticks + 1):
             if tick:
                 smp = self.sample = read()
             state = smp.state
-            ref = ref_at(state.t_s) if ref_at is not None else nan_ref
+            ref = refs[tick] if state.t_s == times[tick] else ref_at(state.t_s)
             why = departure_reason(smp, limits)
             if why is not None:
                 self._status, self._reason = "departed", f"t={state.t_s:.3f} s: {why}"

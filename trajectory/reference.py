@@ -19,7 +19,7 @@ import pandas as pd
 from aircraft.errors import InputError
 from aircraft.files import atomic_write
 from aircraft.interrupts import sigint_held
-from controllers.compiled import jit, wrap_rad
+from controllers.compiled import entry, jit, wrap_rad
 
 COLUMNS = ("time_s", "alpha_deg", "mu_deg", "beta_deg", "v_mps", "gamma_deg", "chi_deg", "x_m",
            "y_m", "h_m", "tv_pitch_deg", "tv_yaw_deg", "nz_g", "stage")
@@ -111,8 +111,15 @@ class ReferenceTable:
         """The channels' values at ``t_s``: linear interpolation, held at the ends; mu and chi
         interpolated across +-180 deg the short way and returned within [-pi, pi)."""
         out = self._out
-        interpolate(self._times, self._rows, self._wrapped, float(t_s), out)
+        _interpolate(self._times, self._rows, self._wrapped, float(t_s), out)
         return tuple(out.tolist())
+
+    def at_times(self, times_s: np.ndarray) -> np.ndarray:
+        """``at`` at each of ``times_s``, one row each (the same arithmetic), in one compiled call:
+        the simulation's look-ups of a whole flight."""
+        out = np.empty((len(times_s), len(self.channels)))
+        interpolate_times(self._times, self._rows, self._wrapped, np.array(times_s, dtype=float), out)
+        return out
 
 
 @jit("(f8[:], f8[:, :], i8[:], f8, f8[:])")
@@ -140,6 +147,16 @@ def interpolate(times, rows, wrapped, t_s: float, out) -> None:
     for j in wrapped:
         out[j] = wrap_rad(out[j])
 
+
+@jit("(f8[:], f8[:, :], i8[:], f8[:], f8[:, :])")
+def interpolate_times(times, rows, wrapped, times_s, out) -> None:
+    """``interpolate`` at each of ``times_s`` into the rows of ``out``."""
+    for i in range(times_s.shape[0]):
+        interpolate(times, rows, wrapped, times_s[i], out[i])
+
+
+# ``interpolate`` called past numba's dispatcher: ``at`` gives it the arrays it made and a float
+_interpolate = entry(interpolate)
 
 # columns a controller takes as they are: a speed the guidance loop closes on, a throttle the
 # engines are sent
