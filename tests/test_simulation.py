@@ -10,10 +10,12 @@ import numpy as np
 import pytest
 
 from aircraft.errors import InputError
+from aircraft.units import DEG_PER_RAD
 from controllers.types import EffectorCommands
 from harness.cli import main
 from harness.run import _load_plant, _root, build_simulation
 from harness.runlog import read_log
+from harness.simulation import reference_column
 from harness.scenario import load_scenario
 
 REPO = Path(__file__).resolve().parent.parent
@@ -187,3 +189,49 @@ def test_each_row_logs_its_own_steps_extras_whether_a_row_of_values_or_a_dict(tm
         logs.append((log.columns, table))
     assert logs[0][0] == logs[1][0]
     np.testing.assert_array_equal(logs[0][1], logs[1][1])
+
+
+class _CountedReference:
+    """A reference that counts its look-ups: one ``at_times`` a flight, ``at`` for each tick
+    whose time the simulation did not foresee."""
+
+    def __init__(self, inner):
+        self.inner, self.channels, self.duration_s = inner, inner.channels, inner.duration_s
+        self.at_calls, self.at_times_calls = [], 0
+
+    def at(self, t_s):
+        self.at_calls.append(t_s)
+        return self.inner.at(t_s)
+
+    def at_times(self, times_s):
+        self.at_times_calls += 1
+        return self.inner.at_times(times_s)
+
+
+@pytest.mark.parametrize("every", [1, 3])
+def test_the_reference_of_a_flight_is_looked_up_once_and_logged_at_each_rows_time(tmp_path, every):
+    """JSBSim's clock reads the tick times the simulation foresees (``tick_times``), so the
+    reference is looked up once a flight; a tick at another time (here: an extra JSBSim step from
+    outside, midway) is looked up at its own time. Every row logs the reference at its time."""
+    (tmp_path / "s.toml").write_text(_on_reference(0.5).replace("[simulation]", f"[simulation]\ncontroller_every = {every}"))
+    sc = load_scenario(tmp_path / "s.toml")
+    root = _root(sc)
+    for nudge in (False, True):
+        simulation, _ = build_simulation(sc, root, root, _load_plant(sc, root))
+        simulation.reference = counted = _CountedReference(simulation.reference)
+        simulation.reset()
+        ticks = 0
+        while simulation.step():
+            ticks += 1
+            if nudge and ticks == 10:      # rows 0-9 flown: the clock one step ahead from row 10 on
+                simulation.adapter.fdm.run()
+        log = simulation.log()
+        assert log.status == "completed" and counted.at_times_calls == 1
+        assert len(counted.at_calls) == (log.n_rows - 10 if nudge else 0)
+        table = log.table()
+        times = table[:, log.columns.index("time_s")]
+        for channel in counted.channels:
+            column = table[:, log.columns.index(reference_column(channel))]
+            factor = DEG_PER_RAD if channel.endswith("_rad") else 1.0
+            i = counted.channels.index(channel)
+            np.testing.assert_array_equal(column, [counted.inner.at(t)[i] * factor for t in times])

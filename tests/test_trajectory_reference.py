@@ -198,3 +198,17 @@ def test_mu_crossing_180_deg_is_interpolated_the_short_way(tmp_path):
     assert math.degrees(ref.at(0.5)[2]) == pytest.approx(-180.0)
     assert math.degrees(ref.at(0.25)[2]) == pytest.approx(175.0)
     assert math.degrees(ref.at(0.75)[2]) == pytest.approx(-175.0)
+
+
+def test_the_look_up_of_many_times_is_the_look_up_of_each_to_the_bit(tmp_path):
+    """``at_times`` (the simulation's look-up of a whole flight) gives, row by row, what ``at``
+    gives at that time: before the table, on and between its rows, across +-180 deg, past its end."""
+    table = _table(9)
+    table["chi_deg"] = np.linspace(150.0, 230.0, 9)       # wrapped: crosses 180 deg
+    write_reference(tmp_path / "r.csv", table, {})
+    ref = read_reference(tmp_path / "r.csv", ("alpha_rad", "mu_rad", "chi_rad", "v_mps", "alpha_dot_rps"))
+    times = np.concatenate(([-1.0], np.linspace(0.0, 2.0, 9), np.arange(0.0, 2.5, 1.0 / 120.0)))
+    rows = ref.at_times(times)
+    assert rows.shape == (len(times), 5)
+    for t_s, row in zip(times, rows):
+        assert tuple(row.tolist()) == ref.at(t_s)
