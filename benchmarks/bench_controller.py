@@ -14,14 +14,15 @@ loop / bare JSBSim measured in the same run (goal >= 1/3 with the recommended co
 1/2) and the controller's own cost per step (us). Whether the control laws' cores are compiled
 (``HARV_NUMBA``, ``controllers.compiled``) is printed first.
 ``--every K`` calls the controller every K-th JSBSim step (the harness's controller_every).
-Then the cost per call of the two look-ups of a step: the reference table (``ReferenceTable.at``,
-once a controller step: the simulation passes its values to the controller and logs them) and the
-aero table (``OnboardModel.coefficients`` from Python; the DI's compiled step looks it up itself,
-at the state's alpha and, with the guidance loop, at the reference's alpha and 0.5 deg above).
+Then the cost per call of the two look-ups: the reference table (``ReferenceTable.at``: the
+simulation looks a whole flight up in one ``at_times`` call and ``at`` only a tick whose time it did
+not foresee; it passes the values to the controller and logs them) and the aero table
+(``OnboardModel.coefficients`` from Python; the DI's compiled step looks it up itself, at the
+state's alpha and, with the guidance loop, at the reference's alpha and 0.5 deg above).
 
-``--parts``: where a step of the recommended closed loop goes (JSBSim, the harness side, the
-controller's pieces, each called from Python, and the compiled step called from compiled code:
-its arithmetic without the cost of a call from Python). ``--cold``: CPU seconds of a fresh
+``--parts``: where a step of the recommended closed loop goes (JSBSim, the harness side and its
+pieces, the controller's pieces, each called from Python at one state, and the compiled step
+called from compiled code: its arithmetic without the cost of a call from Python). ``--cold``: CPU seconds of a fresh
 process importing the controllers: compiled with an empty numba cache (``NUMBA_CACHE_DIR`` a new
 folder: every core compiled), with the cache warm (loaded), and plain (``HARV_NUMBA=0``).
 ``--montecarlo N``: ``harv batch --jobs 2`` of the Monte Carlo
@@ -57,8 +58,8 @@ from controllers.guidance import CHANNELS as GUIDANCE_CHANNELS
 from controllers.guidance import NO_ROWS, GuidanceParams, GuidedController, guidance_arguments, guided_commands
 from controllers.ndi import NDIController, NDIParams, _ndi_step, ndi_step
 from controllers.onboard import OnboardModel, _loads, evaluate, positions, table_coefficients
-from harness.adapter import JSBSimAdapter
-from harness.simulation import DepartureLimits, Simulation, SimulationConfig
+from harness.adapter import JSBSimAdapter, _get_double
+from harness.simulation import DepartureLimits, Simulation, SimulationConfig, departure_reason, tick_times
 from trajectory.reference import COLUMNS, ReferenceTable, read_reference, write_reference
 
 if TYPE_CHECKING:
@@ -167,6 +168,18 @@ def parts(reference: ReferenceTable, seconds: float, airframe: Airframe) -> None
     bare_us = 1e6 / bare(log.jsbsim_steps)
     print(f"a step of the recommended closed loop: JSBSim {bare_us:.1f} us, the harness side "
           f"{loop_us - bare_us:.1f} us (the loop with the commands replayed: {loop_us:.1f} us)")
+    sample, commands = adapter.read(), replay.commands
+    times = tick_times(0.0, adapter.dt_s, 1, log.n_rows - 1)
+    values = reference.at_times(times).tolist()[log.n_rows // 2]
+    harness = (("the adapter's read (JSBSimAdapter.read)", adapter.read),
+               (f"  of it the {len(adapter._nodes)} property reads", lambda: list(map(_get_double, adapter._nodes))),
+               ("the departure check (departure_reason)", lambda: departure_reason(sample, limits)),
+               ("the reference: a tick's share of the flight's at_times", None),
+               ("  the reference as the controller's dict", lambda: dict(zip(reference.channels, values))),
+               ("writing the commands (not in the loop above: replayed)", lambda: adapter.write(commands)))
+    for label, call in harness:
+        cost = _per_call_us(call) if call else _per_call_us(lambda: reference.at_times(times), 50) / len(times)
+        print(f"  harness:    {label:55s} {cost:6.2f} us")
     guided = _guided(params, airframe)
     controller = guided.controller
     state = _trimmed(params.resolved_limit_set).read().state
@@ -359,7 +372,7 @@ def main() -> None:
         at = _per_call_us(lambda: reference.at(3.0))
         model = OnboardModel.from_airframe(airframe)
         lookup = _per_call_us(lambda: model.coefficients(30.0))
-    print(f"look-ups per call: reference.at {at:.1f} us (once a controller step), "
+    print(f"look-ups per call: reference.at {at:.1f} us (at a tick whose time the simulation did not foresee), "
           f"OnboardModel.coefficients {lookup:.1f} us (called from Python; the compiled step looks the "
           f"tables up itself)")
     print("goal: closed loop (recommended controller + logging) >= 1/3 of bare JSBSim, target 1/2")
