@@ -302,7 +302,7 @@ class Simulation:
         next_event = self._apply_events(0)       # the step of the first event after t = 0 (reset applied those at 0)
         smp, cmd, written, step_index = self.sample, None, None, 0
         # the reference at every tick's time, looked up in one call; a tick whose time is not the
-        # one expected (an event that set JSBSim's clock) looks it up itself
+        # one foreseen (JSBSim's clock moved from outside the simulation) looks it up itself
         times = tick_times(smp.state.t_s, adapter.dt_s, k, n_ticks)
         if reference is not None:
             ref_at, refs = reference.at, reference.at_times(times).tolist()
