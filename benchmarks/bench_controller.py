@@ -186,7 +186,7 @@ def parts(reference: ReferenceTable, seconds: float, airframe: Airframe) -> None
     table = model.coefficients(math.degrees(state.alpha_rad))
     u = positions(state)
     point = evaluate(model, state, u)
-    out = np.empty(controller._n_channels + len(controller.extra_keys))
+    out = np.empty(len(controller.extra_keys))
     x_step = x.copy()
 
     def compiled_step():
@@ -199,7 +199,7 @@ def parts(reference: ReferenceTable, seconds: float, airframe: Airframe) -> None
                   point.thrust_body_n, point.force_wind_rate, *controller.outer.arrays, controller.outer.by_actuators,
                   controller.outer.margin, controller.outer.feedforward, controller.outer.integrates, memory.copy())
     compiled_step()            # its required moment (extras 3..5) is what the allocation is timed on
-    moment = out[controller._n_channels + 3:controller._n_channels + 6].copy()
+    moment = out[3:6].copy()
 
     def allocation():
         controller.memory[:], controller.active[:] = memory, active

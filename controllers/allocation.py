@@ -69,7 +69,7 @@ def rate_bounds(position: Bounds, rates_rps: Vec, u_now: Vec, dt_s: float) -> Bo
     return Bounds(tuple(lower.tolist()), tuple(upper.tolist()))
 
 
-@jit("(f8[:], f8[:], f8[:], f8[:], f8)")
+@jit("(f8[:], f8[:], f8[:], f8[:], f8)", inline=True)
 def rate_box(lower, upper, rates_rps, u_now, dt_s: float):
     """``rate_bounds`` on arrays: (lower, upper)."""
     n = lower.shape[0]
@@ -129,7 +129,7 @@ def rolls(cl_dsl: float, cl_dsr: float, cl_da: float) -> bool:
     return cl_da > 1e-6 * max(abs(cl_dsl), abs(cl_dsr), 1e-300)
 
 
-@jit("(f8, f8, f8, f8, f8)")
+@jit("(f8, f8, f8, f8, f8)", inline=True)
 def equivalent_aileron(cl_dsl: float, cl_dsr: float, cl_da: float, lower_rad: float, upper_rad: float):
     """``equivalent_aileron_limit`` on floats: (whether the aileron rolls, the row (7,), lower, upper)."""
     row = np.zeros(7)
@@ -437,7 +437,7 @@ def _wls(effectiveness, v, lower, upper, roll_vectoring: bool, u_lin, active, w_
     return np.array([z[0], z[1], z[2], z[3], z[4], z[4], z[5]]), active, converged
 
 
-@jit("(i8, f8[:, :], f8[:], f8[:], f8[:], f8[:], f8[:], f8[:], b1, i8[:], b1, f8[:], f8, f8, f8[:], f8)")
+@jit("(i8, f8[:, :], f8[:], f8[:], f8[:], f8[:], f8[:], f8[:], b1, i8[:], b1, f8[:], f8, f8, f8[:], f8)", inline=True)
 def linearised_allocation(code: int, effectiveness, moment_nm, moment_req_nm, u_lin, lower, upper, w_v,
                           roll_vectoring: bool, active, has_row: bool, row, limit_lower: float, limit_upper: float,
                           w_u, gamma: float):

@@ -55,7 +55,7 @@ def _refused(function: Callable) -> Callable:
     return refuse
 
 
-def jit(function_or_signature: Callable | str) -> Callable:
+def jit(function_or_signature: Callable | str, inline: bool = False) -> Callable:
     """``@jit``: the function compiled (numba, nopython, cached on disk) at its first call, when
     ``ENABLED``, and inlined into the compiled functions that call it (numba's IR inlining: the
     same operations without the call and the reference counts of its array arguments; a DI
@@ -66,17 +66,18 @@ def jit(function_or_signature: Callable | str) -> Callable:
     loading it."""
     if callable(function_or_signature):
         return _decorate(function_or_signature, None)
-    return functools.partial(_decorate, signature=function_or_signature)
+    return functools.partial(_decorate, signature=function_or_signature, inline=inline)
 
 
-def _decorate(function: Callable, signature: str | None) -> Callable:
+def _decorate(function: Callable, signature: str | None, inline: bool = True) -> Callable:
     if PROBLEM is not None:
         return _refused(function)
     if not ENABLED:
         return function
     if signature is None:
         return numba.njit(cache=True, inline="always")(function)
-    return numba.njit(eval(signature, {}, {**vars(numba.types), **_RECORDS}), cache=True)(function)
+    return numba.njit(eval(signature, {}, {**vars(numba.types), **_RECORDS}), cache=True,
+                      inline="always" if inline else "never")(function)
 
 
 def entry(function: Callable) -> Callable:

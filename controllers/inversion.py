@@ -344,7 +344,7 @@ def channel_mix(effectors: EffectorTable) -> tuple[np.ndarray, np.ndarray]:
     return weights, direct
 
 
-@jit("(f8[:], f8[:], f8[:], b1, f8[:], b1, f8, f8, b1, f8[:, :], i8[:], f8[:], f8[:])")
+@jit("(f8[:], f8[:], f8[:], b1, f8[:], b1, f8, f8, b1, f8[:, :], i8[:], f8[:], f8[:])", inline=True)
 def record_commands(u, lower, upper, rolls: bool, equivalent_row, limited: bool, limit_lower: float,
                     limit_upper: float, roll_vectoring: bool, mix_weights, mix_direct, commands, extras):
     """The channel commands of the effector positions ``u`` into ``commands`` (the sums of
@@ -506,7 +506,7 @@ def _outer_rates(effectiveness, inverse_inertia, u_now, lower, upper, rate_limit
 
 
 @jit("(f8[:], f8[:, :], f8[:, :], f8[:], f8[:], f8[:], f8[:], f8[:], f8[:, :], f8[:], f8[:, :], f8[:], f8[:], "
-     "f8[:], b1, f8, b1, b1, f8[:])")
+     "f8[:], b1, f8, b1, b1, f8[:])", inline=True)
 def outer_step(x, effectiveness, inverse_inertia, u_now, lower, upper, rate_limits, force_wind_n, body_from_wind,
                thrust_body_n, force_wind_rate, gains, clips, integral_gains, by_actuators: bool, margin: float,
                feedforward: bool, integrates: bool, memory):
@@ -613,7 +613,7 @@ class InversionController:
 
 
 @jit("(f8, f8[:, :], f8[:, :], f8[:], f8[:], f8[:], f8[:], f8[:], f8[:], f8[:], f8, f8, b1, i8, b1, b1, f8[:], "
-     "f8[:], f8, f8[:], i8[:])")
+     "f8[:], f8, f8[:], i8[:])", inline=True)
 def allocation_step(t_s: float, effectiveness, surface_derivatives, moment_nm, moment_req_nm, u_lin, lower, upper,
                     rate_limits, column_scale, aileron_min_rad: float, aileron_max_rad: float,
                     limit_equivalent_aileron: bool, code: int, rate_limited: bool, roll_vectoring: bool, w_v, w_u,

@@ -19,7 +19,7 @@ import numpy as np
 
 from aircraft.model import Airframe
 from controllers import inner
-from controllers.allocation import MAX_WLS_ITERATIONS
+from controllers.allocation import MAX_WLS_ITERATIONS, Bounds
 from controllers.compiled import entry, jit, record
 from controllers.guidance import EXTRAS as GUIDANCE_EXTRAS
 from controllers.guidance import N_PARAMS as GUIDANCE_PARAMS
@@ -98,8 +98,12 @@ class NDIController(InversionController):
         self._flags = np.array([outer.by_actuators, outer.feedforward, outer.integrates,
                                 limits.limit_equivalent_aileron, limits.allocator.code, limits.allocator.rate_box,
                                 params.roll_vectoring, False], dtype=np.int64)
-        self._fixed = (limits.rate_array, self._column_scale, w_v, w_u, self.memory, self.active, *limits.mix)
-        self._params_for: tuple | None = None
+        self._commands = np.empty(self._n_channels)       # ndi_step writes the channel commands here
+        self._fixed = (limits.rate_array, self._column_scale, w_v, w_u, self.memory, self.active, *limits.mix,
+                       self._commands)
+        self._n_extras = len(self.extra_keys)
+        self._throttle = params.throttle
+        self._params_for: Bounds | None = None
 
     def fold_guidance(self, params: GuidanceParams) -> bool:
         """Run the guidance loop ``params`` inside the compiled step (``guided_commands`` on the
@@ -111,6 +115,7 @@ class NDIController(InversionController):
         self._gains[GUIDANCE:] = params.array
         self._flags[GUIDED] = True
         self.extra_keys = (*self.extra_keys, *GUIDANCE_EXTRAS)
+        self._n_extras = len(self.extra_keys)
         return True
 
     def _given(self, state: FlightState, reference: Mapping[str, float]) -> np.ndarray:
@@ -122,28 +127,30 @@ class NDIController(InversionController):
         return np.vstack((here, given_rows(self.model, reference["alpha_rad"])))
 
     def step(self, t_s: float, state: FlightState, reference: Mapping[str, float]) -> EffectorCommands:
-        box = self.allocation_limits.arrays()
-        if box is not self._params_for:          # the first step, or a fault or a reset since the last
-            self._params_for = box
-            self.step_params = step_params(*self._model, *box, *self._fixed, self._scalars, self._gains, self._flags)
-        n = self._n_channels
-        out = np.empty(n + len(self.extra_keys))
-        x = self._input.fill(state, reference, self.params.throttle)
+        limits = self.allocation_limits
+        if limits.position is not self._params_for:     # the first step, or a fault or a reset since the last
+            self._params_for = limits.position
+            self.step_params = step_params(*self._model, *limits.arrays(), *self._fixed, self._scalars, self._gains,
+                                           self._flags)
+        extras = np.empty(self._n_extras)
+        x = self._input.fill(state, reference, self._throttle)
         # every argument is built here with the signature's types: called past numba's dispatch
-        status = _ndi_step(t_s, x, NO_ROWS if self._looks_up else self._given(state, reference), self.step_params, out)
+        status = _ndi_step(t_s, x, NO_ROWS if self._looks_up else self._given(state, reference), self.step_params,
+                           extras)
         if status:
             if status == _SINGULAR:
                 raise np.linalg.LinAlgError("commanded_rates: c(x) of eq. 28 is singular")
             raise RuntimeError(f"WLS active-set allocation did not converge in {MAX_WLS_ITERATIONS} iterations")
-        return _new_tuple(EffectorCommands, (tuple(out[:n].tolist()), float(x[THROTTLE]),
-                                             ExtrasRow(self.extra_keys, out[n:])))    # without the NamedTuple's __new__
+        return _new_tuple(EffectorCommands, (tuple(self._commands.tolist()), x.item(THROTTLE),
+                                             ExtrasRow(self.extra_keys, extras)))    # without the NamedTuple's __new__
 
 
 _SINGULAR, _NOT_CONVERGED = 1, 2      # what ndi_step returns when it fails (0: a command)
 
 # ndi_step's fixed parameters: the on-board model's tables and geometry, the position box, the
 # allocation's rate limits, known losses, weights and channel mix, what the controller remembers
-# between steps (``memory``, ``active``: written in place) and three arrays of the rest, set once:
+# between steps (``memory``, ``active``: written in place), the channel commands the step writes
+# (``commands``: read by ``NDIController.step``) and three arrays of the rest, set once:
 # ``scalars`` (floats), ``gains`` (the outer loop's gains, clips and integral gains, the inner
 # loop's gains, three each, and the guidance loop's ``GuidanceParams.array``) and ``flags``
 # (integers: booleans and the allocator's code). One argument, where each array would cost a
@@ -153,7 +160,7 @@ StepParams = record("StepParams", __name__, (
     ("ref_arm", "f8[:]"), ("nozzle_arms", "f8[:, :]"), ("inertia", "f8[:, :]"), ("inverse_inertia", "f8[:, :]"),
     ("lower", "f8[:]"), ("upper", "f8[:]"), ("rate_limits", "f8[:]"), ("column_scale", "f8[:]"), ("w_v", "f8[:]"),
     ("w_u", "f8[:]"), ("memory", "f8[:]"), ("active", "i8[:]"), ("mix_weights", "f8[:, :]"), ("mix_direct", "i8[:]"),
-    ("scalars", "f8[:]"), ("gains", "f8[:]"), ("flags", "i8[:]")))
+    ("commands", "f8[:]"), ("scalars", "f8[:]"), ("gains", "f8[:]"), ("flags", "i8[:]")))
 SPAN, CHORD, AREA, MARGIN, AILERON_MIN, AILERON_MAX, WLS_GAMMA = range(7)
 OUTER_GAINS, CLIPS, INTEGRAL_GAINS, INNER_GAINS, GUIDANCE = 0, 3, 6, 9, 12
 BY_ACTUATORS, FEEDFORWARD, INTEGRATES, LIMIT_EQUIVALENT_AILERON, ALLOCATOR, RATE_LIMITED, ROLL_VECTORING, GUIDED = (
@@ -162,15 +169,16 @@ BY_ACTUATORS, FEEDFORWARD, INTEGRATES, LIMIT_EQUIVALENT_AILERON, ALLOCATOR, RATE
 
 @jit(StepParams.signature)
 def step_params(breakpoints_deg, values, slopes, cells, ref_arm, nozzle_arms, inertia, inverse_inertia, lower, upper,
-                rate_limits, column_scale, w_v, w_u, memory, active, mix_weights, mix_direct, scalars, gains, flags):
+                rate_limits, column_scale, w_v, w_u, memory, active, mix_weights, mix_direct, commands, scalars, gains,
+                flags):
     """The ``StepParams`` of these arrays (compiled: a structref that refers to them)."""
     return StepParams(breakpoints_deg, values, slopes, cells, ref_arm, nozzle_arms, inertia, inverse_inertia, lower,
-                      upper, rate_limits, column_scale, w_v, w_u, memory, active, mix_weights, mix_direct, scalars,
-                      gains, flags)
+                      upper, rate_limits, column_scale, w_v, w_u, memory, active, mix_weights, mix_direct, commands,
+                      scalars, gains, flags)
 
 
 @jit("(f8, f8[:], f8[:, :], StepParams, f8[:])")
-def ndi_step(t_s: float, x, given, params, out) -> int:
+def ndi_step(t_s: float, x, given, params, extras) -> int:
     """One step of ``NDIController`` on the input vector ``x`` (``StepInput``): the aero
     coefficients at its alpha (``coefficients_at``: the tables, or row 0 of ``given``), with the
     flag GUIDED the guidance loop's commands in place of the reference's alpha, mu and throttle
@@ -179,9 +187,9 @@ def ndi_step(t_s: float, x, given, params, out) -> int:
     (``inner.required_moments``), the allocation (``allocation_step``) and the logged commands
     (``record_commands``); the fixed parameters in ``params`` (``StepParams``; its ``scalars``,
     ``gains`` and ``flags`` indexed by SPAN...).
-    Writes the channel commands and then the extras (``NDIController.extra_keys``; the guidance
-    loop's last) into ``out``; returns 0, or _SINGULAR or _NOT_CONVERGED (then ``out`` is not
-    written)."""
+    Writes the channel commands into ``params.commands`` and the extras (``NDIController.extra_keys``;
+    the guidance loop's last) into ``extras``; returns 0, or _SINGULAR or _NOT_CONVERGED (then
+    neither is written)."""
     scalars, gains, flags, memory, active = params.scalars, params.gains, params.flags, params.memory, params.active
     span_m, chord_m, wing_area_m2 = scalars[SPAN], scalars[CHORD], scalars[AREA]
     guided, limit_equivalent_aileron, roll_vectoring = flags[GUIDED] != 0, flags[LIMIT_EQUIVALENT_AILERON] != 0, (
@@ -216,18 +224,15 @@ def ndi_step(t_s: float, x, given, params, out) -> int:
         memory, active)
     if not converged:
         return _NOT_CONVERGED
-    n_channels = params.mix_direct.shape[0]
-    extras = out[n_channels:]
     for i in range(3):
         extras[i] = math.degrees(rates[i])
         extras[3 + i] = required[i]
         extras[6 + i] = achieved[i]
         extras[9 + i] = math.degrees(x[COMMAND + i])
     record_commands(u, params.lower, params.upper, rolls, row, limit_equivalent_aileron, row_lower, row_upper,
-                    roll_vectoring, params.mix_weights, params.mix_direct, out[:n_channels],
-                    extras[len(_EXTRA_KEYS):])
+                    roll_vectoring, params.mix_weights, params.mix_direct, params.commands, extras[len(_EXTRA_KEYS):])
     if guided:
-        record_guidance(x, x[COMMAND], x[COMMAND + 2], out[out.shape[0] - len(GUIDANCE_EXTRAS):])
+        record_guidance(x, x[COMMAND], x[COMMAND + 2], extras[extras.shape[0] - len(GUIDANCE_EXTRAS):])
     return 0
 
 

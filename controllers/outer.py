@@ -33,7 +33,7 @@ from controllers.types import FlightState
 
 
 
-@jit("(f8, f8, f8, f8, f8, f8, f8, f8, f8, f8[:], f8[:, :], f8[:], f8[:, :])")
+@jit("(f8, f8, f8, f8, f8, f8, f8, f8, f8, f8[:], f8[:, :], f8[:], f8[:, :])", inline=True)
 def _wind_angle_terms(alpha_rad: float, beta_rad: float, gamma_rad: float, mu_rad: float, v_mps: float,
                       mass_kg: float, p_rps: float, q_rps: float, r_rps: float, force_wind_n, body_from_wind,
                       thrust_body_n, force_wind_rate):
@@ -107,7 +107,8 @@ def commanded_rates(state: FlightState, point: ModelPoint, command_rad: Sequence
     return tuple(rates.tolist())
 
 
-@jit("(f8, f8, f8, f8, f8, f8, f8, f8, f8, f8[:], f8[:, :], f8[:], f8[:, :], f8[:], f8[:], f8[:], f8[:], f8[:])")
+@jit("(f8, f8, f8, f8, f8, f8, f8, f8, f8, f8[:], f8[:, :], f8[:], f8[:, :], f8[:], f8[:], f8[:], f8[:], f8[:])",
+     inline=True)
 def inverted_rates(alpha_rad: float, beta_rad: float, gamma_rad: float, mu_rad: float, v_mps: float, mass_kg: float,
                    p_rps: float, q_rps: float, r_rps: float, force_wind_n, body_from_wind, thrust_body_n,
                    force_wind_rate, error_rad, gains_per_s, max_rate_rps, feedforward_rps, integral_rps):
