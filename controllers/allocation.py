@@ -437,7 +437,7 @@ def _wls(effectiveness, v, lower, upper, roll_vectoring: bool, u_lin, active, w_
     return np.array([z[0], z[1], z[2], z[3], z[4], z[4], z[5]]), active, converged
 
 
-@jit("(i8, f8[:, :], f8[:], f8[:], f8[:], f8[:], f8[:], f8[:], b1, i8[:], b1, f8[:], f8, f8, f8[:], f8)", inline=True)
+@jit("(i8, f8[:, :], f8[:], f8[:], f8[:], f8[:], f8[:], f8[:], b1, i8[:], b1, f8[:], f8, f8, f8[:], f8)")
 def linearised_allocation(code: int, effectiveness, moment_nm, moment_req_nm, u_lin, lower, upper, w_v,
                           roll_vectoring: bool, active, has_row: bool, row, limit_lower: float, limit_upper: float,
                           w_u, gamma: float):

@@ -466,23 +466,30 @@ def _integrate(error_rad, total, dt_s: float, gains) -> tuple[np.ndarray, np.nda
     return grown, out
 
 
-@jit("(f8[:, :], f8[:, :], f8[:], f8[:], f8[:], f8[:], f8, f8, f8, f8, f8, f8, f8, f8, f8, f8[:], f8[:, :], f8[:], "
-     "f8[:, :], f8[:], f8[:], f8[:], b1, f8, b1, f8[:], f8, f8[:], f8[:], b1, f8, f8[:])")
-def _outer_rates(effectiveness, inverse_inertia, u_now, lower, upper, rate_limits, alpha_rad: float, beta_rad: float,
-                 gamma_rad: float, mu_rad: float, v_mps: float, mass_kg: float, p_rps: float, q_rps: float,
-                 r_rps: float, force_wind_n, body_from_wind, thrust_body_n, force_wind_rate, error_rad, gains,
-                 clips, by_actuators: bool, margin: float, feedforward: bool, reference_rates, fed_dt_s: float, fed,
-                 integral_gains, integrates: bool, integral_dt_s: float, integral):
-    """``OuterLoop.rates`` on arrays: the desired-rate clips bounded, with ``by_actuators``, by the
-    stopping rates of the effectors' authority (``authority``), the reference's rates fed forward
-    (moved by ``follow_rates`` when bounded by the actuators), the integral, and the inversion (eq. 28).
-    Returns (rates, c(x) regular, fed-forward rates, integrated errors)."""
+@jit("(f8[:], f8[:, :], f8[:, :], f8[:], f8[:], f8[:], f8[:], f8[:], f8[:, :], f8[:], f8[:, :], f8[:], f8[:], "
+     "f8[:], b1, f8, b1, b1, f8[:])", inline=True)
+def outer_step(x, effectiveness, inverse_inertia, u_now, lower, upper, rate_limits, force_wind_n, body_from_wind,
+               thrust_body_n, force_wind_rate, gains, clips, integral_gains, by_actuators: bool, margin: float,
+               feedforward: bool, integrates: bool, memory):
+    """``OuterLoop.rates`` on the input vector ``x`` (``StepInput``): the errors (the mu error the
+    short way round); the desired-rate clips bounded, with ``by_actuators``, by the stopping rates
+    of the effectors' authority (``authority``); the reference's rates fed forward (moved by
+    ``follow_rates`` from the fed-forward rates that ``memory`` holds when bounded by the
+    actuators); the integral of the errors (``_integrate``, from the integrated errors that
+    ``memory`` holds); the inversion (eq. 28, ``outer.inverted_rates``); and ``memory`` updated.
+    Returns (the commands, the commanded rates, c(x) regular); on a singular c(x) ``memory`` is
+    left as it was."""
+    t = x[T_S]
+    command = x[COMMAND:COMMAND + 3].copy()
+    error = np.empty(3)
+    error[0], error[1], error[2] = command[0] - x[ALPHA], command[1] - x[BETA], wrap_rad(command[2] - x[MU])
+    reference_rates = x[FED:FED + 3]
     max_rates = clips.copy()
     if by_actuators:
-        a = authority.attainable_table(effectiveness, inverse_inertia, u_now, lower, upper, rate_limits, alpha_rad)
+        a = authority.attainable_table(effectiveness, inverse_inertia, u_now, lower, upper, rate_limits, x[ALPHA])
         pitch = authority.Authority(a[0, 0], a[0, 1], a[0, 2])
         roll, yaw = authority.Authority(a[1, 0], a[1, 1], a[1, 2]), authority.Authority(a[2, 0], a[2, 1], a[2, 2])
-        bound = authority.wind_rate_bounds(pitch, roll, yaw, error_rad[0], error_rad[1], error_rad[2], margin)
+        bound = authority.wind_rate_bounds(pitch, roll, yaw, error[0], error[1], error[2], margin)
         for i in range(3):
             max_rates[i] = min(max_rates[i], bound[i])
         if feedforward:
@@ -490,41 +497,20 @@ def _outer_rates(effectiveness, inverse_inertia, u_now, lower, upper, rate_limit
             follow[0, 0], follow[0, 1] = a[0, 0], a[0, 1]         # alpha: pitch
             follow[1, 0], follow[1, 1] = a[2, 0], a[2, 1]         # beta: yaw
             follow[2, 0], follow[2, 1] = a[1, 0], a[1, 1]         # mu: roll
-            fed_now = follow_rates(reference_rates, fed, fed_dt_s, margin, follow)
+            fed_t = memory[FED_T] if memory[HAS_FED] != 0.0 else t
+            fed = follow_rates(reference_rates, memory[FED_RATES:FED_RATES + 3], t - fed_t, margin, follow)
         else:
-            fed_now = np.zeros(3)
+            fed = np.zeros(3)
     else:
-        fed_now = reference_rates.copy() if feedforward else np.zeros(3)
+        fed = reference_rates.copy() if feedforward else np.zeros(3)
     if integrates:
-        integral_now, integral_rates = _integrate(error_rad, integral, integral_dt_s, integral_gains)
+        integral_t = memory[INTEGRAL_T] if memory[HAS_INTEGRAL] != 0.0 else t
+        integral, integral_rates = _integrate(error, memory[INTEGRAL:INTEGRAL + 3], t - integral_t, integral_gains)
     else:
-        integral_now = integral_rates = np.zeros(3)       # not written: one array for both
-    rates, ok = outer.inverted_rates(alpha_rad, beta_rad, gamma_rad, mu_rad, v_mps, mass_kg, p_rps, q_rps, r_rps,
-                                     force_wind_n, body_from_wind, thrust_body_n, force_wind_rate, error_rad, gains,
-                                     max_rates, fed_now, integral_rates)
-    return rates, ok, fed_now, integral_now
-
-
-@jit("(f8[:], f8[:, :], f8[:, :], f8[:], f8[:], f8[:], f8[:], f8[:], f8[:, :], f8[:], f8[:, :], f8[:], f8[:], "
-     "f8[:], b1, f8, b1, b1, f8[:])", inline=True)
-def outer_step(x, effectiveness, inverse_inertia, u_now, lower, upper, rate_limits, force_wind_n, body_from_wind,
-               thrust_body_n, force_wind_rate, gains, clips, integral_gains, by_actuators: bool, margin: float,
-               feedforward: bool, integrates: bool, memory):
-    """``OuterLoop.rates`` on the input vector ``x`` (``StepInput``): the errors (the mu error the
-    short way round), ``_outer_rates`` with the fed-forward rates and the integrated errors that
-    ``memory`` holds, and ``memory`` updated. Returns (the commands, the commanded rates, c(x)
-    regular); on a singular c(x) ``memory`` is left as it was."""
-    t = x[T_S]
-    command = x[COMMAND:COMMAND + 3].copy()
-    error = np.empty(3)
-    error[0], error[1], error[2] = command[0] - x[ALPHA], command[1] - x[BETA], wrap_rad(command[2] - x[MU])
-    fed_t = memory[FED_T] if memory[HAS_FED] != 0.0 else t
-    integral_t = memory[INTEGRAL_T] if memory[HAS_INTEGRAL] != 0.0 else t
-    rates, ok, fed, integral = _outer_rates(
-        effectiveness, inverse_inertia, u_now, lower, upper, rate_limits, x[ALPHA], x[BETA], x[GAMMA], x[MU],
-        x[V_MPS], x[MASS], x[P_RPS], x[Q_RPS], x[R_RPS], force_wind_n, body_from_wind, thrust_body_n,
-        force_wind_rate, error, gains, clips, by_actuators, margin, feedforward, x[FED:FED + 3], t - fed_t,
-        memory[FED_RATES:FED_RATES + 3], integral_gains, integrates, t - integral_t, memory[INTEGRAL:INTEGRAL + 3])
+        integral = integral_rates = np.zeros(3)       # not written: one array for both
+    rates, ok = outer.inverted_rates(x[ALPHA], x[BETA], x[GAMMA], x[MU], x[V_MPS], x[MASS], x[P_RPS], x[Q_RPS],
+                                     x[R_RPS], force_wind_n, body_from_wind, thrust_body_n, force_wind_rate, error,
+                                     gains, max_rates, fed, integral_rates)
     if ok and feedforward and by_actuators:
         memory[HAS_FED], memory[FED_T] = 1.0, t
         memory[FED_RATES:FED_RATES + 3] = fed

@@ -271,7 +271,7 @@ def loads_product(linear_map, grid, n_rows: int) -> np.ndarray:
     return out
 
 
-@jit("(f8[:], i8[:], f8, f8, f8, f8[:], f8[:, :], f8, f8, f8, f8, f8, f8, f8, f8, f8, f8[:])")
+@jit("(f8[:], i8[:], f8, f8, f8, f8[:], f8[:, :], f8, f8, f8, f8, f8, f8, f8, f8, f8, f8[:])", inline=True)
 def _loads(table, cells, span_m: float, chord_m: float, wing_area_m2: float, ref_arm, nozzle_arms, v_mps: float,
            alpha_rad: float, beta_rad: float, p_rps: float, q_rps: float, r_rps: float, qbar_pa: float,
            thrust_left_n: float, thrust_right_n: float, u):

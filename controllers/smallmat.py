@@ -36,7 +36,7 @@ def cross(a: Vec, b: Vec) -> tuple[float, float, float]:
     return (a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0)
 
 
-@jit("(f8[:, :], f8[:])", inline=True)
+@jit("(f8[:, :], f8[:])")
 def cramer(a, b):
     """(x, True) with a x = b for a square array ``a`` of size 1, 2 or 3, by Cramer's rule (its
     cofactors are the cheapest exact inverse at this size); (zeros, False) if ``a`` is exactly
