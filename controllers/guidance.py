@@ -183,7 +183,7 @@ def guided_commands(x, breakpoints_deg, values, slopes, given, cells, span_m: fl
     below it (to shed it), its coefficients looked up in the tables (``table_coefficients``) or,
     where there are none (a polynomial model), the rows of ``given`` at those three alphas."""
     alpha_ref, mu_ref = x[COMMAND], x[COMMAND + 2]
-    u = x[POSITIONS:POSITIONS + len(EFFECTORS)].copy()
+    u = x[POSITIONS:POSITIONS + len(EFFECTORS)]
     m, v, gamma = x[MASS], x[V_MPS], x[GAMMA]
     axial_ref, force_ref = _path_forces(
         coefficients_at(breakpoints_deg, values, slopes, given, 0, math.degrees(alpha_ref)), cells, span_m, chord_m,

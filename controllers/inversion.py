@@ -344,6 +344,12 @@ def channel_mix(effectors: EffectorTable) -> tuple[np.ndarray, np.ndarray]:
     return weights, direct
 
 
+@jit
+def _at_bound(u, lower, upper, i: int) -> bool:
+    """Whether ``u[i]`` rests on its bound of the box ``lower``..``upper`` (within AT_BOUND_RAD)."""
+    return u[i] <= lower[i] + activeset.AT_BOUND_RAD or u[i] >= upper[i] - activeset.AT_BOUND_RAD
+
+
 @jit("(f8[:], f8[:], f8[:], b1, f8[:], b1, f8, f8, b1, f8[:, :], i8[:], f8[:], f8[:])", inline=True)
 def record_commands(u, lower, upper, rolls: bool, equivalent_row, limited: bool, limit_lower: float,
                     limit_upper: float, roll_vectoring: bool, mix_weights, mix_direct, commands, extras):
@@ -367,13 +373,11 @@ def record_commands(u, lower, upper, rolls: bool, equivalent_row, limited: bool,
         extras[c] = math.degrees(value)
     equivalent = activeset.dot(equivalent_row, u)
     extras[n_channels] = math.degrees(equivalent) if rolls else math.nan
-    at = np.empty(u.shape[0], dtype=np.bool_)
-    for i in range(u.shape[0]):
-        at[i] = u[i] <= lower[i] + activeset.AT_BOUND_RAD or u[i] >= upper[i] - activeset.AT_BOUND_RAD
-    aileron = at[2] or (limited and rolls and (equivalent <= limit_lower + activeset.AT_BOUND_RAD
-                                               or equivalent >= limit_upper - activeset.AT_BOUND_RAD))
-    nozzle = at[4] or at[5]
-    flags = (at[0] or at[1], aileron, at[3], nozzle, at[6], roll_vectoring and nozzle)
+    aileron = _at_bound(u, lower, upper, 2) or (limited and rolls and (
+        equivalent <= limit_lower + activeset.AT_BOUND_RAD or equivalent >= limit_upper - activeset.AT_BOUND_RAD))
+    nozzle = _at_bound(u, lower, upper, 4) or _at_bound(u, lower, upper, 5)
+    flags = (_at_bound(u, lower, upper, 0) or _at_bound(u, lower, upper, 1), aileron, _at_bound(u, lower, upper, 3),
+             nozzle, _at_bound(u, lower, upper, 6), roll_vectoring and nozzle)
     for k in range(6):
         extras[n_channels + 1 + k] = 1.0 if flags[k] else 0.0
 
@@ -477,10 +481,10 @@ def outer_step(x, effectiveness, inverse_inertia, u_now, lower, upper, rate_limi
     ``follow_rates`` from the fed-forward rates that ``memory`` holds when bounded by the
     actuators); the integral of the errors (``_integrate``, from the integrated errors that
     ``memory`` holds); the inversion (eq. 28, ``outer.inverted_rates``); and ``memory`` updated.
-    Returns (the commands, the commanded rates, c(x) regular); on a singular c(x) ``memory`` is
-    left as it was."""
+    Returns (the commands (a view of ``x``), the commanded rates, c(x) regular); on a singular
+    c(x) ``memory`` is left as it was."""
     t = x[T_S]
-    command = x[COMMAND:COMMAND + 3].copy()
+    command = x[COMMAND:COMMAND + 3]          # a view: the commands are not written after this
     error = np.empty(3)
     error[0], error[1], error[2] = command[0] - x[ALPHA], command[1] - x[BETA], wrap_rad(command[2] - x[MU])
     reference_rates = x[FED:FED + 3]
@@ -619,7 +623,7 @@ def allocation_step(t_s: float, effectiveness, surface_derivatives, moment_nm, m
     lo, hi = lower, upper
     t_prev = memory[PREVIOUS_T]
     if rate_limited and memory[HAS_PREVIOUS] != 0.0 and t_s > t_prev:
-        lo, hi = rate_box(lower, upper, rate_limits, memory[PREVIOUS_U:PREVIOUS_U + n].copy(), t_s - t_prev)
+        lo, hi = rate_box(lower, upper, rate_limits, memory[PREVIOUS_U:PREVIOUS_U + n], t_s - t_prev)
     limit_row = row if limit_equivalent_aileron else np.zeros(n)
     u, working, achieved, converged = linearised_allocation(
         code, scaled, moment_nm, moment_req_nm, u_lin, lo, hi, w_v, roll_vectoring, active, limit_equivalent_aileron,

@@ -199,7 +199,7 @@ def ndi_step(t_s: float, x, given, params, extras) -> int:
         x[COMMAND], x[COMMAND + 2], x[THROTTLE] = guided_commands(
             x, params.breakpoints_deg, params.values, params.slopes, given[1:], params.cells, span_m, chord_m,
             wing_area_m2, params.ref_arm, params.nozzle_arms, gains[GUIDANCE:])
-    u_now = x[POSITIONS:POSITIONS + len(EFFECTORS)].copy()
+    u_now = x[POSITIONS:POSITIONS + len(EFFECTORS)]         # a view: nothing writes the positions
     (_, force_wind_n, force_wind_rate, body_from_wind, thrust_body_n, moment_nm, effectiveness,
      surface_derivatives) = _loads(table, params.cells, span_m, chord_m, wing_area_m2, params.ref_arm,
                                    params.nozzle_arms, x[V_MPS], x[ALPHA], x[BETA], x[P_RPS], x[Q_RPS], x[R_RPS],

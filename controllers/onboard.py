@@ -275,7 +275,8 @@ def loads_product(linear_map, grid, n_rows: int) -> np.ndarray:
 def _loads(table, cells, span_m: float, chord_m: float, wing_area_m2: float, ref_arm, nozzle_arms, v_mps: float,
            alpha_rad: float, beta_rad: float, p_rps: float, q_rps: float, r_rps: float, qbar_pa: float,
            thrust_left_n: float, thrust_right_n: float, u):
-    """``evaluate``'s arithmetic: the ModelPoint fields as a tuple of arrays, from the coefficient
+    """``evaluate``'s arithmetic: the ModelPoint fields as a tuple of arrays (some are views of the
+    work arrays: columns of the grid and of the loads), from the coefficient
     ``table`` at alpha.
 
     Two matrix products do the aerodynamics: the (axis x variable) table times the variables and
@@ -298,5 +299,4 @@ def _loads(table, cells, span_m: float, chord_m: float, wing_area_m2: float, ref
             effectiveness[i, k] = loads[3 + i, 1 + k]
         effectiveness[i, 4], effectiveness[i, 5] = dp_left[i], dp_right[i]
         effectiveness[i, 6] = dy_left[i] + dy_right[i]
-    return (grid[:, 0].copy(), loads[:3, 0].copy(), loads[:3, 5:].copy(), c_bw, thrust, moment, effectiveness,
-            grid[:, 1:5].copy())
+    return grid[:, 0], loads[:3, 0], loads[:3, 5:], c_bw, thrust, moment, effectiveness, grid[:, 1:5]   # views
