@@ -54,7 +54,7 @@ from aircraft.model import load_airframe, load_plant
 from controllers import compiled
 from controllers.inversion import allocation_step, outer_step
 from controllers.guidance import CHANNELS as GUIDANCE_CHANNELS
-from controllers.guidance import NO_ROWS, GuidanceParams, GuidedController, guidance_arguments, guided_commands
+from controllers.guidance import GuidanceParams, GuidedController, guidance_arguments, guided_commands
 from controllers.ndi import NDIController, NDIParams, _ndi_step, ndi_step
 from controllers.onboard import OnboardModel, _loads, evaluate, positions, table_coefficients
 from harness.adapter import JSBSimAdapter
@@ -181,18 +181,16 @@ def parts(reference: ReferenceTable, seconds: float, airframe: Airframe) -> None
         return guided.step(state.t_s, state, ref)
 
     x = controller._input.fill(state, ref).copy()
-    given = NO_ROWS if controller._looks_up else controller._given(state, ref)
     model = controller.model
     table = model.coefficients(math.degrees(state.alpha_rad))
     u = positions(state)
     point = evaluate(model, state, u)
     out = np.empty(len(controller.extra_keys))
-    x_step = x.copy()
 
     def compiled_step():
         controller.memory[:], controller.active[:] = memory, active
-        x_step[:] = x
-        return _ndi_step(state.t_s, x_step, given, controller.step_params, out)    # as the controller calls it
+        controller._input.array[:] = x              # the step's input vector (StepParams.x), which it writes
+        return _ndi_step(state.t_s, controller.step_params, out)    # as the controller calls it
 
     outer_args = (x, point.effectiveness, model.inverse_inertia, u, *controller.allocation_limits.arrays(),
                   controller.allocation_limits.rate_array, point.force_wind_n, point.body_from_wind,
@@ -225,7 +223,7 @@ def parts(reference: ReferenceTable, seconds: float, airframe: Airframe) -> None
     for label, call in costs:
         print(f"  controller: {label:55s} {_per_call_us(call, 3000):6.1f} us")
     if compiled.ENABLED:       # the compiled step's own arithmetic: called from compiled code, 20,000 times
-        arguments = (state.t_s, x_step, given, controller.step_params, out)
+        arguments = (state.t_s, controller.step_params, out)
         _compiled_calls(1, ndi_step, *arguments)
         t0 = time.process_time()
         _compiled_calls(20000, ndi_step, *arguments)

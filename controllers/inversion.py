@@ -485,17 +485,15 @@ def outer_step(x, effectiveness, inverse_inertia, u_now, lower, upper, rate_limi
     c(x) ``memory`` is left as it was."""
     t = x[T_S]
     command = x[COMMAND:COMMAND + 3]          # a view: the commands are not written after this
-    error = np.empty(3)
-    error[0], error[1], error[2] = command[0] - x[ALPHA], command[1] - x[BETA], wrap_rad(command[2] - x[MU])
+    error = (command[0] - x[ALPHA], command[1] - x[BETA], wrap_rad(command[2] - x[MU]))      # a tuple: no array
     reference_rates = x[FED:FED + 3]
-    max_rates = clips.copy()
+    max_rates = (clips[0], clips[1], clips[2])
     if by_actuators:
         a = authority.attainable_table(effectiveness, inverse_inertia, u_now, lower, upper, rate_limits, x[ALPHA])
         pitch = authority.Authority(a[0, 0], a[0, 1], a[0, 2])
         roll, yaw = authority.Authority(a[1, 0], a[1, 1], a[1, 2]), authority.Authority(a[2, 0], a[2, 1], a[2, 2])
         bound = authority.wind_rate_bounds(pitch, roll, yaw, error[0], error[1], error[2], margin)
-        for i in range(3):
-            max_rates[i] = min(max_rates[i], bound[i])
+        max_rates = (min(clips[0], bound[0]), min(clips[1], bound[1]), min(clips[2], bound[2]))
         if feedforward:
             follow = np.empty((3, 2))
             follow[0, 0], follow[0, 1] = a[0, 0], a[0, 1]         # alpha: pitch

@@ -99,8 +99,11 @@ class NDIController(InversionController):
                                 limits.limit_equivalent_aileron, limits.allocator.code, limits.allocator.rate_box,
                                 params.roll_vectoring, False], dtype=np.int64)
         self._commands = np.empty(self._n_channels)       # ndi_step writes the channel commands here
+        # a polynomial model's coefficients, which the compiled step cannot look up: at the state's
+        # alpha and the guidance loop's three (``ndi_step``'s ``given``); none on tables
+        self._given = NO_ROWS if self._looks_up else np.zeros((4, len(model.aero.names)))
         self._fixed = (limits.rate_array, self._column_scale, w_v, w_u, self.memory, self.active, *limits.mix,
-                       self._commands)
+                       self._commands, self._input.array, self._given)
         self._n_extras = len(self.extra_keys)
         self._throttle = params.throttle
         self._params_for: Bounds | None = None
@@ -118,13 +121,12 @@ class NDIController(InversionController):
         self._n_extras = len(self.extra_keys)
         return True
 
-    def _given(self, state: FlightState, reference: Mapping[str, float]) -> np.ndarray:
-        """The coefficients the compiled step cannot look up itself (``ndi_step``'s ``given``) of
-        a polynomial model."""
-        here = self.model.coefficients(math.degrees(state.alpha_rad))
-        if not self._flags[GUIDED]:
-            return here[None, :]
-        return np.vstack((here, given_rows(self.model, reference["alpha_rad"])))
+    def _fill_given(self, state: FlightState, reference: Mapping[str, float]) -> None:
+        """The coefficients of a polynomial model that the compiled step cannot look up itself
+        (``ndi_step``'s ``given``), written into ``self._given``."""
+        self._given[0] = self.model.coefficients(math.degrees(state.alpha_rad))
+        if self._flags[GUIDED]:
+            self._given[1:] = given_rows(self.model, reference["alpha_rad"])
 
     def step(self, t_s: float, state: FlightState, reference: Mapping[str, float]) -> EffectorCommands:
         limits = self.allocation_limits
@@ -133,10 +135,11 @@ class NDIController(InversionController):
             self.step_params = step_params(*self._model, *limits.arrays(), *self._fixed, self._scalars, self._gains,
                                            self._flags)
         extras = np.empty(self._n_extras)
-        x = self._input.fill(state, reference, self._throttle)
+        x = self._input.fill(state, reference, self._throttle)      # the input vector: StepParams.x
+        if not self._looks_up:
+            self._fill_given(state, reference)
         # every argument is built here with the signature's types: called past numba's dispatch
-        status = _ndi_step(t_s, x, NO_ROWS if self._looks_up else self._given(state, reference), self.step_params,
-                           extras)
+        status = _ndi_step(t_s, self.step_params, extras)
         if status:
             if status == _SINGULAR:
                 raise np.linalg.LinAlgError("commanded_rates: c(x) of eq. 28 is singular")
@@ -150,7 +153,9 @@ _SINGULAR, _NOT_CONVERGED = 1, 2      # what ndi_step returns when it fails (0: 
 # ndi_step's fixed parameters: the on-board model's tables and geometry, the position box, the
 # allocation's rate limits, known losses, weights and channel mix, what the controller remembers
 # between steps (``memory``, ``active``: written in place), the channel commands the step writes
-# (``commands``: read by ``NDIController.step``) and three arrays of the rest, set once:
+# (``commands``: read by ``NDIController.step``), the inputs the controller refills every step
+# (``x``, the ``StepInput`` vector; ``given``, a polynomial model's coefficients) and three arrays
+# of the rest, set once:
 # ``scalars`` (floats), ``gains`` (the outer loop's gains, clips and integral gains, the inner
 # loop's gains, three each, and the guidance loop's ``GuidanceParams.array``) and ``flags``
 # (integers: booleans and the allocator's code). One argument, where each array would cost a
@@ -160,7 +165,8 @@ StepParams = record("StepParams", __name__, (
     ("ref_arm", "f8[:]"), ("nozzle_arms", "f8[:, :]"), ("inertia", "f8[:, :]"), ("inverse_inertia", "f8[:, :]"),
     ("lower", "f8[:]"), ("upper", "f8[:]"), ("rate_limits", "f8[:]"), ("column_scale", "f8[:]"), ("w_v", "f8[:]"),
     ("w_u", "f8[:]"), ("memory", "f8[:]"), ("active", "i8[:]"), ("mix_weights", "f8[:, :]"), ("mix_direct", "i8[:]"),
-    ("commands", "f8[:]"), ("scalars", "f8[:]"), ("gains", "f8[:]"), ("flags", "i8[:]")))
+    ("commands", "f8[:]"), ("x", "f8[:]"), ("given", "f8[:, :]"), ("scalars", "f8[:]"), ("gains", "f8[:]"),
+    ("flags", "i8[:]")))
 SPAN, CHORD, AREA, MARGIN, AILERON_MIN, AILERON_MAX, WLS_GAMMA = range(7)
 OUTER_GAINS, CLIPS, INTEGRAL_GAINS, INNER_GAINS, GUIDANCE = 0, 3, 6, 9, 12
 BY_ACTUATORS, FEEDFORWARD, INTEGRATES, LIMIT_EQUIVALENT_AILERON, ALLOCATOR, RATE_LIMITED, ROLL_VECTORING, GUIDED = (
@@ -169,18 +175,18 @@ BY_ACTUATORS, FEEDFORWARD, INTEGRATES, LIMIT_EQUIVALENT_AILERON, ALLOCATOR, RATE
 
 @jit(StepParams.signature)
 def step_params(breakpoints_deg, values, slopes, cells, ref_arm, nozzle_arms, inertia, inverse_inertia, lower, upper,
-                rate_limits, column_scale, w_v, w_u, memory, active, mix_weights, mix_direct, commands, scalars, gains,
-                flags):
+                rate_limits, column_scale, w_v, w_u, memory, active, mix_weights, mix_direct, commands, x, given,
+                scalars, gains, flags):
     """The ``StepParams`` of these arrays (compiled: a structref that refers to them)."""
     return StepParams(breakpoints_deg, values, slopes, cells, ref_arm, nozzle_arms, inertia, inverse_inertia, lower,
                       upper, rate_limits, column_scale, w_v, w_u, memory, active, mix_weights, mix_direct, commands,
-                      scalars, gains, flags)
+                      x, given, scalars, gains, flags)
 
 
-@jit("(f8, f8[:], f8[:, :], StepParams, f8[:])")
-def ndi_step(t_s: float, x, given, params, extras) -> int:
-    """One step of ``NDIController`` on the input vector ``x`` (``StepInput``): the aero
-    coefficients at its alpha (``coefficients_at``: the tables, or row 0 of ``given``), with the
+@jit("(f8, StepParams, f8[:])")
+def ndi_step(t_s: float, params, extras) -> int:
+    """One step of ``NDIController`` on the input vector ``params.x`` (``StepInput``): the aero
+    coefficients at its alpha (``coefficients_at``: the tables, or row 0 of ``params.given``), with the
     flag GUIDED the guidance loop's commands in place of the reference's alpha, mu and throttle
     (``guidance.guided_commands``, rows 1 to 3 of ``given``), the on-board model at the measured
     positions (``_loads``), the outer loop (``outer_step``), the inner loop
@@ -190,6 +196,7 @@ def ndi_step(t_s: float, x, given, params, extras) -> int:
     Writes the channel commands into ``params.commands`` and the extras (``NDIController.extra_keys``;
     the guidance loop's last) into ``extras``; returns 0, or _SINGULAR or _NOT_CONVERGED (then
     neither is written)."""
+    x, given = params.x, params.given
     scalars, gains, flags, memory, active = params.scalars, params.gains, params.flags, params.memory, params.active
     span_m, chord_m, wing_area_m2 = scalars[SPAN], scalars[CHORD], scalars[AREA]
     guided, limit_equivalent_aileron, roll_vectoring = flags[GUIDED] != 0, flags[LIMIT_EQUIVALENT_AILERON] != 0, (
