@@ -285,3 +285,27 @@ def test_the_aileron_flag_marks_the_equivalent_aileron_on_its_limit_when_it_is_l
     record_commands(u, lower, upper, True, row, limited, -0.4, 0.4, False, weights, direct, commands, extras)
     assert extras[7] == pytest.approx(math.degrees(0.4))              # aileron_equiv_cmd_deg
     assert extras[8:].tolist() == [0.0, flagged, 0.0, 0.0, 0.0, 0.0]  # sat_stab, sat_aileron, ...
+
+
+# which saturation flags (SATURATION_FLAGS order) an effector alone on a bound raises, with roll vectoring
+_FLAGS_OF = {0: (1, 0, 0, 0, 0, 0), 1: (1, 0, 0, 0, 0, 0), 2: (0, 1, 0, 0, 0, 0), 3: (0, 0, 1, 0, 0, 0),
+             4: (0, 0, 0, 1, 0, 1), 5: (0, 0, 0, 1, 0, 1), 6: (0, 0, 0, 0, 1, 0)}
+
+
+@pytest.mark.parametrize("roll_vectoring", [True, False])
+@pytest.mark.parametrize("side", [-1, 1])
+@pytest.mark.parametrize("j", range(7))
+def test_each_effector_on_a_bound_raises_its_own_saturation_flags(j, side, roll_vectoring):
+    """One effector on its lower or upper bound (the rest inside the box) raises its flag: a
+    stabilator half sat_stab, either nozzle sat_tv_pitch and, with roll vectoring, sat_tv_roll;
+    nothing else (the equivalent aileron is not limited here)."""
+    lower, upper = np.full(7, -0.5), np.full(7, 0.5)
+    u = np.full(7, 0.1)
+    u[j] = lower[j] if side < 0 else upper[j]
+    weights, direct = channel_mix(HARV_EFFECTORS)
+    commands, extras = np.empty(7), np.empty(14)
+    record_commands(u, lower, upper, True, np.zeros(7), False, 0.0, 0.0, roll_vectoring, weights, direct, commands,
+                    extras)
+    expected = list(map(float, _FLAGS_OF[j]))
+    expected[5] *= roll_vectoring
+    assert extras[8:].tolist() == expected
