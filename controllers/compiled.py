@@ -63,7 +63,11 @@ def jit(function_or_signature: Callable | str, inline: bool = False) -> Callable
     ``@jit("(f8[:], i8)")``: compiled at import for these argument types (an entry point called
     from Python; called, not inlined, from compiled code): loaded from the disk cache by the
     process that imports it, so that a batch's forked workers inherit it instead of each
-    loading it."""
+    loading it. ``@jit("(f8[:], i8)", inline=True)``: the same, and inlined into its compiled
+    callers too (for the thin cores of a step, each called once: inlined, its array arguments
+    cost no reference counts; every inlined copy is compiled again, so not for the large ones,
+    and not where a call passes more than 30 arguments: CPython passes those as ``*args``,
+    which numba cannot inline)."""
     if callable(function_or_signature):
         return _decorate(function_or_signature, None)
     return functools.partial(_decorate, signature=function_or_signature, inline=inline)

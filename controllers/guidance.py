@@ -172,7 +172,7 @@ K_GAMMA, K_CHI, MAX_ALPHA_RAD, MAX_MU_RAD, K_V, MIN_THROTTLE = range(6)
 N_PARAMS = 6
 
 
-@jit("(f8[:], f8[:], f8[:, :], f8[:, :], f8[:, :], i8[:], f8, f8, f8, f8[:], f8[:, :], f8[:])", inline=True)
+@jit("(f8[:], f8[:], f8[:, :], f8[:, :], f8[:, :], i8[:], f8, f8, f8, f8[:], f8[:, :], f8[:])")
 def guided_commands(x, breakpoints_deg, values, slopes, given, cells, span_m: float, chord_m: float,
                     wing_area_m2: float, ref_arm, nozzle_arms, guidance) -> tuple[float, float, float]:
     """(alpha_c (rad), mu_c (rad), throttle_c): the reference's alpha and mu of the input vector
