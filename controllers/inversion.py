@@ -344,7 +344,13 @@ def channel_mix(effectors: EffectorTable) -> tuple[np.ndarray, np.ndarray]:
     return weights, direct
 
 
-@jit("(f8[:], f8[:], f8[:], b1, f8[:], b1, f8, f8, b1, f8[:, :], i8[:], f8[:], f8[:])")
+@jit
+def _at_bound(u, lower, upper, i: int) -> bool:
+    """Whether ``u[i]`` rests on its bound of the box ``lower``..``upper`` (within AT_BOUND_RAD)."""
+    return u[i] <= lower[i] + activeset.AT_BOUND_RAD or u[i] >= upper[i] - activeset.AT_BOUND_RAD
+
+
+@jit("(f8[:], f8[:], f8[:], b1, f8[:], b1, f8, f8, b1, f8[:, :], i8[:], f8[:], f8[:])", inline=True)
 def record_commands(u, lower, upper, rolls: bool, equivalent_row, limited: bool, limit_lower: float,
                     limit_upper: float, roll_vectoring: bool, mix_weights, mix_direct, commands, extras):
     """The channel commands of the effector positions ``u`` into ``commands`` (the sums of
@@ -367,13 +373,11 @@ def record_commands(u, lower, upper, rolls: bool, equivalent_row, limited: bool,
         extras[c] = math.degrees(value)
     equivalent = activeset.dot(equivalent_row, u)
     extras[n_channels] = math.degrees(equivalent) if rolls else math.nan
-    at = np.empty(u.shape[0], dtype=np.bool_)
-    for i in range(u.shape[0]):
-        at[i] = u[i] <= lower[i] + activeset.AT_BOUND_RAD or u[i] >= upper[i] - activeset.AT_BOUND_RAD
-    aileron = at[2] or (limited and rolls and (equivalent <= limit_lower + activeset.AT_BOUND_RAD
-                                               or equivalent >= limit_upper - activeset.AT_BOUND_RAD))
-    nozzle = at[4] or at[5]
-    flags = (at[0] or at[1], aileron, at[3], nozzle, at[6], roll_vectoring and nozzle)
+    aileron = _at_bound(u, lower, upper, 2) or (limited and rolls and (
+        equivalent <= limit_lower + activeset.AT_BOUND_RAD or equivalent >= limit_upper - activeset.AT_BOUND_RAD))
+    nozzle = _at_bound(u, lower, upper, 4) or _at_bound(u, lower, upper, 5)
+    flags = (_at_bound(u, lower, upper, 0) or _at_bound(u, lower, upper, 1), aileron, _at_bound(u, lower, upper, 3),
+             nozzle, _at_bound(u, lower, upper, 6), roll_vectoring and nozzle)
     for k in range(6):
         extras[n_channels + 1 + k] = 1.0 if flags[k] else 0.0
 
@@ -466,65 +470,49 @@ def _integrate(error_rad, total, dt_s: float, gains) -> tuple[np.ndarray, np.nda
     return grown, out
 
 
-@jit("(f8[:, :], f8[:, :], f8[:], f8[:], f8[:], f8[:], f8, f8, f8, f8, f8, f8, f8, f8, f8, f8[:], f8[:, :], f8[:], "
-     "f8[:, :], f8[:], f8[:], f8[:], b1, f8, b1, f8[:], f8, f8[:], f8[:], b1, f8, f8[:])")
-def _outer_rates(effectiveness, inverse_inertia, u_now, lower, upper, rate_limits, alpha_rad: float, beta_rad: float,
-                 gamma_rad: float, mu_rad: float, v_mps: float, mass_kg: float, p_rps: float, q_rps: float,
-                 r_rps: float, force_wind_n, body_from_wind, thrust_body_n, force_wind_rate, error_rad, gains,
-                 clips, by_actuators: bool, margin: float, feedforward: bool, reference_rates, fed_dt_s: float, fed,
-                 integral_gains, integrates: bool, integral_dt_s: float, integral):
-    """``OuterLoop.rates`` on arrays: the desired-rate clips bounded, with ``by_actuators``, by the
-    stopping rates of the effectors' authority (``authority``), the reference's rates fed forward
-    (moved by ``follow_rates`` when bounded by the actuators), the integral, and the inversion (eq. 28).
-    Returns (rates, c(x) regular, fed-forward rates, integrated errors)."""
-    max_rates = clips.copy()
+@jit("(f8[:], f8[:, :], f8[:, :], f8[:], f8[:], f8[:], f8[:], f8[:], f8[:, :], f8[:], f8[:, :], f8[:], f8[:], "
+     "f8[:], b1, f8, b1, b1, f8[:])", inline=True)
+def outer_step(x, effectiveness, inverse_inertia, u_now, lower, upper, rate_limits, force_wind_n, body_from_wind,
+               thrust_body_n, force_wind_rate, gains, clips, integral_gains, by_actuators: bool, margin: float,
+               feedforward: bool, integrates: bool, memory):
+    """``OuterLoop.rates`` on the input vector ``x`` (``StepInput``): the errors (the mu error the
+    short way round); the desired-rate clips bounded, with ``by_actuators``, by the stopping rates
+    of the effectors' authority (``authority``); the reference's rates fed forward (moved by
+    ``follow_rates`` from the fed-forward rates that ``memory`` holds when bounded by the
+    actuators); the integral of the errors (``_integrate``, from the integrated errors that
+    ``memory`` holds); the inversion (eq. 28, ``outer.inverted_rates``); and ``memory`` updated.
+    Returns (the commands (a view of ``x``), the commanded rates, c(x) regular); on a singular
+    c(x) ``memory`` is left as it was."""
+    t = x[T_S]
+    command = x[COMMAND:COMMAND + 3]          # a view: the commands are not written after this
+    error = (command[0] - x[ALPHA], command[1] - x[BETA], wrap_rad(command[2] - x[MU]))      # a tuple: no array
+    reference_rates = x[FED:FED + 3]
+    max_rates = (clips[0], clips[1], clips[2])
     if by_actuators:
-        a = authority.attainable_table(effectiveness, inverse_inertia, u_now, lower, upper, rate_limits, alpha_rad)
+        a = authority.attainable_table(effectiveness, inverse_inertia, u_now, lower, upper, rate_limits, x[ALPHA])
         pitch = authority.Authority(a[0, 0], a[0, 1], a[0, 2])
         roll, yaw = authority.Authority(a[1, 0], a[1, 1], a[1, 2]), authority.Authority(a[2, 0], a[2, 1], a[2, 2])
-        bound = authority.wind_rate_bounds(pitch, roll, yaw, error_rad[0], error_rad[1], error_rad[2], margin)
-        for i in range(3):
-            max_rates[i] = min(max_rates[i], bound[i])
+        bound = authority.wind_rate_bounds(pitch, roll, yaw, error[0], error[1], error[2], margin)
+        max_rates = (min(clips[0], bound[0]), min(clips[1], bound[1]), min(clips[2], bound[2]))
         if feedforward:
             follow = np.empty((3, 2))
             follow[0, 0], follow[0, 1] = a[0, 0], a[0, 1]         # alpha: pitch
             follow[1, 0], follow[1, 1] = a[2, 0], a[2, 1]         # beta: yaw
             follow[2, 0], follow[2, 1] = a[1, 0], a[1, 1]         # mu: roll
-            fed_now = follow_rates(reference_rates, fed, fed_dt_s, margin, follow)
+            fed_t = memory[FED_T] if memory[HAS_FED] != 0.0 else t
+            fed = follow_rates(reference_rates, memory[FED_RATES:FED_RATES + 3], t - fed_t, margin, follow)
         else:
-            fed_now = np.zeros(3)
+            fed = np.zeros(3)
     else:
-        fed_now = reference_rates.copy() if feedforward else np.zeros(3)
+        fed = reference_rates.copy() if feedforward else np.zeros(3)
     if integrates:
-        integral_now, integral_rates = _integrate(error_rad, integral, integral_dt_s, integral_gains)
+        integral_t = memory[INTEGRAL_T] if memory[HAS_INTEGRAL] != 0.0 else t
+        integral, integral_rates = _integrate(error, memory[INTEGRAL:INTEGRAL + 3], t - integral_t, integral_gains)
     else:
-        integral_now = integral_rates = np.zeros(3)       # not written: one array for both
-    rates, ok = outer.inverted_rates(alpha_rad, beta_rad, gamma_rad, mu_rad, v_mps, mass_kg, p_rps, q_rps, r_rps,
-                                     force_wind_n, body_from_wind, thrust_body_n, force_wind_rate, error_rad, gains,
-                                     max_rates, fed_now, integral_rates)
-    return rates, ok, fed_now, integral_now
-
-
-@jit("(f8[:], f8[:, :], f8[:, :], f8[:], f8[:], f8[:], f8[:], f8[:], f8[:, :], f8[:], f8[:, :], f8[:], f8[:], "
-     "f8[:], b1, f8, b1, b1, f8[:])")
-def outer_step(x, effectiveness, inverse_inertia, u_now, lower, upper, rate_limits, force_wind_n, body_from_wind,
-               thrust_body_n, force_wind_rate, gains, clips, integral_gains, by_actuators: bool, margin: float,
-               feedforward: bool, integrates: bool, memory):
-    """``OuterLoop.rates`` on the input vector ``x`` (``StepInput``): the errors (the mu error the
-    short way round), ``_outer_rates`` with the fed-forward rates and the integrated errors that
-    ``memory`` holds, and ``memory`` updated. Returns (the commands, the commanded rates, c(x)
-    regular); on a singular c(x) ``memory`` is left as it was."""
-    t = x[T_S]
-    command = x[COMMAND:COMMAND + 3].copy()
-    error = np.empty(3)
-    error[0], error[1], error[2] = command[0] - x[ALPHA], command[1] - x[BETA], wrap_rad(command[2] - x[MU])
-    fed_t = memory[FED_T] if memory[HAS_FED] != 0.0 else t
-    integral_t = memory[INTEGRAL_T] if memory[HAS_INTEGRAL] != 0.0 else t
-    rates, ok, fed, integral = _outer_rates(
-        effectiveness, inverse_inertia, u_now, lower, upper, rate_limits, x[ALPHA], x[BETA], x[GAMMA], x[MU],
-        x[V_MPS], x[MASS], x[P_RPS], x[Q_RPS], x[R_RPS], force_wind_n, body_from_wind, thrust_body_n,
-        force_wind_rate, error, gains, clips, by_actuators, margin, feedforward, x[FED:FED + 3], t - fed_t,
-        memory[FED_RATES:FED_RATES + 3], integral_gains, integrates, t - integral_t, memory[INTEGRAL:INTEGRAL + 3])
+        integral = integral_rates = np.zeros(3)       # not written: one array for both
+    rates, ok = outer.inverted_rates(x[ALPHA], x[BETA], x[GAMMA], x[MU], x[V_MPS], x[MASS], x[P_RPS], x[Q_RPS],
+                                     x[R_RPS], force_wind_n, body_from_wind, thrust_body_n, force_wind_rate, error,
+                                     gains, max_rates, fed, integral_rates)
     if ok and feedforward and by_actuators:
         memory[HAS_FED], memory[FED_T] = 1.0, t
         memory[FED_RATES:FED_RATES + 3] = fed
@@ -624,7 +612,7 @@ class InversionController:
 
 
 @jit("(f8, f8[:, :], f8[:, :], f8[:], f8[:], f8[:], f8[:], f8[:], f8[:], f8[:], f8, f8, b1, i8, b1, b1, f8[:], "
-     "f8[:], f8, f8[:], i8[:])")
+     "f8[:], f8, f8[:], i8[:])", inline=True)
 def allocation_step(t_s: float, effectiveness, surface_derivatives, moment_nm, moment_req_nm, u_lin, lower, upper,
                     rate_limits, column_scale, aileron_min_rad: float, aileron_max_rad: float,
                     limit_equivalent_aileron: bool, code: int, rate_limited: bool, roll_vectoring: bool, w_v, w_u,
@@ -644,7 +632,7 @@ def allocation_step(t_s: float, effectiveness, surface_derivatives, moment_nm, m
     lo, hi = lower, upper
     t_prev = memory[PREVIOUS_T]
     if rate_limited and memory[HAS_PREVIOUS] != 0.0 and t_s > t_prev:
-        lo, hi = rate_box(lower, upper, rate_limits, memory[PREVIOUS_U:PREVIOUS_U + n].copy(), t_s - t_prev)
+        lo, hi = rate_box(lower, upper, rate_limits, memory[PREVIOUS_U:PREVIOUS_U + n], t_s - t_prev)
     limit_row = row if limit_equivalent_aileron else np.zeros(n)
     u, working, achieved, converged = linearised_allocation(
         code, scaled, moment_nm, moment_req_nm, u_lin, lo, hi, w_v, roll_vectoring, active, limit_equivalent_aileron,
