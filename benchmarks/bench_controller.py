@@ -124,7 +124,7 @@ def closed_loop(params: NDIParams, reference: ReferenceTable, seconds: float, ai
     adapter = _trimmed(params.resolved_limit_set)
     lo, hi = airframe.aero.alpha_range_deg
     limits = DepartureLimits(math.radians(lo), math.radians(hi), math.radians(30.0), 15.0)
-    inner = NDIController(params, airframe, 1.0 / RATE_HZ)
+    inner = NDIController(params, airframe, every / RATE_HZ)
     controller = TimedController(inner if guidance is None else GuidedController(inner, guidance, inner.model))
     simulation = Simulation(adapter, controller, reference, SimulationConfig(seconds, every, limits),
                             lambda a: None, initialised=True)      # trimmed already

@@ -92,8 +92,9 @@ NOTES = (
     "paper's formulation does, and its point-mass model has no stabilator lift: the flown aircraft uses the "
     "nozzles for moment and trims with the stabilator, so it turns less (about two thirds of the shortfall "
     "from the nozzles, one third from the stabilator's lift and drag). The minimum-time reference is "
-    "optimised without vector force and with the trimming stabilator's lift and drag (`vector_force = "
-    "false`, `stabilator_trim_forces = true` in its sidecar), and is flown to its heading.",
+    "optimised without vector force, with the trimming stabilator's lift and drag and moment-feasible "
+    "(`vector_force = false`, `stabilator_trim_forces = true`, `moment_feasibility = true` in its sidecar: "
+    "it starts at rest and rolls within the lateral authority), and is flown to its heading.",
     "- 'ideal-actuators' removes the rate limits and the lag of every effector (the paper's model has no "
     "actuator dynamics); the allocation then switches between limits from step to step (bang-bang), "
     "visible in the effector figures.",

@@ -6,6 +6,7 @@ import math
 from pathlib import Path
 
 import numpy as np
+import pandas as pd
 import pytest
 
 import aircraft
@@ -18,9 +19,11 @@ from controllers.ndi import NDIController, NDIParams
 from controllers.onboard import evaluate, positions
 from controllers.outer import commanded_rates
 from controllers.types import EffectorCommands, ExtrasRow
+from harness.cli import main
 from test_controllers_support import DT_S, HARV_EFFECTORS, make_state
 
 SOURCE = "runs/step.toml"
+MIN_TIME = Path(__file__).resolve().parent.parent / "runs" / "herbst" / "scenarios" / "min-time.toml"
 
 
 class StepReference:
@@ -185,6 +188,24 @@ def test_the_first_command_after_a_reset_moves_at_most_one_rate_step_from_the_po
     moves = [(value - held, name) for (value, name), held in zip(_effectors(first), state.effectors_rad)]
     assert all(abs(m) <= getattr(limits, k).rate_rps * DT_S + 1e-12 for m, k in moves)
     assert any(abs(m) == pytest.approx(getattr(limits, k).rate_rps * DT_S) for m, k in moves)  # a rate limit bites
+
+
+@pytest.mark.parametrize("every", [1, 4])
+def test_a_flight_s_first_command_moves_one_controller_period_at_the_rates(harv, tmp_path, every):
+    """Flown through ``harv run`` with the controller every ``every`` JSBSim steps: the first
+    command is bounded by the rates over the controller period the harness gives (every / rate),
+    and the demand at the start of the min-time Herbst reaches that bound."""
+    out = tmp_path / "out"
+    assert main(["run", str(MIN_TIME), "--out", str(out), "--set", "simulation.duration_s=0.1",
+                 "--set", f"simulation.controller_every={every}"]) == 0
+    first = pd.read_csv(out / "log.csv").iloc[0]
+    limits = harv.limit_sets["paper"]
+    period_s = every / 120.0
+    moves = [(abs(first[f"{command}_cmd_deg"] - first[f"{position}_deg"]), getattr(limits, name).rate_rps)
+             for command, position, name in (("stab_left", "stab_left", "stab"), ("aileron", "da", "aileron"),
+                                             ("rudder", "dr", "rudder"), ("tv_yaw", "tv_yaw", "tv_yaw"))]
+    assert all(move <= math.degrees(rate * period_s) + 1e-9 for move, rate in moves), moves
+    assert any(move == pytest.approx(math.degrees(rate * period_s)) for move, rate in moves), moves
 
 
 @pytest.mark.parametrize("allocator", ["daisy-chain", "wls"])

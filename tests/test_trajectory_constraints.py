@@ -261,6 +261,17 @@ def test_pitch_trim_binds_at_both_stabilator_limits_and_holds_within_what_the_si
 SHIPPED = Path(__file__).resolve().parents[1] / "runs" / "optimise"
 
 
+def test_a_sidecar_older_than_moment_feasibility_records_the_formulation_without_it():
+    """The min-time problem is moment-feasible by default, but a sidecar written before the
+    setting existed (no ``moment_feasibility`` key) was solved without it: the study must solve
+    that problem again, not today's default."""
+    meta = json.loads((SHIPPED / "min-time-collocation.json").read_text())
+    assert meta["config"]["moment_feasibility"] is True and pc.recorded_config(meta).moment_feasibility
+    del meta["config"]["moment_feasibility"]
+    old = pc.recorded_config(meta)
+    assert old.moment_feasibility is False and old.nz_bounds_g == tuple(meta["config"]["nz_bounds_g"])
+
+
 @pytest.mark.parametrize("name", sorted(p.stem for p in SHIPPED.glob("*.csv")
                                         if not p.name.endswith(".margins.csv")))
 def test_shipped_sidecar_reports_the_check_of_its_own_table(name, airframe):

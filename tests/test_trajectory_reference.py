@@ -122,6 +122,20 @@ BAD_OPTIONS = [
 FIELDS = [f.name for f in dataclasses.fields(HerbstConfig) if "_" in f.name]   # not words of the line
 
 
+@pytest.mark.parametrize("argv", [["--vector-force"], ["--no-trim-forces"], ["--trim-constraint", "off"]])
+def test_a_min_time_flag_that_needs_the_formulation_without_moment_feasibility_says_how(tmp_path, capsys, argv):
+    """Moment feasibility is the min-time problem's default, so the user may not have asked for it:
+    the line says how to turn it off; for the paper problem, where it was asked for, it does not."""
+    hint = "; it is the min-time problem's default, --no-moment-feasibility without it\n"
+    assert main(["optimise", "herbst", "--problem", "min-time", "--out", str(tmp_path / "ref.csv"), *argv]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and err.endswith(hint), err
+    assert main(["optimise", "herbst", "--moment-feasibility", "--out", str(tmp_path / "ref.csv"), *argv]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "needs" in err and "default" not in err, err
+    assert list(tmp_path.iterdir()) == []
+
+
 @pytest.mark.parametrize("argv, option", BAD_OPTIONS, ids=[" ".join(a) for a, _ in BAD_OPTIONS])
 def test_cli_bad_input_names_the_option_not_the_field(tmp_path, capsys, argv, option):
     assert main(["optimise", "herbst", "--out", str(tmp_path / "ref.csv"), *argv]) == 2

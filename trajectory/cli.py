@@ -65,8 +65,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     herbst.add_argument("--alpha-max-deg", type=float, default=None,
                         help="largest alpha, deg (paper 90, min-time 70)")
     herbst.add_argument("--nz-max-g", type=float, default=None,
-                        help="largest load factor n_z, g (eq. 5; default 4.3, with --moment-feasibility 3.8: "
-                             "the tracking's margin; the smallest is then -1.5)")
+                        help="largest load factor n_z, g (eq. 5; default 4.3, moment-feasible (min-time's "
+                             "default) 3.8: the tracking's margin; the smallest is then -1.5)")
     herbst.add_argument("--intervals", type=int, default=None,
                         help="collocation intervals per stage (paper 20, min-time 40)")
     herbst.add_argument("--mesh-refinements", type=int, default=None,
@@ -96,7 +96,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                         metavar=("V_MPS", "GAMMA_DEG"), help="paper stage-1 target (30 60)")
     herbst.add_argument("--hessian", choices=HESSIANS, default=None,
                         help="IPOPT's Hessian: exact or limited-memory (L-BFGS; default: "
-                             "limited-memory with --moment-feasibility, else exact)")
+                             "limited-memory when moment-feasible, min-time's default, else exact)")
     herbst.add_argument("--max-iter", type=int, default=3000,
                         help="iteration limit: IPOPT's, or per stage for steepest descent")
     herbst.add_argument("--sd-intervals", type=int, default=None,

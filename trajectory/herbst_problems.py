@@ -48,15 +48,14 @@ stays ``FEASIBLE_NZ_MARGIN_G`` inside eq. 5 (-1.5 <= n_z <= 3.8), the tracking's
 bound.
 
 Both: vector angle limits (eq. 3) and rates (eq. 4) from the aircraft's limit set, -2 <= n_z <= 4.3
-(eq. 5), |alpha'| and |mu'| bounded (defaults 30 deg/s: the DI outer loop must follow them), the
-flight starts in level equilibrium (gamma' = 0, mu = 0, vectors neutral), h >= h0 (h0 is the ground
-for the default h0 = 0, sea level). The quasi-static pitch-trim condition (``PointMassModel.
-trim_margins``) is a hard path constraint when ``trim_constraint`` is set (default: min-time only,
-so that the paper problem stays the paper's formulation and can be checked against it).
-``trajectory.path_constraints`` lists these path constraints and checks them on the output table;
-while the table leaves one by more than its tolerance, the solve is repeated on twice the
-intervals, at most ``mesh_refinements`` times.
-"""
+(eq. 5; -1.5..3.8 when moment-feasible), |alpha'| and |mu'| bounded (defaults 30 deg/s: the DI
+outer loop must follow them), the flight starts in level equilibrium (gamma' = 0, mu = 0, vectors
+neutral), h >= h0 (h0 is the ground for the default h0 = 0, sea level). The quasi-static pitch-trim
+condition (``PointMassModel. trim_margins``) is a hard path constraint when ``trim_constraint`` is
+set (default: min-time only, so that the paper problem stays the paper's formulation and can be
+checked against it). ``trajectory.path_constraints`` lists these path constraints and checks them
+on the output table; while the table leaves one by more than its tolerance, the solve is repeated
+on twice the intervals, at most ``mesh_refinements`` times. """
 
 from __future__ import annotations
 
@@ -191,17 +190,22 @@ class HerbstConfig:
             bad("pitch_accel_fraction", f"= {self.pitch_accel_fraction}: expected a fraction in (0, 1]")
         trim = name("trim_constraint")
         if self.moment_feasibility:     # the flyable formulation (module docstring)
+            # min-time's default: say how to turn it off (the user may not have asked for it)
+            key = name("moment_feasibility")
+            unset = f"--no-{key[2:]}" if key.startswith("--") else f"{key} = false"
+            off = f"; it is the min-time problem's default, {unset} without it" if self.problem == "min-time" else ""
             if self.vector_force:
                 bad("moment_feasibility", f"needs thrust along body x ({name('vector_force')} off): the "
-                    "nozzles are the controller's, for moment")
+                    f"nozzles are the controller's, for moment{off}")
             if not self.stabilator_trim_forces:
-                bad("moment_feasibility", f"needs the stabilator's trim forces ({name('stabilator_trim_forces')})")
+                bad("moment_feasibility",
+                    f"needs the stabilator's trim forces ({name('stabilator_trim_forces')}){off}")
             if not 0.0 <= self.moment_margin < 0.5:
                 bad("moment_margin", f"= {self.moment_margin}: expected 0 <= margin < 0.5")
             if not 0.0 <= lateral_margin(self) < 1.0:
                 bad("lateral_margin", f"= {lateral_margin(self)}: expected 0 <= margin < 1")
             if not self.use_trim_constraint:
-                bad("moment_feasibility", f"needs the pitch-trim constraint ({trim})")
+                bad("moment_feasibility", f"needs the pitch-trim constraint ({trim}){off}")
         if self.stabilator_trim_forces and not self.use_trim_constraint:
             bad("stabilator_trim_forces", f"needs the pitch-trim constraint ({trim}), "
                 "which keeps the trimming stabilator within its limits")
