@@ -1,7 +1,8 @@
 """``harv herbst``: the Herbst study end to end, on embedded defaults.
 
 1. The optimal references are computed again (``trajectory``, collocation) with the settings
-   recorded in the sidecars of the references the study's scenarios name.
+   recorded in the sidecars of the references the study's scenarios name, up to ``--jobs`` at a
+   time in forked processes.
 2. The cases (``runs/herbst/scenarios/*.toml``) are flown, the DI controller in the loop, as one
    batch per variant (``VARIANTS``): with the project's recommended controller and sensor noise
    (``study-harv.toml``, the headline), as the paper sets them (its gains on the HARV's actuator
@@ -28,9 +29,12 @@ status 130 and keeps what had finished (the references solved, the runs flown); 
 from __future__ import annotations
 
 import argparse
+import contextlib
 import csv
 import json
 import math
+import multiprocessing
+import os
 import shutil
 import sys
 import tomllib
@@ -336,6 +340,29 @@ def compute_reference(sidecar: Path, out_csv: Path) -> dict:
     return meta
 
 
+def _solve_into(job: tuple[Path, Path]) -> dict:
+    """``compute_reference`` of (shipped reference, table to write): one reference of the study."""
+    shipped, out_csv = job
+    return compute_reference(sidecar_path(shipped), out_csv)
+
+
+def solve_references(references: dict[Path, str], optimise_dir: Path, jobs: int | None) -> None:
+    """Solve the study's references again into ``optimise_dir``, up to ``jobs`` at a time in
+    forked processes (each solve is one process's arithmetic, so a table is the same bytes either
+    way); a line each, in the study's order. A Ctrl-C ends the workers (the pool's exit
+    terminates them) and keeps the references already written (each is written whole)."""
+    todo = [(shipped, optimise_dir / name) for shipped, name in references.items()]
+    n = min(len(todo), jobs or os.cpu_count() or 1)
+    with progress.bar(len(todo), "harv herbst: references", "ref") as bar, \
+            (multiprocessing.get_context("fork").Pool(n) if n > 1 else contextlib.nullcontext()) as pool:
+        metas = pool.imap(_solve_into, todo) if pool is not None else map(_solve_into, todo)
+        for (_, out_csv), meta in zip(todo, metas):
+            bar.clear()
+            print(f"harv herbst: reference {out_csv.name}: {meta['solver']['status']}, "
+                  f"{meta['cost']['final_time_s']:.2f} s manoeuvre, solved in {meta['wall_time_s']['total']:.1f} s")
+            bar.update()
+
+
 def run_study(out_dir: Path, jobs: int | None = None, executor: str = "local",
               study_dir: Path | None = None, force: bool = False) -> list[dict]:
     """Run the whole study into ``out_dir``; returns the summary rows. ``out_dir`` must not hold
@@ -366,14 +393,7 @@ def run_study(out_dir: Path, jobs: int | None = None, executor: str = "local",
     with staged_dir(out_dir / "spec" / "herbst") as spec_copy:    # a record of the study, as given
         shutil.copytree(study_dir, spec_copy, ignore=shutil.ignore_patterns("out"), dirs_exist_ok=True)
     make_dirs(optimise_dir)
-    with progress.bar(len(references), "harv herbst: references", "ref") as bar:
-        for shipped, name in references.items():
-            bar.set_postfix_str(name)
-            meta = compute_reference(sidecar_path(shipped), optimise_dir / name)
-            bar.clear()
-            print(f"harv herbst: reference {name}: {meta['solver']['status']}, "
-                  f"{meta['cost']['final_time_s']:.2f} s manoeuvre, solved in {meta['wall_time_s']['total']:.1f} s")
-            bar.update()
+    solve_references(references, optimise_dir, jobs)
 
     def fresh_reference(scenario: Path) -> dict:
         """The flights read the references computed now; every other path of a scenario is its own."""

@@ -176,18 +176,32 @@ def make_study(root: Path, refs: Path, duration_s: float | None = 1.0, intervals
     return study
 
 
-def test_ctrl_c_while_herbst_solves_a_reference_keeps_no_half_of_it(tmp_path, coarse_reference):
+@pytest.mark.parametrize("jobs", [1, 2])
+def test_ctrl_c_while_herbst_solves_a_reference_keeps_no_half_of_it(tmp_path, coarse_reference, jobs):
+    """With ``--jobs 2`` the study's two references are solved in two forked processes at once:
+    the Ctrl-C ends both, leaves no process behind and no half of either table."""
     study = make_study(tmp_path, coarse_reference, intervals=60)
+    if jobs > 1:                       # a second case on a second reference (the same problem)
+        for suffix in (".csv", ".json"):
+            shutil.copy(tmp_path / "optimise" / f"min-time{suffix}", tmp_path / "optimise" / f"other{suffix}")
+        case = (study / "scenarios" / "case.toml").read_text()
+        (study / "scenarios" / "other.toml").write_text(case.replace("min-time.csv", "other.csv"))
+        for _, spec, _ in VARIANTS:
+            (study / spec).write_text('scenarios = ["scenarios/case.toml", "scenarios/other.toml"]\n')
     out = tmp_path / "out"
-    proc = start("herbst", "--study", str(study), "--out", str(out), "--jobs", "1")
-    wait_for(proc, lambda: "ipopt" in maps(proc.pid))
+    proc = start("herbst", "--study", str(study), "--out", str(out), "--jobs", str(jobs))
+    solving = (lambda: "ipopt" in maps(proc.pid)) if jobs == 1 else (
+        lambda: sum("ipopt" in maps(c) for c in children(proc.pid)) == 2)
+    wait_for(proc, solving)
     time.sleep(0.2)
     status, err = interrupt(proc)
     assert_interrupted(status, err)
     assert "--force" in err
     assert (out / "spec" / "herbst" / "study.toml").is_file()      # the study's record, whole
-    assert list((out / "spec" / "optimise").iterdir()) == []       # the reference cut short: not there
+    assert list((out / "spec" / "optimise").iterdir()) == []       # the references cut short: not there
     assert not (out / "runs").exists() and not leftovers(out)
+    with pytest.raises(ProcessLookupError):                          # no worker left in the group
+        os.killpg(proc.pid, 0)
 
 
 def test_herbst_flies_the_study_paths_as_run_does_ctrl_c_keeps_what_finished_and_force_reruns(
