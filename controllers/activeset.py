@@ -21,6 +21,12 @@ AT_BOUND_RAD = 1e-9
 
 
 @jit
+def on_bound(x: float, lower: float, upper: float) -> bool:
+    """Whether ``x`` rests on the bound ``lower`` or ``upper`` (within AT_BOUND_RAD)."""
+    return x <= lower + AT_BOUND_RAD or x >= upper - AT_BOUND_RAD
+
+
+@jit
 def dot(a, b) -> float:
     """Sum of the products, in index order."""
     total = 0.0

@@ -34,8 +34,6 @@ from controllers.compiled import jit
 from controllers.smallmat import Vec, cramer, dot, floats
 from controllers.types import FlightState
 
-_AT_BOUND_RAD = activeset.AT_BOUND_RAD
-
 
 @dataclass(frozen=True)
 class Bounds:
@@ -46,8 +44,7 @@ class Bounds:
 
     def at_bound(self, u: Vec) -> np.ndarray:
         """True where ``u`` rests on its lower or upper bound."""
-        return np.array([x <= lo + _AT_BOUND_RAD or x >= hi - _AT_BOUND_RAD
-                         for x, lo, hi in zip(u, self.lower, self.upper)])
+        return np.array([activeset.on_bound(x, lo, hi) for x, lo, hi in zip(u, self.lower, self.upper)])
 
 
 def position_bounds(limits: Limits, effectors: EffectorTable) -> Bounds:
@@ -94,8 +91,7 @@ class RowLimit:
         return dot(self.row, floats(u))
 
     def at_bound(self, u: Vec) -> bool:
-        x = self.value(u)
-        return x <= self.lower + _AT_BOUND_RAD or x >= self.upper - _AT_BOUND_RAD
+        return activeset.on_bound(self.value(u), self.lower, self.upper)
 
     def within(self, bounds: Bounds) -> RowLimit:
         """This limit narrowed to what the box can reach; if the two do not overlap, pinned to the

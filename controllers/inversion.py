@@ -33,6 +33,7 @@ from controllers.allocation import (ALLOCATORS, MAX_WLS_ITERATIONS, Allocator, B
                                     equivalent_aileron, linearised_allocation, position_bounds, rate_box, rate_limits,
                                     variable_weights, wls_row_weights)
 from controllers import activeset, authority, outer
+from controllers.activeset import on_bound
 from controllers.compiled import jit, wrap_rad
 from controllers.onboard import EFFECTORS, ModelPoint, OnboardModel
 from controllers.types import FlightState
@@ -344,12 +345,6 @@ def channel_mix(effectors: EffectorTable) -> tuple[np.ndarray, np.ndarray]:
     return weights, direct
 
 
-@jit
-def _at_bound(u, lower, upper, i: int) -> bool:
-    """Whether ``u[i]`` rests on its bound of the box ``lower``..``upper`` (within AT_BOUND_RAD)."""
-    return u[i] <= lower[i] + activeset.AT_BOUND_RAD or u[i] >= upper[i] - activeset.AT_BOUND_RAD
-
-
 @jit("(f8[:], f8[:], f8[:], b1, f8[:], b1, f8, f8, b1, f8[:, :], i8[:], f8[:], f8[:])", inline=True)
 def record_commands(u, lower, upper, rolls: bool, equivalent_row, limited: bool, limit_lower: float,
                     limit_upper: float, roll_vectoring: bool, mix_weights, mix_direct, commands, extras):
@@ -373,11 +368,11 @@ def record_commands(u, lower, upper, rolls: bool, equivalent_row, limited: bool,
         extras[c] = math.degrees(value)
     equivalent = activeset.dot(equivalent_row, u)
     extras[n_channels] = math.degrees(equivalent) if rolls else math.nan
-    aileron = _at_bound(u, lower, upper, 2) or (limited and rolls and (
-        equivalent <= limit_lower + activeset.AT_BOUND_RAD or equivalent >= limit_upper - activeset.AT_BOUND_RAD))
-    nozzle = _at_bound(u, lower, upper, 4) or _at_bound(u, lower, upper, 5)
-    flags = (_at_bound(u, lower, upper, 0) or _at_bound(u, lower, upper, 1), aileron, _at_bound(u, lower, upper, 3),
-             nozzle, _at_bound(u, lower, upper, 6), roll_vectoring and nozzle)
+    aileron = on_bound(u[2], lower[2], upper[2]) or (limited and rolls and on_bound(equivalent, limit_lower,
+                                                                                      limit_upper))
+    nozzle = on_bound(u[4], lower[4], upper[4]) or on_bound(u[5], lower[5], upper[5])
+    flags = (on_bound(u[0], lower[0], upper[0]) or on_bound(u[1], lower[1], upper[1]), aileron,
+             on_bound(u[3], lower[3], upper[3]), nozzle, on_bound(u[6], lower[6], upper[6]), roll_vectoring and nozzle)
     for k in range(6):
         extras[n_channels + 1 + k] = 1.0 if flags[k] else 0.0
 
