@@ -67,14 +67,14 @@ def start(*args: str) -> subprocess.Popen:
                             text=True)
 
 
-def wait_for(proc: subprocess.Popen, condition, timeout_s: float = 60.0) -> None:
+def wait_for(proc: subprocess.Popen, condition, timeout_s: float = 60.0, poll_s: float = 0.01) -> None:
     deadline = time.monotonic() + timeout_s
     while not condition():
         if proc.poll() is not None:
             out, err = proc.communicate()
             pytest.fail(f"ended with status {proc.returncode} before the moment: {err}")
         assert time.monotonic() < deadline, "timed out"
-        time.sleep(0.01)
+        time.sleep(poll_s)
 
 
 def maps(pid: int) -> str:
@@ -211,11 +211,9 @@ def test_herbst_flies_the_study_paths_as_run_does_ctrl_c_keeps_what_finished_and
     proc = start("herbst", "--study", str(study), "--out", str(out), "--jobs", "1")
     first = out / "runs" / VARIANTS[1][0] / "0001-case"     # the second variant's flight
 
-    def flying() -> bool:
-        return (out / "runs" / VARIANTS[0][0] / "0001-case" / "meta.json").is_file() and any(
-            "_jsbsim" in maps(k) for k in children(proc.pid))
-    wait_for(proc, flying)
-    time.sleep(0.1)
+    def flying() -> bool:      # the second flight's folder staged: from then until it lands, a fraction of a second
+        return any(first.parent.glob(f".{first.name}.partial-*"))
+    wait_for(proc, flying, poll_s=0.002)
     status, err = interrupt(proc)
     assert_interrupted(status, err)
     kept = out / "runs" / VARIANTS[0][0] / "0001-case"
