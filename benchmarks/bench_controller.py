@@ -11,8 +11,9 @@ logging (daisy chain and WLS, with and without roll vectoring, and the recommend
 ``runs/herbst/study-harv.toml``: WLS with roll vectoring, command_limit "actuators",
 feedforward, and its guidance loop; then the same without the guidance loop), the ratio closed
 loop / bare JSBSim measured in the same run (goal >= 1/3 with the recommended controller, target
-1/2) and the controller's own cost per step (us). Whether the control laws' cores are compiled
-(``HARV_NUMBA``, ``controllers.compiled``) is printed first.
+1/2) and the controller's own cost per step (us, from a second flight whose controller calls are
+timed: a CPU clock read costs about 0.6 us, two a step, so the loop's own flight is not). Whether
+the control laws' cores are compiled (``HARV_NUMBA``, ``controllers.compiled``) is printed first.
 ``--every K`` calls the controller every K-th JSBSim step (the harness's controller_every).
 Then the cost per call of the two look-ups: the reference table (``ReferenceTable.at``: the
 simulation looks a whole flight up in one ``at_times`` call and ``at`` only a tick whose time it did
@@ -53,17 +54,17 @@ import pandas as pd
 import aircraft
 from aircraft.model import load_airframe, load_plant
 from controllers import compiled
-from controllers.inversion import allocation_step, outer_step
+from controllers.inversion import COMMAND, allocation_step, outer_step
 from controllers.guidance import CHANNELS as GUIDANCE_CHANNELS
 from controllers.guidance import GuidanceParams, GuidedController, guidance_arguments, guided_commands
 from controllers.ndi import NDIController, NDIParams, _ndi_step, ndi_step
 from controllers.onboard import OnboardModel, _loads, evaluate, positions, table_coefficients
+from controllers.types import Row
 from harness.adapter import JSBSimAdapter, _get_double
 from harness.simulation import DepartureLimits, Simulation, SimulationConfig, departure_reason, tick_times
 from trajectory.reference import COLUMNS, ReferenceTable, read_reference, write_reference
 
 if TYPE_CHECKING:
-    from collections.abc import Mapping
 
     from aircraft.model import Airframe
     from controllers.types import Controller, EffectorCommands, FlightState
@@ -85,7 +86,7 @@ class TimedController:
     def reset(self, initial_state: FlightState) -> None:
         self.inner.reset(initial_state)
 
-    def step(self, t_s: float, state: FlightState, reference: Mapping[str, float]) -> EffectorCommands:
+    def step(self, t_s: float, state: FlightState, reference: Row) -> EffectorCommands:
         t0 = time.process_time()
         cmd = self.inner.step(t_s, state, reference)
         self.seconds += time.process_time() - t0
@@ -120,19 +121,32 @@ def bare(n_steps: int) -> float:
 def closed_loop(params: NDIParams, reference: ReferenceTable, seconds: float, airframe: Airframe,
                 every: int, guidance: GuidanceParams | None = None) -> tuple[float, float]:
     """(JSBSim steps per second of the whole loop, controller microseconds per step); with
-    ``guidance``, the controller inside the guidance loop."""
+    ``guidance``, the controller inside the guidance loop. Two flights: the loop as ``harv`` flies
+    it, timed as a whole, then the same with its controller's calls timed (``TimedController``:
+    its two clock reads cost about 1.3 us a step, which the first flight does not carry)."""
+    rate, _ = _fly(params, reference, seconds, airframe, every, guidance, timed=False)
+    _, cost = _fly(params, reference, seconds, airframe, every, guidance, timed=True)
+    return rate, cost
+
+
+def _fly(params: NDIParams, reference: ReferenceTable, seconds: float, airframe: Airframe, every: int,
+         guidance: GuidanceParams | None, timed: bool) -> tuple[float, float]:
+    """(JSBSim steps per second of the loop, with ``timed`` its controller's microseconds per step
+    else NaN)."""
     adapter = _trimmed(params.resolved_limit_set)
     lo, hi = airframe.aero.alpha_range_deg
     limits = DepartureLimits(math.radians(lo), math.radians(hi), math.radians(30.0), 15.0)
     inner = NDIController(params, airframe, every / RATE_HZ)
-    controller = TimedController(inner if guidance is None else GuidedController(inner, guidance, inner.model))
+    controller = inner if guidance is None else GuidedController(inner, guidance, inner.model)
+    if timed:
+        controller = TimedController(controller)
     simulation = Simulation(adapter, controller, reference, SimulationConfig(seconds, every, limits),
                             lambda a: None, initialised=True)      # trimmed already
     t0 = time.process_time()
     log = simulation.run()
     elapsed = time.process_time() - t0
     assert log.status == "completed", log.reason
-    return log.jsbsim_steps / elapsed, 1e6 * controller.seconds / controller.calls
+    return log.jsbsim_steps / elapsed, 1e6 * controller.seconds / controller.calls if timed else math.nan
 
 
 class Replay:
@@ -145,7 +159,7 @@ class Replay:
     def reset(self, initial_state: FlightState) -> None:
         self.inner.reset(initial_state)
 
-    def step(self, t_s: float, state: FlightState, reference: Mapping[str, float]) -> EffectorCommands:
+    def step(self, t_s: float, state: FlightState, reference: Row) -> EffectorCommands:
         if self.commands is None:
             self.commands = self.inner.step(t_s, state, reference)
         return self.commands
@@ -175,7 +189,7 @@ def parts(reference: ReferenceTable, seconds: float, airframe: Airframe) -> None
                (f"  of it the {len(adapter._nodes)} property reads", lambda: list(map(_get_double, adapter._nodes))),
                ("the departure check (departure_reason)", lambda: departure_reason(sample, limits)),
                ("the reference: a tick's share of the flight's at_times", None),
-               ("  the reference as the controller's dict", lambda: dict(zip(reference.channels, values))),
+               ("  the reference as the controller's Row", lambda: Row(reference.channels, values)),
                ("writing the commands (not in the loop above: replayed)", lambda: adapter.write(commands)))
     for label, call in harness:
         cost = _per_call_us(call) if call else _per_call_us(lambda: reference.at_times(times), 50) / len(times)
@@ -183,7 +197,7 @@ def parts(reference: ReferenceTable, seconds: float, airframe: Airframe) -> None
     guided = _guided(params, airframe)
     controller = guided.controller
     state = _trimmed(params.resolved_limit_set).read().state
-    ref = dict(zip(reference.channels, reference.at(3.0)))
+    ref = Row(reference.channels, reference.at(3.0))
     guided.reset(state)
     guided.step(0.0, state, ref)
     state = state._replace(t_s=1.0 / RATE_HZ)
@@ -194,16 +208,16 @@ def parts(reference: ReferenceTable, seconds: float, airframe: Airframe) -> None
         return guided.step(state.t_s, state, ref)
 
     x = controller._input.fill(state, ref).copy()
+    reference_values = controller._input.reference(ref)
     model = controller.model
     table = model.coefficients(math.degrees(state.alpha_rad))
     u = positions(state)
     point = evaluate(model, state, u)
     out = np.empty(len(controller.extra_keys))
 
-    def compiled_step():
+    def compiled_step():      # as the controller calls it (the step fills its input vector itself)
         controller.memory[:], controller.active[:] = memory, active
-        controller._input.array[:] = x              # the step's input vector (StepParams.x), which it writes
-        return _ndi_step(state.t_s, controller.step_params, out)    # as the controller calls it
+        return _ndi_step(state.t_s, state, reference_values, controller.step_params, out)
 
     outer_args = (x, point.effectiveness, model.inverse_inertia, u, *controller.allocation_limits.arrays(),
                   controller.allocation_limits.rate_array, point.force_wind_n, point.body_from_wind,
@@ -219,12 +233,12 @@ def parts(reference: ReferenceTable, seconds: float, airframe: Airframe) -> None
 
     guidance = recommended_guidance().array
     costs = (("the whole step (GuidedController.step)", step),
-             ("  the input vector (StepInput.fill)", lambda: controller._input.fill(state, ref)),
+             ("  the reference's part of the input (StepInput.reference)", lambda: controller._input.reference(ref)),
              ("  the compiled step (ndi_step, past the dispatcher)", compiled_step),
              ("    of it the aero table look-up (table_coefficients)",
               lambda: table_coefficients(*model.table, 30.0)),
              ("    the guidance loop (guided_commands)", lambda: guided_commands(
-                 x, *guidance_arguments(model, ref), guidance)),
+                 x, *guidance_arguments(model, x[COMMAND]), guidance)),
              ("    the on-board model (_loads)", lambda: _loads(
                  table, model.cells, model.span_m, model.chord_m, model.wing_area_m2, model.aero_ref_from_cg_m,
                  model.nozzles_from_cg_m, state.v_mps, state.alpha_rad, state.beta_rad, state.p_rps, state.q_rps,
@@ -236,7 +250,7 @@ def parts(reference: ReferenceTable, seconds: float, airframe: Airframe) -> None
     for label, call in costs:
         print(f"  controller: {label:55s} {_per_call_us(call, 3000):6.1f} us")
     if compiled.ENABLED:       # the compiled step's own arithmetic: called from compiled code, 20,000 times
-        arguments = (state.t_s, controller.step_params, out)
+        arguments = (state.t_s, state, reference_values, controller.step_params, out)
         _compiled_calls(1, ndi_step, *arguments)
         t0 = time.process_time()
         _compiled_calls(20000, ndi_step, *arguments)

@@ -42,7 +42,7 @@ if ENABLED:
     import numba
     from numba.experimental import structref
 
-_RECORDS: dict[str, object] = {}     # record name -> its numba type, for the signatures of ``jit``
+_RECORDS: dict[str, object] = {}     # record or tuple name -> its numba type, for the signatures of ``jit``
 
 
 def _refused(function: Callable) -> Callable:
@@ -118,6 +118,15 @@ def record(name: str, module: str, fields: Sequence[tuple[str, str]]) -> type:
         _RECORDS[name] = cls.numba_type(list(zip(names, kinds)))
     cls.signature = f"{name}({', '.join(kind for _, kind in fields)})"
     return cls
+
+
+def named_tuple(name: str, cls: type, kinds: Sequence[str]) -> None:
+    """Declare ``name`` in the signatures of ``jit``: the named-tuple class ``cls`` with its fields'
+    numba types ``kinds`` (as in a signature: "f8", "UniTuple(f8, 2)", ...), so that a compiled entry
+    point takes one as it is (its wrapper unboxes a tuple's floats in C: a FlightState in about
+    0.2 us, where packing it into an array from Python costs 0.6). Plain: nothing to declare."""
+    if ENABLED:
+        _RECORDS[name] = numba.types.NamedTuple([eval(kind, {}, vars(numba.types)) for kind in kinds], cls)
 
 
 # ``aircraft.units.wrap_rad`` compiled, the one copy the compiled cores call (the control laws'

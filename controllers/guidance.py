@@ -54,7 +54,7 @@ from controllers.inversion import (BETA, CHI, COMMAND, GAMMA, MASS, P_RPS, PATH,
                                    R_RPS, THROTTLE, THRUST, V_MPS, StepInput)
 from controllers.onboard import (EFFECTORS, OnboardModel, body_from_wind, coefficient_grid, coefficients_at,
                                  loads_product, nozzles, to_loads)
-from controllers.types import Controller, EffectorCommands, ExtrasRow, FlightState
+from controllers.types import Controller, EffectorCommands, FlightState, Row
 
 CHANNELS = ("gamma_rad", "chi_rad", "v_mps")     # what the loop needs of the reference, besides alpha and mu
 _DALPHA_RAD = math.radians(0.5)         # the step of the numerical dF/dalpha
@@ -226,10 +226,10 @@ def record_guidance(x, alpha_c: float, mu_c: float, own) -> None:
     own[2], own[3] = math.degrees(x[PATH] - x[GAMMA]), math.degrees(wrap_rad(x[PATH + 1] - x[CHI]))
 
 
-def guidance_arguments(model: OnboardModel, reference: Mapping[str, float]) -> tuple:
+def guidance_arguments(model: OnboardModel, alpha_ref_rad: float) -> tuple:
     """What ``guided_commands`` takes of the on-board model after ``x``: its tables, the given
-    coefficients (``given_rows``) and its geometry."""
-    return (*model.table, given_rows(model, reference["alpha_rad"]), model.cells, model.span_m, model.chord_m,
+    coefficients at the reference's alpha (``given_rows``) and its geometry."""
+    return (*model.table, given_rows(model, alpha_ref_rad), model.cells, model.span_m, model.chord_m,
             model.wing_area_m2, model.aero_ref_from_cg_m, model.nozzles_from_cg_m)
 
 
@@ -245,13 +245,14 @@ def given_rows(model: OnboardModel, alpha_ref_rad: float) -> np.ndarray:
                      for a in (alpha_ref_rad, alpha_ref_rad + _DALPHA_RAD, alpha_ref_rad - _DALPHA_RAD)])
 
 
-def guided_attitude(model: OnboardModel, state: FlightState, reference: Mapping[str, float],
-                    params: GuidanceParams, throttle: float = 1.0) -> tuple[float, float, float]:
-    """(alpha_c (rad), mu_c (rad), throttle_c): the reference's alpha and mu corrected so that
-    the normal force turns the flight path towards the reference's gamma and chi, and its
-    throttle (else ``throttle``) taken back towards its speed (``guided_commands``, compiled)."""
-    return guided_commands(StepInput().fill(state, reference, throttle), *guidance_arguments(model, reference),
-                           params.array)
+def guided_attitude(model: OnboardModel, state: FlightState, reference: Row, params: GuidanceParams,
+                    throttle: float = 1.0) -> tuple[float, float, float]:
+    """(alpha_c (rad), mu_c (rad), throttle_c): the reference's alpha and mu (``reference``, a
+    ``Row``) corrected so that the normal force turns the flight path towards the reference's gamma
+    and chi, and its throttle (else ``throttle``) taken back towards its speed
+    (``guided_commands``, compiled)."""
+    x = StepInput(throttle).fill(state, reference)
+    return guided_commands(x, *guidance_arguments(model, x[COMMAND]), params.array)
 
 
 class GuidedController:
@@ -265,9 +266,9 @@ class GuidedController:
         self.controller, self.params, self.model = controller, params, model
         fold = getattr(controller, "fold_guidance", None)
         self.folded = fold is not None and getattr(controller, "model", None) is model and fold(params)
-        self._input, self._array = StepInput(), params.array
         # the throttle of the controller it wraps where the reference gives none
-        self._throttle = getattr(getattr(controller, "params", None), "throttle", 1.0)
+        self._input = StepInput(getattr(getattr(controller, "params", None), "throttle", 1.0))
+        self._array = params.array
         if self.folded:         # the controller's own step is the loop's: called without this layer
             self.step = controller.step
 
@@ -278,16 +279,19 @@ class GuidedController:
         """A known fault, told to the controller the loop commands."""
         self.controller.effector_fault(name, pinned_rad, effectiveness)
 
-    def step(self, t_s: float, state: FlightState, reference: Mapping[str, float]) -> EffectorCommands:
-        x = self._input.fill(state, reference, self._throttle)
-        alpha_c, mu_c, throttle_c = guided_commands(x, *guidance_arguments(self.model, reference), self._array)
+    def step(self, t_s: float, state: FlightState, reference: Row) -> EffectorCommands:
+        x = self._input.fill(state, reference)
+        alpha_c, mu_c, throttle_c = guided_commands(x, *guidance_arguments(self.model, x[COMMAND]), self._array)
         own = np.empty(len(EXTRAS))
         record_guidance(x, alpha_c, mu_c, own)
-        cmd = self.controller.step(t_s, state, {**reference, "alpha_rad": alpha_c, "mu_rad": mu_c,
-                                                "throttle": throttle_c})
+        # the reference with the guided commands: the throttle appended where it gives none
+        names, i_alpha, i_mu, i_throttle = _guided_names(reference.names)
+        values = [*reference.values, throttle_c][:len(names)]
+        values[i_alpha], values[i_mu], values[i_throttle] = alpha_c, mu_c, throttle_c
+        cmd = self.controller.step(t_s, state, Row(names, values))
         given = cmd.extras
-        if type(given) is ExtrasRow:      # the controller's row and the loop's four, as one row
-            extras = ExtrasRow(_joined_names(given.names), np.concatenate((given.values, own)))
+        if type(given) is Row:      # the controller's row and the loop's four, as one row
+            extras = Row(_joined_names(given.names), np.concatenate((given.values, own)))
         else:
             extras = {**given, **dict(zip(EXTRAS, own.tolist()))}
         return EffectorCommands(cmd.commands, cmd.throttle, extras)
@@ -297,7 +301,16 @@ EXTRAS = ("alpha_guided_deg", "mu_guided_deg", "gamma_error_deg", "chi_error_deg
 
 
 @functools.lru_cache(maxsize=16)
+def _guided_names(names: tuple[str, ...]) -> tuple[tuple[str, ...], int, int, int]:
+    """(the names of the reference row the loop hands its controller: ``names``, and the throttle
+    where they have none; the positions of alpha, mu and the throttle in it): one tuple object
+    per reference, so that the controller maps it to its input once."""
+    guided = names if "throttle" in names else (*names, "throttle")
+    return guided, guided.index("alpha_rad"), guided.index("mu_rad"), guided.index("throttle")
+
+
+@functools.lru_cache(maxsize=16)
 def _joined_names(names: tuple[str, ...]) -> tuple[str, ...]:
     """The controller's extras followed by the loop's: one tuple object per controller, as the
-    simulation's log row expects of an ``ExtrasRow``."""
+    simulation's log row expects of a ``Row``."""
     return (*names, *EXTRAS)

@@ -19,7 +19,7 @@ logged commands.
 from __future__ import annotations
 
 import math
-import struct
+import operator
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, fields, replace
 from pathlib import Path
@@ -34,9 +34,9 @@ from controllers.allocation import (ALLOCATORS, MAX_WLS_ITERATIONS, Allocator, B
                                     variable_weights, wls_row_weights)
 from controllers import activeset, authority, outer
 from controllers.activeset import on_bound
-from controllers.compiled import jit, wrap_rad
+from controllers.compiled import entry, jit, named_tuple, wrap_rad
 from controllers.onboard import EFFECTORS, ModelPoint, OnboardModel
-from controllers.types import FlightState
+from controllers.types import FlightState, Row
 
 AILERON_MODES = ("unconstrained", "constrained")
 AILERON_LIMITS = ("total-equivalent", "surface")
@@ -69,6 +69,15 @@ FED = COMMAND + 3                         # the reference's alpha_dot, beta_dot,
 PATH = FED + 3                            # the reference's gamma, chi, v
 THROTTLE = PATH + 3
 INPUT_SIZE = THROTTLE + 1
+# The reference's part of the vector, from COMMAND on: the channels it is filled from, in its order,
+# and the values of those a reference does not give (alpha and mu it must give; the throttle is then
+# the controller's, ``StepInput.throttle``).
+REFERENCE_SLOTS = (*COMMANDS, *FEEDFORWARD, "gamma_rad", "chi_rad", "v_mps", "throttle")
+ABSENT = {"beta_rad": 0.0, "alpha_dot_rps": 0.0, "beta_dot_rps": 0.0, "mu_dot_rps": 0.0, "gamma_rad": 0.0,
+          "chi_rad": 0.0, "v_mps": math.nan}
+assert len(REFERENCE_SLOTS) == INPUT_SIZE - COMMAND and REFERENCE_SLOTS[THROTTLE - COMMAND] == "throttle"
+# the FlightState the compiled steps take as it is: its scalars, two engines, the on-board model's effectors
+named_tuple("FlightState", FlightState, ("f8",) * N_SCALARS + ("UniTuple(f8, 2)", f"UniTuple(f8, {len(EFFECTORS)})"))
 
 # What a controller remembers between compiled steps, one float array (``InversionController.memory``):
 # the previous command (flag, time, positions) and the outer loop's fed-forward rates and integrated
@@ -379,21 +388,50 @@ def record_commands(u, lower, upper, rolls: bool, equivalent_row, limited: bool,
 
 class StepInput:
     """The input vector of the compiled steps (INPUT_SIZE floats, see ``T_S``...), refilled from a
-    state and a reference in place (one struct pack: the cheapest way from Python floats)."""
+    state and a reference row in place (``fill``); ``reference(row)`` is the row's part of it
+    (REFERENCE_SLOTS), what a compiled step that fills the vector itself (``fill_input``) takes.
+    ``throttle`` is the controller's, where the reference gives none."""
 
-    def __init__(self):
+    def __init__(self, throttle: float = 1.0):
         self.array = np.zeros(INPUT_SIZE)
-        self._buffer = memoryview(self.array).cast("B")
-        self._pack = struct.Struct(f"={INPUT_SIZE}d").pack_into
+        self.throttle = throttle
+        self._names: tuple[str, ...] | None = None
 
-    def fill(self, state: FlightState, reference: Mapping[str, float], throttle: float = 1.0) -> np.ndarray:
-        """The vector of ``state`` and ``reference``; the throttle the reference's, else ``throttle``."""
-        get = reference.get
-        self._pack(self._buffer, 0, *state[:N_SCALARS], state.thrust_n[0], state.thrust_n[1], *state.effectors_rad,
-                   reference["alpha_rad"], get("beta_rad", 0.0), reference["mu_rad"],
-                   get("alpha_dot_rps", 0.0), get("beta_dot_rps", 0.0), get("mu_dot_rps", 0.0),
-                   get("gamma_rad", 0.0), get("chi_rad", 0.0), get("v_mps", math.nan), get("throttle", throttle))
+    def reference(self, row: Row) -> tuple[float, ...]:
+        """The values of REFERENCE_SLOTS in ``row`` (``controllers.types.Row``), ABSENT's (and
+        ``throttle``) where it has none: picked by positions found once per tuple of names."""
+        names = row.names
+        if names is not self._names:
+            values = {**ABSENT, "throttle": self.throttle}
+            absent = [name for name in REFERENCE_SLOTS if name not in names]
+            self._absent = tuple(values[name] for name in absent)      # KeyError: alpha_rad or mu_rad
+            self._pick = operator.itemgetter(*(names.index(name) if name in names else len(names) + absent.index(name)
+                                               for name in REFERENCE_SLOTS))
+            self._names = names
+        return self._pick((*row.values, *self._absent))
+
+    def fill(self, state: FlightState, row: Row) -> np.ndarray:
+        """The vector of ``state`` and the reference ``row``."""
+        _fill_input(self.array, state, self.reference(row))
         return self.array
+
+
+@jit(f"(f8[:], FlightState, UniTuple(f8, {INPUT_SIZE - COMMAND}))", inline=True)
+def fill_input(x, state, reference) -> None:
+    """The input vector ``x`` (``T_S``...) of ``state``, a ``FlightState`` (its scalars, the two
+    engines' thrust, the effector positions), and of ``reference``, the values of REFERENCE_SLOTS
+    (``StepInput.reference``): copies, the same floats."""
+    scalars, thrust, positions = state[:N_SCALARS], state.thrust_n, state.effectors_rad
+    for i in range(N_SCALARS):
+        x[i] = scalars[i]
+    x[THRUST], x[THRUST + 1] = thrust[0], thrust[1]
+    for j in range(len(EFFECTORS)):
+        x[POSITIONS + j] = positions[j]
+    for k in range(INPUT_SIZE - COMMAND):
+        x[COMMAND + k] = reference[k]
+
+
+_fill_input = entry(fill_input)
 
 
 def reference_channels(params: InversionParams) -> tuple[str, ...]:
@@ -424,7 +462,7 @@ class OuterLoop:
         self.reset()
 
     def rates(self, model: OnboardModel, state: FlightState, point: ModelPoint, u_now: Sequence[float],
-              reference: Mapping[str, float]) -> tuple[tuple[float, float, float], tuple[float, float, float]]:
+              reference: Row) -> tuple[tuple[float, float, float], tuple[float, float, float]]:
         """(the commands (rad), the commanded body rates (rad/s)) at ``state``, the model evaluated
         at the effector positions ``u_now`` (``point``). The arithmetic is ``outer_step`` (compiled)."""
         command, rates, ok = outer_step(

@@ -25,11 +25,12 @@ from controllers.guidance import EXTRAS as GUIDANCE_EXTRAS
 from controllers.guidance import N_PARAMS as GUIDANCE_PARAMS
 from controllers.guidance import NO_ROWS, GuidanceParams, given_rows, guided_commands, record_guidance
 from controllers.inversion import (AILERON_LIMITS, AILERON_MODES, ALPHA, BETA, COMMAND, P_RPS, POSITIONS, Q_RPS,
-                                   QBAR, R_RPS, THROTTLE, THRUST, V_MPS, InversionController, InversionParams,
-                                   StepInput, allocation_step, outer_step, record_commands, reference_channels)
+                                   QBAR, R_RPS, REFERENCE_SLOTS, THROTTLE, THRUST, V_MPS, InversionController,
+                                   InversionParams, StepInput, allocation_step, fill_input, outer_step,
+                                   record_commands, reference_channels)
 from controllers.onboard import EFFECTORS, _loads, coefficients_at
 from controllers.registry import ControllerContext, ControllerType
-from controllers.types import EffectorCommands, ExtrasRow, FlightState
+from controllers.types import EffectorCommands, FlightState, Row
 
 __all__ = ["AILERON_LIMITS", "AILERON_MODES", "NDIController", "NDIParams", "PRESETS", "CONTROLLER_TYPE"]
 
@@ -87,7 +88,7 @@ class NDIController(InversionController):
         plant is not changed."""
         super().__init__(params, airframe, dt_s, aero_scale)
         self.extra_keys = (*_EXTRA_KEYS, *self.allocation_limits.extra_keys)
-        self._input = StepInput()
+        self._input = StepInput(params.throttle)
         self._n_channels = len(self.effectors.channels)
         model, outer, limits = self.model, self.outer, self.allocation_limits
         self._looks_up = model.table[0].shape[0] > 0
@@ -107,7 +108,6 @@ class NDIController(InversionController):
         self._fixed = (limits.rate_array, self._column_scale, w_v, w_u, self.memory, self.active, *limits.mix,
                        self._commands, self._input.array, self._given)
         self._n_extras = len(self.extra_keys)
-        self._throttle = params.throttle
         self._params_for: Bounds | None = None
 
     def fold_guidance(self, params: GuidanceParams) -> bool:
@@ -123,31 +123,31 @@ class NDIController(InversionController):
         self._n_extras = len(self.extra_keys)
         return True
 
-    def _fill_given(self, state: FlightState, reference: Mapping[str, float]) -> None:
+    def _fill_given(self, state: FlightState, reference: Row) -> None:
         """The coefficients of a polynomial model that the compiled step cannot look up itself
         (``ndi_step``'s ``given``), written into ``self._given``."""
         self._given[0] = self.model.coefficients(math.degrees(state.alpha_rad))
         if self._flags[GUIDED]:
             self._given[1:] = given_rows(self.model, reference["alpha_rad"])
 
-    def step(self, t_s: float, state: FlightState, reference: Mapping[str, float]) -> EffectorCommands:
+    def step(self, t_s: float, state: FlightState, reference: Row) -> EffectorCommands:
         limits = self.allocation_limits
         if limits.position is not self._params_for:     # the first step, or a fault or a reset since the last
             self._params_for = limits.position
             self.step_params = step_params(*self._model, *limits.arrays(), *self._fixed, self._scalars, self._gains,
                                            self._flags)
         extras = np.empty(self._n_extras)
-        x = self._input.fill(state, reference, self._throttle)      # the input vector: StepParams.x
         if not self._looks_up:
             self._fill_given(state, reference)
-        # every argument is built here with the signature's types: called past numba's dispatch
-        status = _ndi_step(t_s, self.step_params, extras)
+        # every argument is built here with the signature's types (the adapter's FlightState):
+        # called past numba's dispatch
+        status = _ndi_step(t_s, state, self._input.reference(reference), self.step_params, extras)
         if status:
             if status == _SINGULAR:
                 raise np.linalg.LinAlgError("commanded_rates: c(x) of eq. 28 is singular")
             raise RuntimeError(f"WLS active-set allocation did not converge in {MAX_WLS_ITERATIONS} iterations")
-        return _new_tuple(EffectorCommands, (tuple(self._commands.tolist()), x.item(THROTTLE),
-                                             ExtrasRow(self.extra_keys, extras)))    # without the NamedTuple's __new__
+        return _new_tuple(EffectorCommands, (tuple(self._commands.tolist()), self._input.array.item(THROTTLE),
+                                             Row(self.extra_keys, extras)))    # without the NamedTuple's __new__
 
 
 _SINGULAR, _NOT_CONVERGED = 1, 2      # what ndi_step returns when it fails (0: a command)
@@ -155,8 +155,9 @@ _SINGULAR, _NOT_CONVERGED = 1, 2      # what ndi_step returns when it fails (0: 
 # ndi_step's fixed parameters: the on-board model's tables and geometry, the position box, the
 # allocation's rate limits, known losses, weights and channel mix, what the controller remembers
 # between steps (``memory``, ``active``: written in place), the channel commands the step writes
-# (``commands``: read by ``NDIController.step``), the inputs the controller refills every step
-# (``x``, the ``StepInput`` vector; ``given``, a polynomial model's coefficients) and three arrays
+# (``commands``: read by ``NDIController.step``), the inputs refilled every step (``x``, the
+# ``StepInput`` vector, by the step itself; ``given``, a polynomial model's coefficients, by the
+# controller) and three arrays
 # of the rest, set once:
 # ``scalars`` (floats), ``gains`` (the outer loop's gains, clips and integral gains, the inner
 # loop's gains, three each, and the guidance loop's ``GuidanceParams.array``) and ``flags``
@@ -185,9 +186,11 @@ def step_params(breakpoints_deg, values, slopes, cells, ref_arm, nozzle_arms, in
                       x, given, scalars, gains, flags)
 
 
-@jit("(f8, StepParams, f8[:])")
-def ndi_step(t_s: float, params, extras) -> int:
-    """One step of ``NDIController`` on the input vector ``params.x`` (``StepInput``): the aero
+@jit(f"(f8, FlightState, UniTuple(f8, {len(REFERENCE_SLOTS)}), StepParams, f8[:])")
+def ndi_step(t_s: float, state, reference, params, extras) -> int:
+    """One step of ``NDIController`` at ``state`` (a ``FlightState``) on the reference's values
+    ``reference`` (``StepInput.reference``), filled into the input vector ``params.x``
+    (``fill_input``): the aero
     coefficients at its alpha (``coefficients_at``: the tables, or row 0 of ``params.given``), with the
     flag GUIDED the guidance loop's commands in place of the reference's alpha, mu and throttle
     (``guidance.guided_commands``, rows 1 to 3 of ``given``), the on-board model at the measured
@@ -199,6 +202,7 @@ def ndi_step(t_s: float, params, extras) -> int:
     the guidance loop's last) into ``extras``; returns 0, or _SINGULAR or _NOT_CONVERGED (then
     neither is written)."""
     x, given = params.x, params.given
+    fill_input(x, state, reference)
     scalars, gains, flags, memory, active = params.scalars, params.gains, params.flags, params.memory, params.active
     span_m, chord_m, wing_area_m2 = scalars[SPAN], scalars[CHORD], scalars[AREA]
     guided, limit_equivalent_aileron, roll_vectoring = flags[GUIDED] != 0, flags[LIMIT_EQUIVALENT_AILERON] != 0, (

@@ -66,7 +66,7 @@ class EffectorCommands(NamedTuple):
     paper's delta_pv, eq. 2); tv_yaw positive puts thrust along +y body (right), a nose-left moment;
     tv_roll is the differential nozzle pitch (left nozzle tv_pitch - tv_roll, right nozzle
     tv_pitch + tv_roll), positive rolls right. ``throttle`` is 0..1 for every engine, 1 = maximum
-    afterburner. ``extras`` are logged as columns (a dict or an ``ExtrasRow``).
+    afterburner. ``extras`` are logged as columns (a dict or a ``Row``).
     """
 
     commands: tuple[float, ...] = ()
@@ -74,16 +74,24 @@ class EffectorCommands(NamedTuple):
     extras: Mapping[str, float] = MappingProxyType({})
 
 
-class ExtrasRow(Mapping[str, float]):
-    """Logged extras as one row of values under a fixed tuple of names: the mapping a compiled
-    controller step returns instead of a dict (building a dict of 30 floats costs more than the
-    step's arithmetic). ``names`` is the same tuple object every step of a controller, so the
-    simulation copies ``values`` into its log row as they are."""
+class Row(Mapping[str, float]):
+    """One row of values (a sequence: an array, a tuple, a list) under a fixed tuple of names, read
+    as a mapping {name: value}. What the simulation hands a controller as the reference at a tick
+    (the reference's channels and their values, no dict built), and what a compiled controller step
+    returns as its extras instead of a dict (building a dict of 30 floats costs more than the
+    step's arithmetic). ``names`` is the same tuple object every step, so that a reader can map
+    names to positions once (the simulation copies a controller's ``values`` into its log row as
+    they are; ``controllers.inversion.StepInput`` takes the reference's)."""
 
     __slots__ = ("names", "values")
 
-    def __init__(self, names: tuple[str, ...], values: np.ndarray):
+    def __init__(self, names: tuple[str, ...], values):
         self.names, self.values = names, values
+
+    @classmethod
+    def of(cls, mapping: Mapping[str, float]) -> Row:
+        """The row of ``mapping``'s items, in its order."""
+        return cls(tuple(mapping), tuple(mapping.values()))
 
     def __getitem__(self, key: str) -> float:
         return float(self.values[_positions(self.names)[key]])
@@ -119,8 +127,9 @@ class Reference(Protocol):
 
 class Controller(Protocol):
     """What the simulation calls: ``reset`` once, then ``step`` every controller period with the
-    state and the reference's values at that time (``{channel: value}``, empty without one)."""
+    state and the reference's values at that time (a ``Row``: read it as ``{channel: value}``;
+    empty without a reference)."""
 
     def reset(self, initial_state: FlightState) -> None: ...
 
-    def step(self, t_s: float, state: FlightState, reference: Mapping[str, float]) -> EffectorCommands: ...
+    def step(self, t_s: float, state: FlightState, reference: Row) -> EffectorCommands: ...

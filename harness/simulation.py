@@ -24,7 +24,7 @@ import numpy as np
 
 from aircraft.effectors import EffectorTable
 from aircraft.units import DEG_PER_RAD
-from controllers.types import Controller, ExtrasRow, FlightState, Reference
+from controllers.types import Controller, Row, FlightState, Reference
 from harness.adapter import JSBSimAdapter, Sample
 
 # The harness's own columns: (column, logged quantity), in the order a log without an aircraft
@@ -189,9 +189,6 @@ def departure_reason(sample: Sample, limits: DepartureLimits) -> str | None:
     return None
 
 
-_NO_REFERENCE: Mapping[str, float] = {}
-
-
 def tick_times(t0_s: float, dt_s: float, every: int, n_ticks: int) -> list[float]:
     """The times JSBSim's clock reads at ticks 0..n_ticks of a flight from ``t0_s``, ``every``
     steps of ``dt_s`` apart: it adds dt at each step (``FGFDMExec::IncrTime``), so the same sums
@@ -225,7 +222,7 @@ class Simulation:
         self._events = sorted(((int(round(e.at_s / adapter.dt_s)), i, e) for i, e in enumerate(events)),
                               key=lambda x: x[:2])
         self._ref_channels = tuple(reference.channels) if reference is not None else ()
-        self._nan_ref = (math.nan,) * len(self._ref_channels)
+        self._nan_ref = (math.nan,) * len(self._ref_channels)     # () without a reference
         self.layout = LogLayout.build(adapter.logged_fields, adapter.effectors, self._ref_channels)
         self._n_base = len(adapter.logged_fields) + len(self._ref_channels) + 1
         self._n_ticks = int(round(config.duration_s / (adapter.dt_s * config.controller_every)))
@@ -322,10 +319,10 @@ class Simulation:
                     rows[tick, n_base:] = math.nan
                     self._tick = tick + 1
                 return
-            cmd = controller.step(state.t_s, state, dict(zip(channels, ref)) if channels else _NO_REFERENCE)
+            cmd = controller.step(state.t_s, state, Row(channels, ref))      # read as {channel: value}
             if rows is None:
                 given = cmd.extras
-                self._extras = extras = given.names if type(given) is ExtrasRow else tuple(given)
+                self._extras = extras = given.names if type(given) is Row else tuple(given)
                 self._rows = rows = np.empty((n_ticks + 1, n_base + len(extras)))
                 # rows are packed straight into the array's memory: a third of the cost of rows[i] = ...
                 row_bytes, buffer = rows.shape[1] * 8, memoryview(rows).cast("B")
@@ -339,7 +336,7 @@ class Simulation:
             pack_base(buffer, offset, *smp.logged, *ref, cmd.throttle)
             if extras:
                 given = cmd.extras
-                if type(given) is ExtrasRow and given.names is extras:    # a compiled step's row, in order
+                if type(given) is Row and given.names is extras:    # a compiled step's row, in order
                     extras_rows[tick] = given.values
                 else:
                     try:                      # the usual case: the same keys every step

@@ -14,6 +14,7 @@ from controllers.authority import Authority, attainable, stopping_rate, wind_rat
 from controllers.inversion import OuterLoop, follow_rates
 from controllers.ndi import NDIController, NDIParams
 from controllers.onboard import evaluate, positions
+from controllers.types import Row
 from harness.cli import main
 from test_controllers_support import DT_S, make_state
 
@@ -143,7 +144,7 @@ def test_a_pinned_effector_leaves_the_outer_loop_s_authority_when_the_fault_is_t
     params = NDIParams(aileron="constrained", allocator="wls", roll_vectoring=True, command_limit="actuators",
                        command_margin=0.25)
     state = make_state(alpha_deg=30.0, beta_deg=0.0)
-    reference = {"alpha_rad": state.alpha_rad + math.radians(3.0), "mu_rad": state.mu_rad + math.radians(20.0)}
+    reference = Row.of({"alpha_rad": state.alpha_rad + math.radians(3.0), "mu_rad": state.mu_rad + math.radians(20.0)})
     controller = NDIController(params, airframe, DT_S)
     point = evaluate(controller.model, state, positions(state))
     controller.reset(state)

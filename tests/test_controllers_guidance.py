@@ -27,7 +27,7 @@ from controllers.inversion import INTEGRAL_MAX_RPS, AllocationLimits, OuterLoop,
 from controllers.indi import INDIController, INDIParams
 from controllers.ndi import NDIController, NDIParams
 from controllers.onboard import OnboardModel, evaluate, positions
-from controllers.types import EffectorCommands, ExtrasRow
+from controllers.types import EffectorCommands, Row
 from harness.batch import expand_spec
 from harness.cli import main
 from harness.metrics import end_state_errors
@@ -60,9 +60,9 @@ def normal_force_n(model, state, alpha_rad, u):
 
 
 def _reference(state, d_gamma_deg=0.0, d_chi_deg=0.0, mu_deg=None):
-    return {"alpha_rad": state.alpha_rad, "mu_rad": state.mu_rad if mu_deg is None else math.radians(mu_deg),
-            "gamma_rad": state.gamma_rad + math.radians(d_gamma_deg),
-            "chi_rad": state.chi_rad + math.radians(d_chi_deg)}
+    return Row.of({"alpha_rad": state.alpha_rad, "mu_rad": state.mu_rad if mu_deg is None else math.radians(mu_deg),
+                   "gamma_rad": state.gamma_rad + math.radians(d_gamma_deg),
+                   "chi_rad": state.chi_rad + math.radians(d_chi_deg)})
 
 
 # --- the law ----------------------------------------------------------------------------------
@@ -182,7 +182,7 @@ def test_past_the_top_of_the_lift_curve_alpha_is_left_alone(model):
 
 
 def _speed_reference(state, d_v_mps, d_gamma_deg):
-    return {**_reference(state, d_gamma_deg=d_gamma_deg), "v_mps": state.v_mps + d_v_mps}
+    return Row.of({**_reference(state, d_gamma_deg=d_gamma_deg), "v_mps": state.v_mps + d_v_mps})
 
 
 def test_the_throttle_comes_back_by_the_speed_error_while_the_path_wants_less_force(model):
@@ -235,7 +235,7 @@ def test_the_integral_grows_with_the_error_and_stops_at_its_clamp(model):
     loop = OuterLoop(params, limits)
     state = _state(alpha_deg=20.0)
     point = evaluate(model, state, positions(state))
-    reference = {"alpha_rad": state.alpha_rad + math.radians(1.0), "mu_rad": 0.0}
+    reference = Row.of({"alpha_rad": state.alpha_rad + math.radians(1.0), "mu_rad": 0.0})
     plain = outer.commanded_rates(state, point, (reference["alpha_rad"], 0.0, 0.0), loop.gains, loop.clips)
     dt = 1.0 / 60.0
     added = []
@@ -380,7 +380,7 @@ def test_the_guidance_loop_believes_the_controllers_model_not_the_plant(plant_ae
 
 
 class _Fixed:
-    """A controller that returns fixed commands and the extras it is given (dict or ExtrasRow)."""
+    """A controller that returns fixed commands and the extras it is given (dict or Row)."""
 
     def __init__(self, extras):
         self.extras = extras
@@ -415,8 +415,8 @@ def test_the_dis_step_with_the_loop_folded_in_equals_the_loop_around_the_di(aero
     throttles = []
     for k, (d_gamma, d_chi) in enumerate(((2.0, -3.0), (-1.0, 10.0), (0.5, -40.0), (-3.0, 0.0), (0.0, 0.0))):
         now = state._replace(t_s=k / 120.0, alpha_rad=state.alpha_rad + 0.01 * k)
-        reference = {**_reference(now, d_gamma_deg=d_gamma, d_chi_deg=d_chi), "beta_rad": 0.0,
-                     "alpha_dot_rps": 0.1, "beta_dot_rps": 0.0, "mu_dot_rps": -0.2, "v_mps": now.v_mps - 5.0}
+        reference = Row.of({**_reference(now, d_gamma_deg=d_gamma, d_chi_deg=d_chi), "beta_rad": 0.0,
+                            "alpha_dot_rps": 0.1, "beta_dot_rps": 0.0, "mu_dot_rps": -0.2, "v_mps": now.v_mps - 5.0})
         one, two = folded.step(now.t_s, now, reference), wrapped.step(now.t_s, now, reference)
         assert one.commands == two.commands and one.throttle == two.throttle
         throttles.append(one.throttle)
@@ -438,7 +438,7 @@ def test_a_wrapped_controller_is_sent_the_guided_throttle():
     state = _state(alpha_deg=15.0)
     guided.reset(state)
     for d_v, d_gamma in ((-4.0, -1.0), (0.0, 0.0)):
-        reference = {**_reference(state, d_gamma_deg=d_gamma), "beta_rad": 0.0, "v_mps": state.v_mps + d_v}
+        reference = Row.of({**_reference(state, d_gamma_deg=d_gamma), "beta_rad": 0.0, "v_mps": state.v_mps + d_v})
         _, _, expected = guided_attitude(indi.model, state, reference, ON, throttle=0.9)
         assert guided.step(0.0, state, reference).throttle == expected
         assert (expected < 0.9) is (d_v < 0.0)          # 4 m/s fast and above the path: taken back
@@ -448,12 +448,12 @@ def test_the_loops_extras_follow_the_controllers_whether_a_row_or_a_dict(model):
     state = _state(mu_deg=20.0)
     reference = _reference(state, d_gamma_deg=1.0, d_chi_deg=-2.0)
     names = ("p_cmd_dps", "sat_stab")
-    row = ExtrasRow(names, np.array([1.5, 0.0]))
+    row = Row(names, np.array([1.5, 0.0]))
     by_row = GuidedController(_Fixed(row), ON, model)
     by_dict = GuidedController(_Fixed(dict(zip(names, (1.5, 0.0)))), ON, model)
     first, again = by_row.step(0.0, state, reference).extras, by_row.step(0.1, state, reference).extras
     plain = by_dict.step(0.0, state, reference).extras
-    assert type(first) is ExtrasRow and first.names is again.names      # one tuple: the log row's fast path
+    assert type(first) is Row and first.names is again.names      # one tuple: the log row's fast path
     assert list(first) == [*names, "alpha_guided_deg", "mu_guided_deg", "gamma_error_deg", "chi_error_deg"]
     assert dict(first) == pytest.approx(dict(plain)) and list(plain) == list(first)
     alpha_c, mu_c, _ = guided_attitude(model, state, reference, ON)

@@ -23,6 +23,7 @@ from controllers import outer, registry
 from controllers.indi import FILTER_HZ, INDIController, INDIParams, LowPass2
 from controllers.ndi import NDIController, NDIParams
 from controllers.onboard import evaluate
+from controllers.types import Row
 from harness.cli import main
 from harness.run import _load_plant, _root, build_simulation, run_scenario
 from harness.scenario import load_scenario
@@ -118,7 +119,7 @@ SMALL_GAINS = {"k_p": 2.0, "k_q": 2.0, "k_r": 2.0, "k_alpha": 1.0, "k_beta": 1.0
 
 
 def _command(state):
-    return {"alpha_rad": state.alpha_rad + 0.005, "mu_rad": state.mu_rad + 0.01}
+    return Row.of({"alpha_rad": state.alpha_rad + 0.005, "mu_rad": state.mu_rad + 0.01})
 
 
 def _positions_from_commands(commands):

@@ -18,7 +18,7 @@ from controllers.indi import INDIController, INDIParams
 from controllers.ndi import NDIController, NDIParams
 from controllers.onboard import evaluate, positions
 from controllers.outer import commanded_rates
-from controllers.types import EffectorCommands, ExtrasRow
+from controllers.types import EffectorCommands, Row
 from harness.cli import main
 from test_controllers_support import DT_S, HARV_EFFECTORS, make_state
 
@@ -41,7 +41,7 @@ class StepReference:
 
 def _step(controller, reference, t_s, state):
     """One controller step with the reference's values at ``t_s``, as the simulation passes them."""
-    return controller.step(t_s, state, dict(zip(reference.channels, reference.at(t_s))))
+    return controller.step(t_s, state, Row(reference.channels, reference.at(t_s)))
 
 
 def _channel(cmd, name):
@@ -270,8 +270,8 @@ def test_the_one_call_step_is_its_pieces_called_one_by_one(harv, allocator, roll
     params = NDIParams(allocator=allocator, roll_vectoring=roll_vectoring, aileron=aileron, k_p=10.0, k_q=10.0,
                        k_r=10.0, command_limit="actuators", command_margin=0.25, feedforward=True, ki_alpha=1.0)
     whole, pieces = NDIController(params, harv, DT_S), NDIController(params, harv, DT_S)
-    reference = {"alpha_rad": math.radians(45.0), "mu_rad": math.radians(30.0), "alpha_dot_rps": 0.2,
-                 "mu_dot_rps": -0.1}
+    reference = Row.of({"alpha_rad": math.radians(45.0), "mu_rad": math.radians(30.0), "alpha_dot_rps": 0.2,
+                        "mu_dot_rps": -0.1})
     dt = 1.0 / 120.0
     state = make_state(alpha_deg=25.0)
     for controller in (whole, pieces):
@@ -292,8 +292,8 @@ def test_without_the_actuator_bound_the_reference_rates_are_fed_forward_as_they_
     """feedforward with command_limit "fixed": the desired rates are k (y_c - y) plus the
     reference's own rates, unmoved (eq. 27 with y_dot_ref, inverted by eq. 28), step after step."""
     controller = NDIController(NDIParams(feedforward=True), harv, DT_S)
-    reference = {"alpha_rad": math.radians(40.0), "beta_rad": 0.0, "mu_rad": math.radians(20.0),
-                 "alpha_dot_rps": 0.3, "beta_dot_rps": 0.0, "mu_dot_rps": -0.2}
+    reference = Row.of({"alpha_rad": math.radians(40.0), "beta_rad": 0.0, "mu_rad": math.radians(20.0),
+                        "alpha_dot_rps": 0.3, "beta_dot_rps": 0.0, "mu_dot_rps": -0.2})
     state = make_state(alpha_deg=30.0)
     controller.reset(state)
     command = (reference["alpha_rad"], 0.0, reference["mu_rad"])
@@ -309,7 +309,7 @@ def test_without_the_actuator_bound_the_reference_rates_are_fed_forward_as_they_
 
 def test_the_extras_row_is_a_mapping_of_the_names_to_the_values():
     names = ("a_deg", "b_nm", "sat_x")
-    row = ExtrasRow(names, np.array([1.5, -2.0, math.nan]))
+    row = Row(names, np.array([1.5, -2.0, math.nan]))
     assert list(row) == list(names) and len(row) == 3 and row["b_nm"] == -2.0 and math.isnan(row["sat_x"])
     assert dict(row).keys() == set(names) and "c" not in row
     with pytest.raises(KeyError):

@@ -170,7 +170,7 @@ class _Recorded:
 
 
 def test_each_row_logs_its_own_steps_extras_whether_a_row_of_values_or_a_dict(tmp_path):
-    """The DI returns its extras as an ExtrasRow, which the simulation copies into the log row as
+    """The DI returns its extras as a Row, which the simulation copies into the log row as
     it is: every row holds the extras of its own step, and the log is the one a dict gives."""
     (tmp_path / "s.toml").write_text(_on_reference(0.5))
     sc = load_scenario(tmp_path / "s.toml")
