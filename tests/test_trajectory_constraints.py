@@ -272,6 +272,16 @@ def test_a_sidecar_older_than_moment_feasibility_records_the_formulation_without
     assert old.moment_feasibility is False and old.nz_bounds_g == tuple(meta["config"]["nz_bounds_g"])
 
 
+def test_a_sidecar_older_than_the_gamma_bound_records_the_point_mass_bound():
+    """A moment-feasible sidecar written before ``gamma_max_deg`` existed was solved with |gamma|
+    up to 85 deg, not the moment-feasible default of 75 deg."""
+    meta = json.loads((SHIPPED / "min-time-collocation.json").read_text())
+    meta["config"].pop("gamma_max_deg", None)
+    assert pc.recorded_config(meta).gamma_max_deg == hp.GAMMA_MAX_DEG
+    meta["config"]["gamma_max_deg"] = hp.FEASIBLE_GAMMA_MAX_DEG
+    assert pc.recorded_config(meta).gamma_max_deg == hp.FEASIBLE_GAMMA_MAX_DEG
+
+
 @pytest.mark.parametrize("name", sorted(p.stem for p in SHIPPED.glob("*.csv")
                                         if not p.name.endswith(".margins.csv")))
 def test_shipped_sidecar_reports_the_check_of_its_own_table(name, airframe):

@@ -221,6 +221,8 @@ def test_aero_splines_reproduce_the_xml_table_at_breakpoints(airframe, model):
     ({"alpha_bounds_deg": (-14.0, 95.0)}, "alpha_bounds_deg"),
     ({"alpha_rate_max_dps": 0.0}, "alpha_rate_max_dps"),
     ({"n_intervals": 1}, "n_intervals"),
+    ({"gamma_max_deg": 90.0}, "gamma_max_deg"),
+    ({"gamma_max_deg": 55.0}, "gamma_max_deg"),         # below the stage-1 target's 60 deg
 ])
 def test_infeasible_bounds_are_input_errors(overrides, key):
     cfg = hp.HerbstConfig.for_problem("paper", **overrides)
@@ -231,3 +233,20 @@ def test_infeasible_bounds_are_input_errors(overrides, key):
 def test_unknown_problem_is_an_input_error():
     with pytest.raises(InputError, match="unknown"):
         hp.HerbstConfig.for_problem("cobra")
+
+
+@pytest.mark.parametrize("solved", ["paper"], indirect=True)
+def test_the_gamma_bound_holds_where_it_binds(solved, airframe):
+    """The paper problem's stage 1 overshoots its 60 deg target; a bound just above the target
+    holds the whole table under it (the moment-feasible default, 75 deg, is this state bound)."""
+    _, table, _, _ = solved
+    free_peak = table["gamma_deg"].max()
+    bound = 61.0
+    assert free_peak > bound + 0.5          # without it the table goes past it
+    bounded = hp.HerbstConfig.for_problem("paper", n_intervals=16, gamma_max_deg=bound)
+    table_b, meta_b, sol_b = solve_collocation(bounded, airframe)
+    gamma = table_b["gamma_deg"]
+    assert sol_b.success and gamma.max() <= bound + 0.05 and gamma.max() > bound - 0.5
+    assert meta_b["config"]["gamma_max_deg"] == bound
+    assert hp.HerbstConfig.for_problem("paper", moment_feasibility=True).gamma_max_deg == hp.FEASIBLE_GAMMA_MAX_DEG
+    assert hp.HerbstConfig.for_problem("paper").gamma_max_deg == hp.GAMMA_MAX_DEG

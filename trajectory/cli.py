@@ -64,6 +64,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                         help="smallest alpha, deg (-14, the tables' edge; paper with --moment-feasibility -4)")
     herbst.add_argument("--alpha-max-deg", type=float, default=None,
                         help="largest alpha, deg (paper 90, min-time 70)")
+    herbst.add_argument("--gamma-max-deg", type=float, default=None,
+                        help="largest |gamma|, deg (85; moment-feasible 75: the tracked wind-axis attitude "
+                             "is singular in the vertical)")
     herbst.add_argument("--nz-max-g", type=float, default=None,
                         help="largest load factor n_z, g (eq. 5; default 4.3, moment-feasible (min-time's "
                              "default) 3.8: the tracking's margin; the smallest is then -1.5)")
@@ -124,7 +127,7 @@ OPTION_FIELDS = {"h0_m": "h0_m", "v0_mps": "v0_mps", "max_iter": "max_iterations
                  "mesh_refinements": "mesh_refinements", "trim_forces": "stabilator_trim_forces",
                  "moment_feasibility": "moment_feasibility", "moment_margin": "moment_margin",
                  "hessian": "hessian", "stage1_target": "stage1_target", "trim_constraint": "trim_constraint",
-                 "pitch_accel_fraction": "pitch_accel_fraction"}
+                 "pitch_accel_fraction": "pitch_accel_fraction", "gamma_max_deg": "gamma_max_deg"}
 OPTION_NAMES = {**{field: "--" + dest.replace("_", "-") for dest, field in OPTION_FIELDS.items()},
                 "lateral_margin": "--moment-margin",     # the lateral margin is the moment margin here
                 "alpha_bounds_deg": "--alpha-min-deg/--alpha-max-deg",

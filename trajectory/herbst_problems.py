@@ -45,17 +45,18 @@ paper's stage targets stay: the solution meets the stage-1 target (30 m/s at gam
 alpha to its lower bound (``FEASIBLE_ALPHA_MIN_DEG``) after overshooting to gamma 75 deg, since at
 30 m/s the stabilator trims alpha >= 0 only with less than 7 % of its range left. The load factor
 stays ``FEASIBLE_NZ_MARGIN_G`` inside eq. 5 (-1.5 <= n_z <= 3.8), the tracking's share of the
-bound.
+bound, and |gamma| at most ``FEASIBLE_GAMMA_MAX_DEG`` (75 deg), away from the vertical where the
+tracked mu and chi are undefined: from faster starts the stage-1 zoom would climb past 80 deg.
 
 Both: vector angle limits (eq. 3) and rates (eq. 4) from the aircraft's limit set, -2 <= n_z <= 4.3
-(eq. 5; -1.5..3.8 when moment-feasible), |alpha'| and |mu'| bounded (defaults 30 deg/s: the DI
-outer loop must follow them), the flight starts in level equilibrium (gamma' = 0, mu = 0, vectors
-neutral), h >= h0 (h0 is the ground for the default h0 = 0, sea level). The quasi-static pitch-trim
-condition (``PointMassModel. trim_margins``) is a hard path constraint when ``trim_constraint`` is
-set (default: min-time only, so that the paper problem stays the paper's formulation and can be
-checked against it). ``trajectory.path_constraints`` lists these path constraints and checks them
-on the output table; while the table leaves one by more than its tolerance, the solve is repeated
-on twice the intervals, at most ``mesh_refinements`` times. """
+(eq. 5; -1.5..3.8 when moment-feasible), |gamma| <= 85 deg (75 when moment-feasible), |alpha'| and
+|mu'| bounded (defaults 30 deg/s: the DI outer loop must follow them), the flight starts in level
+equilibrium (gamma' = 0, mu = 0, vectors neutral), h >= h0 (h0 is the ground for the default h0 = 0,
+sea level). The quasi-static pitch-trim condition (``PointMassModel. trim_margins``) is a hard path
+constraint when ``trim_constraint`` is set (default: min-time only, so that the paper problem stays
+the paper's formulation and can be checked against it). ``trajectory.path_constraints`` lists these
+path constraints and checks them on the output table; while the table leaves one by more than its
+tolerance, the solve is repeated on twice the intervals, at most ``mesh_refinements`` times. """
 
 from __future__ import annotations
 
@@ -86,6 +87,13 @@ NZ_BOUNDS_G = (-2.0, 4.3)          # eq. 5: the load-factor bounds (g), lower an
 # tracking error: flown from 130 m/s with its pull-up on the 4.3 g bound, the harv controller's
 # alpha overshoot (1.3 deg at 10 kPa) took n_z to 4.84 g
 FEASIBLE_NZ_MARGIN_G = 0.5
+GAMMA_MAX_DEG = 85.0               # |gamma| bound of the point mass (its chi is undefined at 90 deg)
+# The moment-feasible reference's |gamma| bound: the wind-axis attitude the controller tracks is
+# singular in the vertical (mu and chi undefined, the mu kinematics scaled by tan(gamma)). From
+# 130 m/s the paper problem's stage 1 zooms to gamma 84 deg at 33 m/s; flown there with the harv
+# controller, the mu error reached 11 deg at gamma 85.7 deg, then beta 4.8 deg, alpha -14 deg and
+# departures on plants with aero errors. From 100 m/s the reference peaks at 75.2 deg and flies.
+FEASIBLE_GAMMA_MAX_DEG = 75.0
 
 
 @dataclass(frozen=True)
@@ -98,6 +106,7 @@ class HerbstConfig:
     limit_set: str = "paper"
     nz_bounds_g: tuple[float, float] = NZ_BOUNDS_G            # eq. 5
     alpha_bounds_deg: tuple[float, float] = (-14.0, 90.0)     # range of the aero tables
+    gamma_max_deg: float = GAMMA_MAX_DEG                      # |gamma| at most this
     alpha_rate_max_dps: float = 30.0
     mu_rate_max_dps: float = 30.0
     stage1_target: tuple[float, float] = (30.0, 60.0)         # (v_mps, gamma_deg)
@@ -130,6 +139,7 @@ class HerbstConfig:
             base = replace(base, moment_feasibility=True, vector_force=False, stabilator_trim_forces=True,
                            trim_constraint=True, hessian="limited-memory",
                            alpha_bounds_deg=(FEASIBLE_ALPHA_MIN_DEG, base.alpha_bounds_deg[1]),
+                           gamma_max_deg=FEASIBLE_GAMMA_MAX_DEG,
                            nz_bounds_g=(NZ_BOUNDS_G[0] + FEASIBLE_NZ_MARGIN_G, NZ_BOUNDS_G[1] - FEASIBLE_NZ_MARGIN_G))
         if problem == "min-time":
             base = replace(base, alpha_bounds_deg=(-14.0, 70.0), n_intervals=40, rate_weight=0.01,
@@ -165,6 +175,11 @@ class HerbstConfig:
         for bound, alpha in enumerate(self.alpha_bounds_deg):
             if not -14.0 <= alpha <= 90.0:
                 bad("alpha_bounds_deg", f"= {alpha}: outside the aero tables' -14..90", bound)
+        if not 0.0 < self.gamma_max_deg <= GAMMA_MAX_DEG:
+            bad("gamma_max_deg", f"= {self.gamma_max_deg}: expected 0 < gamma_max <= {GAMMA_MAX_DEG:g} deg")
+        if self.problem == "paper" and not self.stage1_target[1] < self.gamma_max_deg:
+            bad("gamma_max_deg", f"= {self.gamma_max_deg}: not above the stage-1 target's gamma "
+                f"{self.stage1_target[1]:g} deg")
         for key in ("v0_mps", "alpha_rate_max_dps", "mu_rate_max_dps", "final_speed_mps"):
             if not getattr(self, key) > 0.0:
                 bad(key, f"= {getattr(self, key)}: must be positive")
@@ -219,9 +234,9 @@ def state_bounds(cfg: HerbstConfig, limits: Limits) -> tuple[np.ndarray, np.ndar
     """Lower and upper bounds of ``STATES`` (vector limits of eq. 3 from ``limits``)."""
     tvp, tvy = limits.tv_pitch, limits.tv_yaw
     big = 1e6
-    lb = [10.0, -85 * RAD_PER_DEG, -2 * np.pi, -big, -big, cfg.h0_m,
+    lb = [10.0, -cfg.gamma_max_deg * RAD_PER_DEG, -2 * np.pi, -big, -big, cfg.h0_m,
           cfg.alpha_bounds_deg[0] * RAD_PER_DEG, -np.pi, tvp.min_rad, tvy.min_rad]
-    ub = [250.0, 85 * RAD_PER_DEG, np.pi, big, big, 20000.0,
+    ub = [250.0, cfg.gamma_max_deg * RAD_PER_DEG, np.pi, big, big, 20000.0,
           cfg.alpha_bounds_deg[1] * RAD_PER_DEG, np.pi, tvp.max_rad, tvy.max_rad]
     return np.array(lb), np.array(ub)
 

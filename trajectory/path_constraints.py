@@ -27,7 +27,7 @@ from aircraft.errors import InputError
 from aircraft.files import atomic_write
 
 from trajectory.herbst_model import CONTROLS, IX, STATES
-from trajectory.herbst_problems import (HerbstConfig, lateral_margin, pitch_margin, rate_limits,
+from trajectory.herbst_problems import (GAMMA_MAX_DEG, HerbstConfig, lateral_margin, pitch_margin, rate_limits,
                                         state_bounds)
 
 if TYPE_CHECKING:
@@ -182,11 +182,13 @@ def describe(check: dict) -> str:
 
 def recorded_config(meta: dict) -> HerbstConfig:
     """The ``HerbstConfig`` a reference sidecar records (lists back to tuples; keys a sidecar
-    written before a setting existed take its default, except ``moment_feasibility``: a sidecar
-    without it predates that formulation, so it is off there, though it is the min-time
-    problem's default now)."""
+    written before a setting existed take its default, except ``moment_feasibility`` and
+    ``gamma_max_deg``: a sidecar without them predates them, so it was solved without that
+    formulation and with the point mass's own gamma bound, though the moment-feasible default is
+    on for min-time now and bounds gamma closer)."""
     config = {k: tuple(v) if isinstance(v, list) else v for k, v in meta["config"].items()}
     config.setdefault("moment_feasibility", False)
+    config.setdefault("gamma_max_deg", GAMMA_MAX_DEG)
     return HerbstConfig.for_problem(config.pop("problem"), **config)
 
 
