@@ -54,7 +54,7 @@ from controllers.inversion import (BETA, CHI, COMMAND, GAMMA, MASS, P_RPS, PATH,
                                    R_RPS, THROTTLE, THRUST, V_MPS, StepInput)
 from controllers.onboard import (EFFECTORS, OnboardModel, body_from_wind, coefficient_grid, coefficients_at,
                                  loads_product, nozzles, to_loads)
-from controllers.types import Controller, EffectorCommands, FlightState, Row
+from controllers.types import Controller, EffectorCommands, FlightState, Row, as_row
 
 CHANNELS = ("gamma_rad", "chi_rad", "v_mps")     # what the loop needs of the reference, besides alpha and mu
 _DALPHA_RAD = math.radians(0.5)         # the step of the numerical dF/dalpha
@@ -245,10 +245,10 @@ def given_rows(model: OnboardModel, alpha_ref_rad: float) -> np.ndarray:
                      for a in (alpha_ref_rad, alpha_ref_rad + _DALPHA_RAD, alpha_ref_rad - _DALPHA_RAD)])
 
 
-def guided_attitude(model: OnboardModel, state: FlightState, reference: Row, params: GuidanceParams,
-                    throttle: float = 1.0) -> tuple[float, float, float]:
+def guided_attitude(model: OnboardModel, state: FlightState, reference: Mapping[str, float],
+                    params: GuidanceParams, throttle: float = 1.0) -> tuple[float, float, float]:
     """(alpha_c (rad), mu_c (rad), throttle_c): the reference's alpha and mu (``reference``, a
-    ``Row``) corrected so that the normal force turns the flight path towards the reference's gamma
+    ``Row`` or any mapping) corrected so that the normal force turns the flight path towards the reference's gamma
     and chi, and its throttle (else ``throttle``) taken back towards its speed
     (``guided_commands``, compiled)."""
     x = StepInput(throttle).fill(state, reference)
@@ -279,7 +279,8 @@ class GuidedController:
         """A known fault, told to the controller the loop commands."""
         self.controller.effector_fault(name, pinned_rad, effectiveness)
 
-    def step(self, t_s: float, state: FlightState, reference: Row) -> EffectorCommands:
+    def step(self, t_s: float, state: FlightState, reference: Mapping[str, float]) -> EffectorCommands:
+        reference = as_row(reference)
         x = self._input.fill(state, reference)
         alpha_c, mu_c, throttle_c = guided_commands(x, *guidance_arguments(self.model, x[COMMAND]), self._array)
         own = np.empty(len(EXTRAS))

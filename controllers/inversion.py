@@ -36,7 +36,7 @@ from controllers import activeset, authority, outer
 from controllers.activeset import on_bound
 from controllers.compiled import entry, jit, named_tuple, wrap_rad
 from controllers.onboard import EFFECTORS, ModelPoint, OnboardModel
-from controllers.types import FlightState, Row
+from controllers.types import FlightState, as_row
 
 AILERON_MODES = ("unconstrained", "constrained")
 AILERON_LIMITS = ("total-equivalent", "surface")
@@ -390,19 +390,21 @@ class StepInput:
     """The input vector of the compiled steps (INPUT_SIZE floats, see ``T_S``...), refilled from a
     state and a reference row in place (``fill``); ``reference(row)`` is the row's part of it
     (REFERENCE_SLOTS), what a compiled step that fills the vector itself (``fill_input``) takes.
-    ``throttle`` is the controller's, where the reference gives none."""
+    ``throttle`` (fixed at construction) is the controller's, where the reference gives none."""
 
     def __init__(self, throttle: float = 1.0):
         self.array = np.zeros(INPUT_SIZE)
-        self.throttle = throttle
+        self._throttle = throttle
         self._names: tuple[str, ...] | None = None
 
-    def reference(self, row: Row) -> tuple[float, ...]:
-        """The values of REFERENCE_SLOTS in ``row`` (``controllers.types.Row``), ABSENT's (and
-        ``throttle``) where it has none: picked by positions found once per tuple of names."""
+    def reference(self, row: Mapping[str, float]) -> tuple[float, ...]:
+        """The values of REFERENCE_SLOTS in ``row`` (a ``controllers.types.Row``, as the simulation
+        hands it; any other mapping is made one), ABSENT's (and the throttle) where it has none:
+        picked by positions found once per tuple of names."""
+        row = as_row(row)
         names = row.names
         if names is not self._names:
-            values = {**ABSENT, "throttle": self.throttle}
+            values = {**ABSENT, "throttle": self._throttle}
             absent = [name for name in REFERENCE_SLOTS if name not in names]
             self._absent = tuple(values[name] for name in absent)      # KeyError: alpha_rad or mu_rad
             self._pick = operator.itemgetter(*(names.index(name) if name in names else len(names) + absent.index(name)
@@ -410,7 +412,7 @@ class StepInput:
             self._names = names
         return self._pick((*row.values, *self._absent))
 
-    def fill(self, state: FlightState, row: Row) -> np.ndarray:
+    def fill(self, state: FlightState, row: Mapping[str, float]) -> np.ndarray:
         """The vector of ``state`` and the reference ``row``."""
         _fill_input(self.array, state, self.reference(row))
         return self.array
@@ -462,7 +464,7 @@ class OuterLoop:
         self.reset()
 
     def rates(self, model: OnboardModel, state: FlightState, point: ModelPoint, u_now: Sequence[float],
-              reference: Row) -> tuple[tuple[float, float, float], tuple[float, float, float]]:
+              reference: Mapping[str, float]) -> tuple[tuple[float, float, float], tuple[float, float, float]]:
         """(the commands (rad), the commanded body rates (rad/s)) at ``state``, the model evaluated
         at the effector positions ``u_now`` (``point``). The arithmetic is ``outer_step`` (compiled)."""
         command, rates, ok = outer_step(

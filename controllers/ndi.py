@@ -123,14 +123,14 @@ class NDIController(InversionController):
         self._n_extras = len(self.extra_keys)
         return True
 
-    def _fill_given(self, state: FlightState, reference: Row) -> None:
+    def _fill_given(self, state: FlightState, reference: Mapping[str, float]) -> None:
         """The coefficients of a polynomial model that the compiled step cannot look up itself
         (``ndi_step``'s ``given``), written into ``self._given``."""
         self._given[0] = self.model.coefficients(math.degrees(state.alpha_rad))
         if self._flags[GUIDED]:
             self._given[1:] = given_rows(self.model, reference["alpha_rad"])
 
-    def step(self, t_s: float, state: FlightState, reference: Row) -> EffectorCommands:
+    def step(self, t_s: float, state: FlightState, reference: Mapping[str, float]) -> EffectorCommands:
         limits = self.allocation_limits
         if limits.position is not self._params_for:     # the first step, or a fault or a reset since the last
             self._params_for = limits.position

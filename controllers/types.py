@@ -103,6 +103,13 @@ class Row(Mapping[str, float]):
         return len(self.names)
 
 
+def as_row(reference: Mapping[str, float]) -> Row:
+    """``reference`` as a ``Row``: itself if it is one (what the simulation hands a controller),
+    else the row of its items (a caller of the Python API, a plugin wrapping a built-in
+    controller, may hand a dict)."""
+    return reference if type(reference) is Row else Row.of(reference)
+
+
 @functools.lru_cache(maxsize=64)
 def _positions(names: tuple[str, ...]) -> dict[str, int]:
     return {name: i for i, name in enumerate(names)}

@@ -441,7 +441,36 @@ def test_a_wrapped_controller_is_sent_the_guided_throttle():
         reference = Row.of({**_reference(state, d_gamma_deg=d_gamma), "beta_rad": 0.0, "v_mps": state.v_mps + d_v})
         _, _, expected = guided_attitude(indi.model, state, reference, ON, throttle=0.9)
         assert guided.step(0.0, state, reference).throttle == expected
-        assert (expected < 0.9) is (d_v < 0.0)          # 4 m/s fast and above the path: taken back
+        assert bool(expected < 0.9) is (d_v < 0.0)          # 4 m/s fast and above the path: taken back
+
+
+def test_a_reference_given_as_a_dict_gives_what_its_row_gives(model):
+    """The simulation hands a controller its reference as a ``Row``; a Python caller, or a plugin
+    controller wrapping a built-in one, may hand a dict: the DI (the loop folded into its step),
+    the loop around INDI and ``guided_attitude`` read it as its row."""
+    airframe = load_airframe()
+    state = _state(alpha_deg=25.0, mu_deg=20.0)
+    plain = {**_reference(state, d_gamma_deg=1.0, d_chi_deg=-3.0), "beta_rad": 0.0, "v_mps": state.v_mps - 2.0}
+
+    def di():
+        inner = NDIController(NDIParams(allocator="wls", roll_vectoring=True), airframe, DT_S)
+        return GuidedController(inner, ON, inner.model)
+
+    def indi():
+        inner = INDIController(INDIParams(allocator="wls", roll_vectoring=True), airframe, DT_S)
+        return GuidedController(inner, ON, inner.model)
+
+    for make in (di, indi):
+        by_row, by_dict = make(), make()
+        for controller in (by_row, by_dict):
+            controller.reset(state)
+        for t_s in (0.0, DT_S):
+            now = state._replace(t_s=t_s)
+            one, two = by_row.step(t_s, now, Row.of(plain)), by_dict.step(t_s, now, plain)
+            assert one.commands == two.commands and one.throttle == two.throttle
+            assert list(one.extras) == list(two.extras)
+            np.testing.assert_array_equal([one.extras[k] for k in one.extras], [two.extras[k] for k in two.extras])
+    assert guided_attitude(model, state, plain, ON) == guided_attitude(model, state, Row.of(plain), ON)
 
 
 def test_the_loops_extras_follow_the_controllers_whether_a_row_or_a_dict(model):

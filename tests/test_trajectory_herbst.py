@@ -223,6 +223,10 @@ def test_aero_splines_reproduce_the_xml_table_at_breakpoints(airframe, model):
     ({"n_intervals": 1}, "n_intervals"),
     ({"gamma_max_deg": 90.0}, "gamma_max_deg"),
     ({"gamma_max_deg": 55.0}, "gamma_max_deg"),         # below the stage-1 target's 60 deg
+    ({"gamma_max_deg": "75"}, "gamma_max_deg"),          # a sidecar's value that is no number
+    ({"v0_mps": None}, "v0_mps"),
+    ({"nz_bounds_g": (4.3,)}, "nz_bounds_g"),
+    ({"lateral_margin": "0.1"}, "lateral_margin"),
 ])
 def test_infeasible_bounds_are_input_errors(overrides, key):
     cfg = hp.HerbstConfig.for_problem("paper", **overrides)

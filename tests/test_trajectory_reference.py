@@ -154,6 +154,7 @@ COLLOCATION_ONLY = "an option of --method collocation; --method steepest-descent
     (["--method", "steepest-descent", "--hessian", "exact"], f"--hessian: {COLLOCATION_ONLY}"),
     (["--method", "steepest-descent", "--intervals", "20"], f"--intervals: {COLLOCATION_ONLY}"),
     (["--method", "steepest-descent", "--mesh-refinements", "0"], f"--mesh-refinements: {COLLOCATION_ONLY}"),
+    (["--method", "steepest-descent", "--gamma-max-deg", "61"], f"--gamma-max-deg: {COLLOCATION_ONLY}"),
     (["--sd-intervals", "50"], f"--sd-intervals: {SD_ONLY}"),          # with the (default) collocation
 ])
 def test_cli_refuses_an_option_the_method_does_not_use(tmp_path, capsys, argv, line):

@@ -39,7 +39,7 @@ from trajectory.steepest_descent import DescentSettings, solve_steepest_descent
 METHODS = ("collocation", "steepest-descent")
 # the options (dests) a method does not use: given with it, they are refused
 METHOD_OPTIONS = {"collocation": ("sd_intervals",),
-                  "steepest-descent": ("hessian", "intervals", "mesh_refinements")}
+                  "steepest-descent": ("hessian", "intervals", "mesh_refinements", "gamma_max_deg")}
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:

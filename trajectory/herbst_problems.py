@@ -61,7 +61,7 @@ tolerance, the solve is repeated on twice the intervals, at most ``mesh_refineme
 from __future__ import annotations
 
 from collections.abc import Callable, Mapping
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, fields, replace
 from typing import TYPE_CHECKING, Any
 
 import casadi as ca
@@ -164,6 +164,15 @@ class HerbstConfig:
 
         if self.problem not in PROBLEMS:
             bad("problem", f"{self.problem!r} unknown, expected one of {', '.join(PROBLEMS)}")
+        for field in fields(self):      # numbers where the defaults are (a sidecar may hold anything)
+            value, optional = getattr(self, field.name), field.type == "float | None"
+            numbers = field.default if isinstance(field.default, tuple) else (field.default,)
+            if (optional and value is None) or not (optional or all(map(_is_number, numbers))):
+                continue
+            given = value if isinstance(value, tuple) else (value,)
+            if len(given) != len(numbers) or not all(map(_is_number, given)):
+                wanted = f"{len(numbers)} numbers" if len(numbers) > 1 else "a number"
+                bad(field.name, f"= {value!r}: expected {wanted}")
         for key in ("nz_bounds_g", "alpha_bounds_deg"):
             lo, hi = getattr(self, key)
             if not lo < hi:
@@ -228,6 +237,10 @@ class HerbstConfig:
     def model(self, af: Airframe) -> PointMassModel:
         """The point-mass model of this problem from an ``aircraft.model.Airframe``."""
         return PointMassModel.from_airframe(af, self.limit_set, self.stabilator_trim_forces)
+
+
+def _is_number(x: object) -> bool:
+    return isinstance(x, (int, float)) and not isinstance(x, bool)
 
 
 def state_bounds(cfg: HerbstConfig, limits: Limits) -> tuple[np.ndarray, np.ndarray]:
