@@ -71,7 +71,7 @@ THROTTLE = PATH + 3
 INPUT_SIZE = THROTTLE + 1
 # The reference's part of the vector, from COMMAND on: the channels it is filled from, in its order,
 # and the values of those a reference does not give (alpha and mu it must give; the throttle is then
-# the controller's, ``StepInput.throttle``).
+# the controller's, given to ``StepInput``).
 REFERENCE_SLOTS = (*COMMANDS, *FEEDFORWARD, "gamma_rad", "chi_rad", "v_mps", "throttle")
 ABSENT = {"beta_rad": 0.0, "alpha_dot_rps": 0.0, "beta_dot_rps": 0.0, "mu_dot_rps": 0.0, "gamma_rad": 0.0,
           "chi_rad": 0.0, "v_mps": math.nan}
