@@ -36,6 +36,7 @@ import math
 import multiprocessing
 import os
 import shutil
+import signal
 import sys
 import tomllib
 from pathlib import Path
@@ -346,15 +347,30 @@ def _solve_into(job: tuple[Path, Path]) -> dict:
     return compute_reference(sidecar_path(shipped), out_csv)
 
 
+def _quiet_on_ctrl_c() -> None:
+    """A reference worker's Ctrl-C ends it with status 130 and nothing on stderr (as a
+    KeyboardInterrupt, multiprocessing would print the worker's name and a traceback under the
+    study's one line): a SystemExit, which unwinds the solve and any half-written file as the
+    interrupt did. Ignored where the study was started with it ignored."""
+    if signal.getsignal(signal.SIGINT) is not signal.SIG_IGN:
+        signal.signal(signal.SIGINT, _exit_interrupted)
+
+
+def _exit_interrupted(signum, frame) -> None:
+    raise SystemExit(INTERRUPTED)
+
+
 def solve_references(references: dict[Path, str], optimise_dir: Path, jobs: int | None) -> None:
     """Solve the study's references again into ``optimise_dir``, up to ``jobs`` at a time in
     forked processes (each solve is one process's arithmetic, so a table is the same bytes either
-    way); a line each, in the study's order. A Ctrl-C ends the workers (the pool's exit
-    terminates them) and keeps the references already written (each is written whole)."""
+    way); a line each, in the study's order. A Ctrl-C ends the workers quietly
+    (``_quiet_on_ctrl_c``; the pool's exit terminates them) and keeps the references already
+    written (each is written whole)."""
     todo = [(shipped, optimise_dir / name) for shipped, name in references.items()]
     n = min(len(todo), jobs or os.cpu_count() or 1)
     with progress.bar(len(todo), "harv herbst: references", "ref") as bar, \
-            (multiprocessing.get_context("fork").Pool(n) if n > 1 else contextlib.nullcontext()) as pool:
+            (multiprocessing.get_context("fork").Pool(n, initializer=_quiet_on_ctrl_c) if n > 1
+             else contextlib.nullcontext()) as pool:
         metas = pool.imap(_solve_into, todo) if pool is not None else map(_solve_into, todo)
         for (_, out_csv), meta in zip(todo, metas):
             bar.clear()

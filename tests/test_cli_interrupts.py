@@ -204,6 +204,34 @@ def test_ctrl_c_while_herbst_solves_a_reference_keeps_no_half_of_it(tmp_path, co
         os.killpg(proc.pid, 0)
 
 
+WORKER_CTRL_C = """
+import multiprocessing, os, signal, sys, time
+from harness.herbst import _quiet_on_ctrl_c
+def task():
+    os.kill(os.getpid(), signal.SIGINT)
+    time.sleep(10)
+pool = multiprocessing.get_context("fork").Pool(1, initializer=None if sys.argv[1] == "plain" else _quiet_on_ctrl_c)
+worker = pool._pool[0]
+pool.apply_async(task)
+worker.join(20)
+print(worker.exitcode)
+pool.terminate()
+"""
+
+
+@pytest.mark.parametrize("initializer", ["plain", "quiet"])
+def test_a_reference_worker_ended_by_ctrl_c_says_nothing(initializer):
+    """A Ctrl-C that lands in a worker of the study's reference pool ends it with status 130 and
+    nothing on stderr (``harness.herbst._quiet_on_ctrl_c``); a plain pool worker prints its name and
+    a traceback under the study's one line, which is what the test of --jobs 2 above once caught."""
+    proc = subprocess.run([sys.executable, "-c", WORKER_CTRL_C, initializer], cwd=REPO, capture_output=True,
+                          text=True, timeout=60, preexec_fn=_as_from_a_terminal)
+    if initializer == "quiet":
+        assert (proc.stdout, proc.stderr) == ("130\n", ""), proc.stderr
+    else:
+        assert proc.stdout == "1\n" and "Process ForkPoolWorker-1:" in proc.stderr, proc.stderr
+
+
 def test_herbst_flies_the_study_paths_as_run_does_ctrl_c_keeps_what_finished_and_force_reruns(
         tmp_path, coarse_reference, capsys):
     study = make_study(tmp_path, coarse_reference, duration_s=None)     # the reference's 14 s
