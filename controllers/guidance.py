@@ -248,8 +248,8 @@ def given_rows(model: OnboardModel, alpha_ref_rad: float) -> np.ndarray:
 def guided_attitude(model: OnboardModel, state: FlightState, reference: Mapping[str, float],
                     params: GuidanceParams, throttle: float = 1.0) -> tuple[float, float, float]:
     """(alpha_c (rad), mu_c (rad), throttle_c): the reference's alpha and mu (``reference``, a
-    ``Row`` or any mapping) corrected so that the normal force turns the flight path towards the reference's gamma
-    and chi, and its throttle (else ``throttle``) taken back towards its speed
+    ``Row`` or any mapping) corrected so that the normal force turns the flight path towards the
+    reference's gamma and chi, and its throttle (else ``throttle``) taken back towards its speed
     (``guided_commands``, compiled)."""
     x = StepInput(throttle).fill(state, reference)
     return guided_commands(x, *guidance_arguments(model, x[COMMAND]), params.array)
